@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.20)
+project(tellin VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Header-only, policy-composed DEM for granular media")
+
+# Detect whether tellin is the top-level project (fmt's pattern): only then do
+# tests, scenarios and examples default on.
+if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
+  set(TELLIN_TOP_LEVEL ON)
+else()
+  set(TELLIN_TOP_LEVEL OFF)
+endif()
+option(TELLIN_BUILD_TESTS "Build the doctest suite" ${TELLIN_TOP_LEVEL})
+option(TELLIN_BUILD_SCENARIOS "Build the scenario executables" ${TELLIN_TOP_LEVEL})
+option(TELLIN_BUILD_EXAMPLES "Build the figure examples" ${TELLIN_TOP_LEVEL})
+option(TELLIN_INSTALL "Generate the install target" ${TELLIN_TOP_LEVEL})
+option(TELLIN_NATIVE "Compile project executables with -march=native" ON)
+
+include(GNUInstallDirs)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Boost 1.74 REQUIRED)            # Hana is header-only
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(fmt REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+add_library(tellin INTERFACE)
+add_library(tellin::tellin ALIAS tellin)
+target_compile_features(tellin INTERFACE cxx_std_20)
+set(_tellin_plugins hertz_viscoelastic linear_spring_dashpot mindlin_coulomb)
+target_include_directories(tellin INTERFACE
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+foreach(p IN LISTS _tellin_plugins)
+  target_include_directories(tellin INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugins/${p}/include>)
+endforeach()
+target_link_libraries(tellin INTERFACE Eigen3::Eigen Boost::headers fmt::fmt
+                      OpenMP::OpenMP_CXX hdf5::hdf5)
+
+# Project-local flags for our own executables (never forced on users).
+add_library(tellin_project_flags INTERFACE)
+target_compile_options(tellin_project_flags INTERFACE -Wall -Wextra -Wpedantic
+  $<$<BOOL:${TELLIN_NATIVE}>:-march=native> $<$<CONFIG:Release>:-O3>)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND TELLIN_TOP_LEVEL)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(TELLIN_INSTALL)
+  include(CMakePackageConfigHelpers)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  foreach(p IN LISTS _tellin_plugins)
+    install(DIRECTORY plugins/${p}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  endforeach()
+  install(TARGETS tellin EXPORT tellinTargets)
+  install(EXPORT tellinTargets NAMESPACE tellin::
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
+  export(EXPORT tellinTargets NAMESPACE tellin::
+         FILE ${CMAKE_CURRENT_BINARY_DIR}/tellinTargets.cmake)
+  configure_package_config_file(cmake/tellinConfig.cmake.in
+    ${CMAKE_CURRENT_BINARY_DIR}/tellinConfig.cmake
+    INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/tellinConfigVersion.cmake
+    COMPATIBILITY SameMinorVersion ARCH_INDEPENDENT)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/tellinConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/tellinConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
+endif()
+
+if(TELLIN_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(TELLIN_BUILD_SCENARIOS)
+  add_subdirectory(scenarios)
+endif()
+if(TELLIN_BUILD_EXAMPLES AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/examples/CMakeLists.txt)
+  add_subdirectory(examples)
+endif()

@@ -1,0 +1,70 @@
+#pragma once
+// Time-step check.
+//
+// The binding time scale of a soft-sphere DEM step is the collision time of
+// the smallest, lightest contact at the fastest relative speed in the scene
+// (Hertz: t_c ~ v^{-1/5}, so slow contacts last longer). tellin takes
+//
+//     limit = safe_fraction * min(t_c(pair of smallest spheres), t_c(smallest sphere on a wall))
+//
+// with safe_fraction = 0.1 by default (ten or more steps per collision, the
+// range swept by the work-precision study), at the characteristic speed
+// v = max(impact speed given, fastest particle, fastest boundary or body
+// point, v_floor = 0.1 m/s ~ sqrt(g d) for a settled millimetre bed).
+// The Rayleigh time is reported but not enforced: the paper's own setting,
+// dt = 1e-5 s at E = 1 MPa, is about 0.13 t_R for the smallest spheres, so a
+// 0.1 t_R rule would wrongly refuse it, while at its fastest (omega L = 0.63
+// m/s, T = 0.05 s) it is about 0.06 t_c.
+#include <tellin/contact/concepts.hpp>
+#include <tellin/core/error.hpp>
+
+#include <cmath>
+#include <limits>
+
+namespace tellin {
+
+struct time_step_report {
+    real dt = 0;
+    real speed = 0;           // characteristic speed used (m/s)
+    real collision_time = 0;  // smallest Hertz / law collision time (s)
+    real rayleigh_time = std::numeric_limits<real>::quiet_NaN();
+    real safe_fraction = 0.1;
+    [[nodiscard]] real limit() const { return safe_fraction * collision_time; }
+    [[nodiscard]] bool safe() const { return dt <= limit(); }
+};
+
+/// Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)).
+inline real rayleigh_time(real youngs, real poisson, real density, real radius) {
+    const real shear = youngs / (2 * (1 + poisson));
+    return real(3.14159265358979323846) * radius * std::sqrt(density / shear) / (real(0.1631) * poisson + real(0.8766));
+}
+
+inline constexpr real default_speed_floor = 0.1;  // m/s, ~ sqrt(g d) for d = 1 mm
+
+template <ContactLaw Law>
+time_step_report assess_time_step(const Law& law, real dt, real r_min, real m_min, real speed,
+                                  real safe_fraction = 0.1) {
+    time_step_report rep;
+    rep.dt = dt;
+    rep.speed = std::max(speed, default_speed_floor);
+    rep.safe_fraction = safe_fraction;
+    const real pair = law.collision_time(r_min / 2, m_min / 2, rep.speed);
+    const real wall = law.collision_time(r_min, m_min, rep.speed);
+    rep.collision_time = std::min(pair, wall);
+    if constexpr (requires { law.params.youngs_modulus; law.params.poisson_ratio; }) {
+        const real rho = m_min / (real(4.0 / 3.0) * real(3.14159265358979323846) * r_min * r_min * r_min);
+        rep.rayleigh_time = rayleigh_time(law.params.youngs_modulus, law.params.poisson_ratio, rho, r_min);
+    }
+    return rep;
+}
+
+/// Throw unless dt is within the safe fraction (or `allow_unsafe`).
+inline void enforce(const time_step_report& rep, bool allow_unsafe = false) {
+    if (!(rep.dt > 0)) fail("time step dt = {} s must be > 0", rep.dt);
+    if (!rep.safe() && !allow_unsafe)
+        fail("time step {:.3e} s exceeds {} x collision time ({:.3e} s at {:.3g} m/s), i.e. the limit {:.3e} s "
+             "(Rayleigh time {:.3e} s); use a smaller dt or override explicitly",
+             rep.dt, rep.safe_fraction, rep.collision_time, rep.speed, rep.limit(), rep.rayleigh_time);
+}
+
+}  // namespace tellin

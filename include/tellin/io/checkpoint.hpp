@@ -1,0 +1,200 @@
+#pragma once
+// Checkpoints: the complete dynamic state of a scene in one HDF5 file, for
+// bit-identical restarts.
+//
+// The scene describes its own state through serialize(Archive&); this header
+// provides the two archives (HDF5 writer and reader) and the file protocol:
+//
+//   /                  attributes: format = "tellin-checkpoint",
+//                      format_version, scene (caller's tag), complete = 1
+//   /time, /step, ...  scalar datasets   (ar.value(name, v))
+//   /particles/..., /list/..., /walls/<w>/...   arrays (ar.array(name, v))
+//
+// Protocol, so that a crash never costs the last good checkpoint:
+//   - the file is written as `path.tmp` and renamed over `path` only when
+//     complete (fsync'ed before and after the rename);
+//   - the root attribute `complete` is written last, after all state: a file
+//     without it is refused even if it somehow got the final name;
+//   - `scene` holds a caller-chosen tag (e.g. the scenario name) so that a
+//     run refuses a checkpoint written by another scene type.
+//
+// Values keep their exact C++ type in the file (float64, uint64, int32, int8,
+// bool as uint8) and reads check the type strictly, so a restart reproduces
+// the original run bit for bit.
+#include <tellin/core/error.hpp>
+#include <tellin/core/types.hpp>
+#include <tellin/io/hdf5_file.hpp>
+
+#include <fmt/core.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+namespace tellin::io {
+
+inline constexpr const char* checkpoint_format_name = "tellin-checkpoint";
+/// Bump when the layout changes incompatibly; readers refuse newer files.
+inline constexpr int checkpoint_format_version = 1;
+
+namespace detail {
+template <class T>
+inline constexpr bool checkpoint_scalar_v = std::is_same_v<T, double> || std::is_same_v<T, bool> ||
+                                            (std::is_integral_v<T> && (sizeof(T) == 4 || sizeof(T) == 8));
+template <class T>
+inline constexpr bool checkpoint_element_v = std::is_same_v<T, double> || std::is_same_v<T, vec3> ||
+                                             std::is_same_v<T, index_t> || std::is_same_v<T, particle_id> ||
+                                             std::is_same_v<T, std::int8_t>;
+}  // namespace detail
+
+/// Archive that writes a scene's state (Scene::serialize with loading() == false).
+class checkpoint_writer {
+public:
+    /// Create `path` (truncating it) and write the format header.
+    explicit checkpoint_writer(const std::string& path, const std::string& scene_tag = "")
+        : file_(hdf5_file::create(path)) {
+        file_.write_attribute("/", "format", std::string(checkpoint_format_name));
+        file_.write_attribute("/", "format_version", checkpoint_format_version);
+        file_.write_attribute("/", "scene", scene_tag);
+    }
+
+    [[nodiscard]] bool loading() const { return false; }
+
+    template <class T>
+    void value(const std::string& name, T& v) {
+        static_assert(detail::checkpoint_scalar_v<T>, "checkpoint value: double, bool or a 32/64-bit integer");
+        file_.write_scalar(name, v);
+    }
+
+    template <class T>
+    void array(const std::string& name, std::vector<T>& v) {
+        static_assert(detail::checkpoint_element_v<T>,
+                      "checkpoint array: double, vec3, index_t, particle_id or std::int8_t elements");
+        file_.write(name, v);
+    }
+
+    /// Mark the file complete (last write) and close it, reporting errors.
+    void finish() {
+        file_.write_attribute("/", "complete", std::uint8_t(1));
+        file_.close();
+    }
+
+    [[nodiscard]] hdf5_file& file() { return file_; }
+
+private:
+    hdf5_file file_;
+};
+
+/// Archive that reads a scene's state (Scene::serialize with loading() == true).
+/// The constructor validates the header; vectors are resized to the stored
+/// sizes; a missing dataset is an io_error naming it and the file.
+class checkpoint_reader {
+public:
+    explicit checkpoint_reader(const std::string& path, const std::string& expect_tag = "") : path_(path) {
+        std::error_code ec;
+        if (!std::filesystem::exists(path, ec))
+            throw io_error(fmt::format("checkpoint '{}' does not exist", path));
+        try {
+            file_ = hdf5_file::open(path, open_mode::read);
+        } catch (const io_error& e) {
+            throw io_error(fmt::format("checkpoint '{}' cannot be read (truncated, corrupt or not HDF5): {}", path,
+                                       e.what()));
+        }
+        if (!file_.has_attribute("/", "format") || file_.read_attribute<std::string>("/", "format") != checkpoint_format_name)
+            throw io_error(fmt::format("'{}' is an HDF5 file but not a tellin checkpoint (no format = '{}' attribute)",
+                                       path, checkpoint_format_name));
+        version_ = file_.read_attribute<int>("/", "format_version");
+        if (version_ < 1 || version_ > checkpoint_format_version)
+            throw io_error(fmt::format("checkpoint '{}' has format version {}; this build reads versions 1 to {}", path,
+                                       version_, checkpoint_format_version));
+        if (!file_.has_attribute("/", "complete"))
+            throw io_error(fmt::format("checkpoint '{}' is incomplete (no 'complete' marker: its writer stopped "
+                                       "before finishing)",
+                                       path));
+        tag_ = file_.read_attribute<std::string>("/", "scene");
+        if (!expect_tag.empty() && tag_ != expect_tag)
+            throw io_error(fmt::format("checkpoint '{}' was written by scene '{}', this run expects scene '{}'", path,
+                                       tag_, expect_tag));
+    }
+
+    [[nodiscard]] bool loading() const { return true; }
+
+    template <class T>
+    void value(const std::string& name, T& v) {
+        static_assert(detail::checkpoint_scalar_v<T>, "checkpoint value: double, bool or a 32/64-bit integer");
+        v = file_.read_scalar<T>(name);
+    }
+
+    template <class T>
+    void array(const std::string& name, std::vector<T>& v) {
+        static_assert(detail::checkpoint_element_v<T>,
+                      "checkpoint array: double, vec3, index_t, particle_id or std::int8_t elements");
+        file_.read(name, v);
+    }
+
+    [[nodiscard]] const std::string& path() const { return path_; }
+    [[nodiscard]] const std::string& scene_tag() const { return tag_; }
+    [[nodiscard]] int format_version() const { return version_; }
+    [[nodiscard]] const hdf5_file& file() const { return file_; }
+
+private:
+    std::string path_;
+    hdf5_file file_;
+    std::string tag_;
+    int version_ = 0;
+};
+
+/// Write the state of `s` to `path`, atomically: `path.tmp` is written,
+/// synced and renamed over `path`; on any failure `path` is untouched and
+/// the temporary file removed. `scene_tag` is stored for read_checkpoint's
+/// expect_tag check. (Scene::serialize is non-const; saving does not change
+/// the state.)
+template <class Scene>
+void write_checkpoint(Scene& s, const std::string& path, const std::string& scene_tag = "") {
+    detail::atomic_output out(path);
+    {
+        checkpoint_writer w(out.temp_path(), scene_tag);
+        s.serialize(w);
+        w.finish();
+    }
+    out.commit(/*durable=*/true);
+}
+
+/// Replace the state of `s` by the checkpoint at `path`. `s` must be
+/// configured like the scene that wrote it (same types, walls, bodies, law
+/// parameters, config); its particles are replaced. Throws io_error naming
+/// the path and the reason if the file is missing, unreadable, truncated, not
+/// a checkpoint, incomplete, of another scene tag (when `expect_tag` is not
+/// empty) or inconsistent with the scene. When Scene is copyable the load is
+/// all-or-nothing: on failure `s` is unchanged.
+template <class Scene>
+void read_checkpoint(Scene& s, const std::string& path, const std::string& expect_tag = "") {
+    checkpoint_reader r(path, expect_tag);
+    auto load = [&](Scene& target) {
+        try {
+            target.serialize(r);
+        } catch (const io_error& e) {
+            // The reader's messages name the file; the scene's own checks
+            // ("checkpoint has 5 walls, the scene 6") do not.
+            const std::string m = e.what();
+            if (m.find(path) != std::string::npos) throw;
+            throw io_error(fmt::format("checkpoint '{}': {}", path, m));
+        } catch (const std::logic_error& e) {
+            // e.g. std::out_of_range from a wall record of the wrong length
+            throw io_error(fmt::format("checkpoint '{}' does not match this scene: {}", path, e.what()));
+        }
+    };
+    if constexpr (std::is_copy_constructible_v<Scene> && std::is_move_assignable_v<Scene>) {
+        Scene loaded = s;
+        load(loaded);
+        s = std::move(loaded);
+    } else {
+        load(s);
+    }
+}
+
+}  // namespace tellin::io

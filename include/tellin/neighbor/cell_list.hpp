@@ -1,0 +1,86 @@
+#pragma once
+// Uniform cell grid over a domain, filled by a counting sort (cost O(N)).
+// The cell size is at least the largest interaction range (2 r_max + skin),
+// so every partner of a particle lies in its own or one of the 26 adjacent
+// cells. Particles outside the domain are clamped into the border cells:
+// still correct, only slower; scenes remove particles that leave the domain.
+#include <tellin/core/error.hpp>
+#include <tellin/core/types.hpp>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+namespace tellin::neighbor {
+
+class cell_list {
+public:
+    void build(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real min_cell_size) {
+        require_positive("cell size", min_cell_size);
+        lo_ = domain.lo;
+        for (int d = 0; d < 3; ++d) {
+            const real len = std::max(domain.hi[d] - domain.lo[d], min_cell_size);
+            dims_[d] = std::max(1, int(std::floor(len / min_cell_size)));
+            // Cap the grid so absurd domains cannot allocate without bound.
+            dims_[d] = std::min(dims_[d], 1 << 10);
+            inv_size_[d] = dims_[d] / len;
+        }
+        const std::size_t ncell = std::size_t(dims_[0]) * dims_[1] * dims_[2];
+        start_.assign(ncell + 1, 0);
+        cell_of_.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            cell_of_[i] = cell_index(x[i]);
+            ++start_[cell_of_[i] + 1];
+        }
+        for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
+        particles_.resize(n);
+        std::vector<index_t> fill(start_.begin(), start_.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) particles_[fill[cell_of_[i]]++] = index_t(i);
+    }
+
+    [[nodiscard]] std::array<int, 3> coords(const vec3& p) const {
+        std::array<int, 3> c{};
+        for (int d = 0; d < 3; ++d)
+            c[d] = std::clamp(int(std::floor((p[d] - lo_[d]) * inv_size_[d])), 0, dims_[d] - 1);
+        return c;
+    }
+    [[nodiscard]] index_t cell_index(const vec3& p) const {
+        const auto c = coords(p);
+        return index_t((c[2] * dims_[1] + c[1]) * dims_[0] + c[0]);
+    }
+    [[nodiscard]] const std::array<int, 3>& dims() const { return dims_; }
+    /// Particles of cell c: particles()[start(c) .. start(c+1)), ascending index.
+    [[nodiscard]] index_t start(std::size_t c) const { return start_[c]; }
+    [[nodiscard]] const std::vector<index_t>& particles() const { return particles_; }
+    [[nodiscard]] index_t cell_of(std::size_t i) const { return cell_of_[i]; }
+
+    /// Call f(j) for every particle in the 27 cells around cell coordinates c.
+    template <class F>
+    void for_each_near(const std::array<int, 3>& c, F&& f) const {
+        for (int dz = -1; dz <= 1; ++dz) {
+            const int z = c[2] + dz;
+            if (z < 0 || z >= dims_[2]) continue;
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int y = c[1] + dy;
+                if (y < 0 || y >= dims_[1]) continue;
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int xx = c[0] + dx;
+                    if (xx < 0 || xx >= dims_[0]) continue;
+                    const std::size_t cell = std::size_t((z * dims_[1] + y) * dims_[0] + xx);
+                    for (index_t k = start_[cell]; k < start_[cell + 1]; ++k) f(particles_[k]);
+                }
+            }
+        }
+    }
+
+private:
+    vec3 lo_ = vec3::Zero();
+    std::array<real, 3> inv_size_{1, 1, 1};
+    std::array<int, 3> dims_{1, 1, 1};
+    std::vector<index_t> start_;
+    std::vector<index_t> particles_;
+    std::vector<index_t> cell_of_;
+};
+
+}  // namespace tellin::neighbor

@@ -1,0 +1,121 @@
+#pragma once
+// Half Verlet list with a skin, in compressed rows, plus its transpose.
+//
+// Entry k is the pair (first[k], second[k]) with first < second, included
+// when |x_i - x_j| < r_i + r_j + skin, which is correct for any mix of radii.
+// The list stays valid until some particle has moved more than skin/2 from
+// its position at the build (needs_rebuild). The transpose lists, for each
+// particle, the entries where it is `second`, so that per-pair forces can be
+// summed per particle in a fixed order: results do not depend on the number
+// of threads (bit-identical).
+//
+// Ghost particles (index >= n_local) take part as partners of owned
+// particles; ghost-ghost pairs are never listed.
+#include <tellin/neighbor/cell_list.hpp>
+
+#include <omp.h>
+
+#include <vector>
+
+namespace tellin::neighbor {
+
+class verlet_list {
+public:
+    real skin = 0;
+
+    void build(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local,
+               const aabb& domain, real r_max) {
+        const std::size_t n = x.size();
+        cells_.build(x, n, domain, 2 * r_max + skin);
+        row_.assign(n + 1, 0);
+        // pass 1: count, pass 2: fill; both parallel and deterministic.
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            index_t c = 0;
+            scan(x, r, n_local, i, [&](index_t) { ++c; });
+            row_[i + 1] = c;
+        }
+        for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+        const std::size_t m = std::size_t(row_[n]);
+        first_.resize(m);
+        second_.resize(m);
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            index_t k = row_[i];
+            scan(x, r, n_local, i, [&](index_t j) {
+                first_[k] = index_t(i);
+                second_[k++] = j;
+            });
+        }
+        build_transpose(n);
+        x_ref_.assign(x.begin(), x.end());
+        ++builds_;
+    }
+
+    /// Restore a list saved in a checkpoint (first/second/x_ref) exactly.
+    void restore(std::vector<index_t> first, std::vector<index_t> second, std::vector<vec3> x_ref) {
+        const std::size_t n = x_ref.size();
+        first_ = std::move(first);
+        second_ = std::move(second);
+        x_ref_ = std::move(x_ref);
+        row_.assign(n + 1, 0);
+        for (auto i : first_) ++row_[std::size_t(i) + 1];
+        for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+        build_transpose(n);
+    }
+
+    /// True when some particle moved more than skin/2 since the build, or
+    /// the particle count changed.
+    [[nodiscard]] bool needs_rebuild(const std::vector<vec3>& x) const {
+        if (x.size() != x_ref_.size()) return true;
+        const real lim2 = real(0.25) * skin * skin;
+        bool any = false;
+        #pragma omp parallel for schedule(static) reduction(|| : any)
+        for (std::size_t i = 0; i < x.size(); ++i) any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
+        return any;
+    }
+
+    [[nodiscard]] std::size_t size() const { return first_.size(); }
+    [[nodiscard]] const std::vector<index_t>& first() const { return first_; }
+    [[nodiscard]] const std::vector<index_t>& second() const { return second_; }
+    [[nodiscard]] const std::vector<index_t>& row() const { return row_; }
+    [[nodiscard]] const std::vector<index_t>& transpose_row() const { return trow_; }
+    [[nodiscard]] const std::vector<index_t>& transpose_entries() const { return tent_; }
+    [[nodiscard]] const std::vector<vec3>& reference_positions() const { return x_ref_; }
+    [[nodiscard]] const cell_list& cells() const { return cells_; }
+    [[nodiscard]] std::size_t builds() const { return builds_; }
+    [[nodiscard]] std::size_t bytes() const {
+        return (first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size()) * sizeof(index_t) +
+               x_ref_.size() * sizeof(vec3);
+    }
+
+private:
+    template <class F>
+    void scan(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local, std::size_t i,
+              F&& emit) const {
+        const bool i_ghost = i >= n_local;
+        const vec3 xi = x[i];
+        const real ri = r[i] + skin;
+        cells_.for_each_near(cells_.coords(xi), [&](index_t j) {
+            if (std::size_t(j) <= i) return;
+            if (i_ghost && std::size_t(j) >= n_local) return;
+            const real cut = ri + r[j];
+            if ((xi - x[j]).squaredNorm() < cut * cut) emit(j);
+        });
+    }
+    void build_transpose(std::size_t n) {
+        trow_.assign(n + 1, 0);
+        for (auto j : second_) ++trow_[std::size_t(j) + 1];
+        for (std::size_t i = 0; i < n; ++i) trow_[i + 1] += trow_[i];
+        tent_.resize(second_.size());
+        std::vector<index_t> fill(trow_.begin(), trow_.end() - 1);
+        for (std::size_t k = 0; k < second_.size(); ++k) tent_[fill[second_[k]]++] = index_t(k);
+    }
+
+    cell_list cells_;
+    std::vector<index_t> row_, first_, second_, trow_, tent_;
+    std::vector<vec3> x_ref_;
+    std::size_t builds_ = 0;
+};
+
+}  // namespace tellin::neighbor

@@ -1,0 +1,151 @@
+#pragma once
+// Structure-of-arrays particle storage.
+//
+// Rotation fields (angular velocity, torque, inverse inertia) exist only when
+// the scene has friction somewhere: particle_store<false> carries no such
+// arrays at all (see tests/unit/particles/store.cpp).
+//
+// Layout is ready for MPI domain decomposition: particles [0, local_count())
+// are owned, [local_count(), size()) are ghosts copied from neighbours. Every
+// per-particle array is permuted and resized through one function
+// (for_each_field), so migration, sorting and removal cannot forget a field.
+#include <tellin/core/error.hpp>
+#include <tellin/core/types.hpp>
+
+#include <algorithm>
+#include <cstddef>
+#include <numeric>
+#include <vector>
+
+namespace tellin {
+
+namespace detail {
+template <bool Rotation>
+struct rotation_fields {
+    std::vector<vec3> w;           // angular velocity (rad/s)
+    std::vector<vec3> t;           // torque (N m)
+    std::vector<real> inv_inertia;  // 1 / (2/5 m r^2) for a solid sphere
+    template <class F>
+    void for_each(F&& f) {
+        f("angular_velocity", w);
+        f("torque", t);
+        f("inv_inertia", inv_inertia);
+    }
+};
+template <>
+struct rotation_fields<false> {
+    template <class F>
+    void for_each(F&&) {}
+};
+}  // namespace detail
+
+template <bool Rotation>
+class particle_store {
+public:
+    static constexpr bool has_rotation = Rotation;
+
+    std::vector<vec3> x;       // position (m)
+    std::vector<vec3> v;       // velocity (m/s)
+    std::vector<vec3> f;       // force (N)
+    std::vector<real> radius;  // (m)
+    std::vector<real> mass;    // (kg)
+    std::vector<real> inv_mass;
+    std::vector<particle_id> id;
+    [[no_unique_address]] detail::rotation_fields<Rotation> rot;
+
+    [[nodiscard]] std::size_t size() const { return x.size(); }
+    [[nodiscard]] std::size_t local_count() const { return n_local_; }
+    [[nodiscard]] std::size_t ghost_count() const { return size() - n_local_; }
+    [[nodiscard]] particle_id next_id() const { return next_id_; }
+    void set_next_id(particle_id n) { next_id_ = n; }
+
+    /// Apply f to every per-particle array (used for resize, permutation,
+    /// removal, checkpoint I/O and, later, MPI packing).
+    /// fn(name, array); the names are the HDF5 dataset names.
+    template <class F>
+    void for_each_field(F&& fn) {
+        fn("position", x);
+        fn("velocity", v);
+        fn("force", f);
+        fn("radius", radius);
+        fn("mass", mass);
+        fn("inv_mass", inv_mass);
+        fn("id", id);
+        rot.for_each(fn);
+    }
+
+    /// Add one owned particle (a solid sphere of density rho). Ghosts, if
+    /// any, must be cleared first: owned particles always precede ghosts.
+    std::size_t add(const vec3& pos, const vec3& vel, real r, real rho) {
+        if (ghost_count() != 0) throw error("particle_store::add with ghosts present");
+        require_positive("particle radius", r);
+        require_positive("particle density", rho);
+        const real m = rho * real(4.0 / 3.0) * real(3.14159265358979323846) * r * r * r;
+        x.push_back(pos);
+        v.push_back(vel);
+        f.push_back(vec3::Zero());
+        radius.push_back(r);
+        mass.push_back(m);
+        inv_mass.push_back(1 / m);
+        id.push_back(next_id_++);
+        if constexpr (Rotation) {
+            rot.w.push_back(vec3::Zero());
+            rot.t.push_back(vec3::Zero());
+            rot.inv_inertia.push_back(1 / (real(0.4) * m * r * r));
+        }
+        return n_local_++;
+    }
+
+    /// Remove owned particles for which pred(i) is true, keeping the order
+    /// of the others (order matters for reproducibility). Returns the count.
+    template <class Pred>
+    std::size_t remove_if(Pred&& pred) {
+        std::vector<std::size_t> keep;
+        keep.reserve(size());
+        for (std::size_t i = 0; i < n_local_; ++i)
+            if (!pred(i)) keep.push_back(i);
+        const std::size_t removed = n_local_ - keep.size();
+        if (removed == 0) return 0;
+        drop_ghosts();
+        gather(keep);
+        n_local_ = keep.size();
+        return removed;
+    }
+
+    /// Reorder owned particles: new position k holds old particle perm[k].
+    void permute(const std::vector<std::size_t>& perm) {
+        if (perm.size() != n_local_) throw error("particle_store::permute: size mismatch");
+        drop_ghosts();
+        gather(perm);
+    }
+
+    void drop_ghosts() {
+        for_each_field([&](const char*, auto& a) { a.resize(n_local_); });
+    }
+
+    /// Resize to `n` owned particles (checkpoint restore).
+    void resize_local(std::size_t n) {
+        for_each_field([&](const char*, auto& a) { a.resize(n); });
+        n_local_ = n;
+    }
+
+    /// Bytes held per particle by the arrays of this store.
+    [[nodiscard]] static constexpr std::size_t bytes_per_particle() {
+        std::size_t b = 3 * sizeof(vec3) + 3 * sizeof(real) + sizeof(particle_id);
+        if constexpr (Rotation) b += 2 * sizeof(vec3) + sizeof(real);
+        return b;
+    }
+
+private:
+    void gather(const std::vector<std::size_t>& src) {
+        for_each_field([&](const char*, auto& a) {
+            std::remove_reference_t<decltype(a)> out(src.size());
+            for (std::size_t k = 0; k < src.size(); ++k) out[k] = a[src[k]];
+            a.swap(out);
+        });
+    }
+    std::size_t n_local_ = 0;
+    particle_id next_id_ = 0;
+};
+
+}  // namespace tellin

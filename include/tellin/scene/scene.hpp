@@ -1,0 +1,738 @@
+#pragma once
+// The scene: one compile-time composition of a contact law, a friction
+// policy per interaction class (particle-particle, particle-wall,
+// particle-body), an integrator, a body-force field and a list of body types.
+//
+//   using my_scene = tellin::scene<
+//       tellin::contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>,
+//       integrate::velocity_verlet, field::gravity, my_swimmer>;
+//
+// What a scene does not use is not stored or computed: with frictionless
+// classes the pair/wall/body histories are empty types, and when no class has
+// friction the particle store has no angular velocity or torque arrays and
+// the step has no rotation update (static_asserts in tests/unit/scene).
+//
+// One step (velocity Verlet shown; other integrators fill the same hooks):
+//   begin:  v += a dt/2, x += v dt (particles and free body coordinates)
+//   t += dt, place walls and body parts, rebuild lists if needed
+//   forces: per-pair pass (parallel over list entries, writes per-pair
+//           force/torque), gather pass (parallel over particles, fixed order
+//           -> bit-identical for any thread count), walls, bodies, field
+//   end:    v += a dt/2
+#include <tellin/body/compound.hpp>
+#include <tellin/boundary/plane.hpp>
+#include <tellin/contact/boundary_contacts.hpp>
+#include <tellin/contact/concepts.hpp>
+#include <tellin/contact/history.hpp>
+#include <tellin/contact/time_step.hpp>
+#include <tellin/friction/frictionless.hpp>
+#include <tellin/integrate/velocity_verlet.hpp>
+#include <tellin/neighbor/verlet_list.hpp>
+#include <tellin/particles/store.hpp>
+#include <tellin/scene/fields.hpp>
+
+#include <omp.h>
+
+#include <array>
+#include <cmath>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace tellin {
+
+template <ContactLaw Law, FrictionLaw PP = friction::frictionless, FrictionLaw PW = PP, FrictionLaw PB = PP>
+struct contact_model {
+    using law = Law;
+    using particle_particle = PP;
+    using particle_wall = PW;
+    using particle_body = PB;
+};
+
+/// Wall-clock time spent per phase of the step (seconds, accumulated).
+struct step_timers {
+    double integrate = 0, neighbor = 0, pairs = 0, boundaries = 0;
+    [[nodiscard]] double total() const { return integrate + neighbor + pairs + boundaries; }
+};
+
+template <class Model, integrate::Integrator Int = integrate::velocity_verlet, class Field = field::gravity,
+          class... Bodies>
+class scene {
+    static_assert((body::is_compound_body<Bodies>::value && ...),
+                  "tellin::scene: every body type must be a tellin::body::compound_body<Parts...>");
+
+public:
+    using model_type = Model;
+    using law_type = typename Model::law;
+    using pp_friction = typename Model::particle_particle;
+    using pw_friction = typename Model::particle_wall;
+    using pb_friction = typename Model::particle_body;
+    using integrator_type = Int;
+    using field_type = Field;
+    static constexpr bool has_rotation =
+        pp_friction::has_friction || pw_friction::has_friction || pb_friction::has_friction;
+    using store_type = particle_store<has_rotation>;
+    using pair_history_type = typename pp_friction::history_type;
+    using wall_history_type = typename pw_friction::history_type;
+    using body_history_type = typename pb_friction::history_type;
+    static constexpr std::size_t body_count = sizeof...(Bodies);
+
+    struct settings {
+        real dt = 1e-5;                   // s
+        real skin = 0.1e-3;               // m, Verlet skin
+        aabb domain{vec3::Constant(-1), vec3::Constant(1)};  // particles leaving it are removed and counted
+        bool sort_on_rebuild = true;      // spatial (cell-order) sort at each rebuild
+        real safe_fraction = 0.1;         // of the collision time, see contact/time_step.hpp
+        bool allow_unsafe_dt = false;
+        real characteristic_speed = 0;    // m/s, impact/boundary speed for the time-step check
+    };
+
+    law_type law{};
+    pp_friction friction_pp{};
+    pw_friction friction_pw{};
+    pb_friction friction_pb{};
+    Field field{};
+    settings config{};
+    store_type particles;
+    std::vector<boundary::plane> walls;
+    std::tuple<Bodies...> bodies;
+
+    real time = 0;
+    std::uint64_t step_count = 0;
+    std::uint64_t removed_outside = 0;
+    step_timers timers;
+
+    /// Check the time step, build the lists and evaluate the first forces.
+    /// Called by step() if needed; call it again after adding particles.
+    void initialize() {
+        enforce(time_step(), config.allow_unsafe_dt);
+        place_boundaries();
+        rebuild();
+        compute_forces(0);
+        ready_ = true;
+    }
+
+    [[nodiscard]] time_step_report time_step() const {
+        real r_min = 1e300, m_min = 1e300;
+        for (std::size_t i = 0; i < particles.local_count(); ++i) {
+            r_min = std::min(r_min, particles.radius[i]);
+            m_min = std::min(m_min, particles.mass[i]);
+        }
+        if (particles.local_count() == 0) r_min = m_min = 1;
+        return assess_time_step(law, config.dt, r_min, m_min, characteristic_speed(), config.safe_fraction);
+    }
+
+    /// Largest of the configured speed, particle speeds, wall and body speeds.
+    [[nodiscard]] real characteristic_speed() const {
+        real v = config.characteristic_speed;
+        for (std::size_t i = 0; i < particles.local_count(); ++i) v = std::max(v, particles.v[i].norm());
+        for (const auto& w : walls) v = std::max(v, w.velocity.norm());
+        std::apply([&](const auto&... b) { ((v = std::max(v, b.max_speed())), ...); }, bodies);
+        return v;
+    }
+
+    void step() {
+        if (!ready_) initialize();
+        const real dt = config.dt;
+        double t0 = omp_get_wtime();
+        integrate_begin(dt);
+        time += dt;
+        ++step_count;
+        for (auto& w : walls) w.advance(dt);
+        place_boundaries();
+        double t1 = omp_get_wtime();
+        timers.integrate += t1 - t0;
+        if (needs_rebuild()) rebuild();
+        timers.neighbor += omp_get_wtime() - t1;
+        compute_forces(dt);
+        t0 = omp_get_wtime();
+        integrate_end(dt);
+        timers.integrate += omp_get_wtime() - t0;
+    }
+
+    void run(std::uint64_t steps) {
+        for (std::uint64_t s = 0; s < steps; ++s) step();
+    }
+
+    /// Remove owned particles for which pred(index) holds; lists are rebuilt
+    /// with the histories of the remaining contacts kept. Returns the count.
+    template <class Pred>
+    std::size_t remove_particles_if(Pred&& pred) {
+        bool any = false;
+        for (std::size_t i = 0; i < particles.local_count() && !any; ++i) any = pred(i);
+        if (!any) return 0;
+        auto saved = save_histories();  // by id, before the indices change
+        const std::size_t n = particles.remove_if(pred);
+        if (ready_) rebuild_from(saved);
+        return n;
+    }
+
+    /// Mark the particle set as changed (after adding particles directly).
+    void particles_changed() { ready_ = false; }
+
+    // ---- observables --------------------------------------------------
+    [[nodiscard]] real kinetic_energy() const {
+        real e = 0;
+        for (std::size_t i = 0; i < particles.local_count(); ++i) {
+            e += real(0.5) * particles.mass[i] * particles.v[i].squaredNorm();
+            if constexpr (has_rotation)
+                e += real(0.5) * particles.rot.w[i].squaredNorm() / particles.rot.inv_inertia[i];
+        }
+        return e;
+    }
+    /// Potential energy in the field, -m g . x (zero without a field).
+    [[nodiscard]] real potential_energy() const {
+        real e = 0;
+        if constexpr (Field::active)
+            for (std::size_t i = 0; i < particles.local_count(); ++i)
+                e -= particles.mass[i] * field.acceleration().dot(particles.x[i]);
+        return e;
+    }
+    /// Normal elastic energy stored in all contacts.
+    [[nodiscard]] real elastic_energy() const {
+        real e = 0;
+        const auto& x = particles.x;
+        const auto& r = particles.radius;
+        const auto& m = particles.mass;
+        for (std::size_t k = 0; k < list_.size(); ++k) {
+            const auto i = list_.first()[k], j = list_.second()[k];
+            const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
+            if (xi > 0) e += law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
+        }
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            for (auto i : wall_contacts_[w].particle) {
+                const real xi = r[i] - walls[w].distance(x[i]);
+                if (xi > 0) e += law.elastic_energy(xi, r[i], m[i]);
+            }
+        for_each_part([&](auto& part, auto& bc, auto&) {
+            for (auto i : bc.particle) {
+                const real xi = r[i] - part.shape.closest(part.rotation.transpose() * (x[i] - part.origin)).distance;
+                if (xi > 0) e += law.elastic_energy(xi, r[i], m[i]);
+            }
+        });
+        return e;
+    }
+    /// Number of touching particle pairs.
+    [[nodiscard]] std::size_t pair_contact_count() const {
+        std::size_t c = 0;
+        for (std::size_t k = 0; k < list_.size(); ++k) c += touching(k);
+        return c;
+    }
+
+    /// Visit every touching particle pair: f(i, j, contact_point, normal_force, tangential_force).
+    /// normal_force is along n (from j to i); forces are those on i.
+    template <class F>
+    void for_each_pair_contact(F&& f) const {
+        const auto& x = particles.x;
+        const auto& r = particles.radius;
+        for (std::size_t k = 0; k < list_.size(); ++k) {
+            const auto i = list_.first()[k], j = list_.second()[k];
+            const vec3 d = x[i] - x[j];
+            const real dist = d.norm();
+            const real xi = r[i] + r[j] - dist;
+            if (xi <= 0) continue;
+            const vec3 n = d / dist;
+            const vec3 fn = pair_force_[k].dot(n) * n;
+            f(std::size_t(i), std::size_t(j), vec3(x[i] - (r[i] - xi / 2) * n), fn, vec3(pair_force_[k] - fn));
+        }
+    }
+    /// Visit every particle-boundary contact: f(i, boundary_index, force_on_particle).
+    /// Walls are numbered 0..walls.size()-1, then body parts in order.
+    template <class F>
+    void for_each_boundary_contact(F&& f) const {
+        std::size_t b = 0;
+        for (const auto& bc : wall_contacts_) {
+            for (std::size_t k = 0; k < bc.size(); ++k)
+                if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
+            ++b;
+        }
+        std::apply([&](const auto&... per_body) {
+            (std::apply([&](const auto&... bcs) {
+                 ((
+                      [&] {
+                          for (std::size_t k = 0; k < bcs.size(); ++k)
+                              if (bcs.force[k].squaredNorm() > 0) f(std::size_t(bcs.particle[k]), b, bcs.force[k]);
+                          ++b;
+                      }()),
+                  ...);
+             }, per_body),
+             ...);
+        }, body_contacts_);
+    }
+
+    [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
+    [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
+    [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const { return wall_contacts_; }
+
+    /// Bytes held per owned particle (store, lists, histories, per-pair loads).
+    [[nodiscard]] double bytes_per_particle() const {
+        const double n = std::max<std::size_t>(1, particles.local_count());
+        std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
+                        (pair_force_.size() + pair_torque_i_.size() + pair_torque_j_.size()) * sizeof(vec3);
+        for (const auto& w : wall_contacts_) b += w.bytes();
+        return b / n;
+    }
+
+    /// Save or load the complete dynamic state. Archive provides
+    /// loading(), value(name, scalar&) and array(name, std::vector<T>&).
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar.value("time", time);
+        ar.value("step", step_count);
+        ar.value("removed_outside", removed_outside);
+        particle_id next = particles.next_id();
+        ar.value("next_id", next);
+        std::uint64_t n_local = particles.local_count();
+        ar.value("particle_count", n_local);
+        if (ar.loading()) particles.resize_local(n_local);
+        particles.set_next_id(next);
+        particles.for_each_field([&](const char* name, auto& a) { ar.array(std::string("particles/") + name, a); });
+        std::vector<index_t> first = list_.first(), second = list_.second();
+        std::vector<vec3> xref = list_.reference_positions();
+        ar.array("list/first", first);
+        ar.array("list/second", second);
+        ar.array("list/reference_positions", xref);
+        if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
+        std::uint64_t nw = walls.size();
+        ar.value("wall_count", nw);
+        if (ar.loading() && nw != walls.size())
+            throw io_error(fmt::format("checkpoint has {} walls, the scene {}", nw, walls.size()));
+        wall_contacts_.resize(walls.size());
+        wall_ref_.resize(walls.size());
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            const std::string p = "walls/" + std::to_string(w) + "/";
+            std::vector<vec3> pt{walls[w].point, wall_ref_[w]};
+            ar.array(p + "point", pt);
+            walls[w].point = pt.at(0);
+            wall_ref_[w] = pt.at(1);
+            serialize_contacts(ar, p, wall_contacts_[w], false);
+        }
+        std::size_t bi = 0;
+        std::apply([&](auto&... b) {
+            (([&] {
+                 const std::string p = "bodies/" + std::to_string(bi++) + "/";
+                 ar.value(p + "s", b.s);
+                 ar.value(p + "s_dot", b.s_dot);
+                 ar.value(p + "axial_force", b.axial_force);
+             }()),
+             ...);
+        }, bodies);
+        std::size_t pi = 0;
+        for_each_part([&](auto&, auto& bc, auto& ref) {
+            const std::string p = "parts/" + std::to_string(pi++) + "/";
+            std::vector<vec3> o{ref.origin};
+            std::vector<real> rot(ref.rotation.data(), ref.rotation.data() + 9);
+            ar.array(p + "reference_origin", o);
+            ar.array(p + "reference_rotation", rot);
+            ref.origin = o.at(0);
+            ref.rotation = Eigen::Map<const mat3>(rot.data());
+            serialize_contacts(ar, p, bc, true);
+        });
+        if (ar.loading()) {
+            if (first.size() != second.size() || xref.size() != particles.size())
+                throw io_error("checkpoint neighbour list does not match its particles");
+            list_.skin = config.skin;
+            list_.restore(std::move(first), std::move(second), std::move(xref));
+            if constexpr (!is_empty_state_v<pair_history_type>)
+                if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
+            resize_pair_loads();
+            place_boundaries();
+            ready_ = true;
+        }
+    }
+
+private:
+    struct part_reference {
+        vec3 origin = vec3::Zero();
+        mat3 rotation = mat3::Identity();
+    };
+    template <class Body>
+    struct body_state_of;
+    template <class... Parts>
+    struct body_state_of<body::compound_body<Parts...>> {
+        using contacts = std::array<boundary_contacts<body_history_type>, sizeof...(Parts)>;
+        using refs = std::array<part_reference, sizeof...(Parts)>;
+    };
+
+    // f(part, contacts, reference) for every part of every body.
+    template <class F>
+    void for_each_part(F&& f) {
+        for_each_part_impl(f, std::index_sequence_for<Bodies...>{});
+    }
+    template <class F>
+    void for_each_part(F&& f) const {
+        const_cast<scene*>(this)->for_each_part_impl(f, std::index_sequence_for<Bodies...>{});
+    }
+    template <class F, std::size_t... B>
+    void for_each_part_impl(F& f, std::index_sequence<B...>) {
+        (for_each_part_of<B>(f), ...);
+    }
+    template <std::size_t B, class F>
+    void for_each_part_of(F& f) {
+        auto& body = std::get<B>(bodies);
+        auto& contacts = std::get<B>(body_contacts_);
+        auto& refs = std::get<B>(part_refs_);
+        [&]<std::size_t... P>(std::index_sequence<P...>) {
+            (f(std::get<P>(body.parts), contacts[P], refs[P]), ...);
+        }(std::make_index_sequence<std::remove_reference_t<decltype(body)>::part_count>{});
+    }
+
+    template <class Archive, class BC>
+    void serialize_contacts(Archive& ar, const std::string& p, BC& bc, bool with_faces) {
+        ar.array(p + "particles", bc.particle);
+        using H = decltype(bc.history);
+        if constexpr (!std::is_same_v<H, contact_history<empty>>) ar.array(p + "history", bc.history.values);
+        if (ar.loading()) bc.resize_loads(bc.particle.size(), with_faces);
+    }
+
+    [[nodiscard]] bool touching(std::size_t k) const {
+        const auto i = list_.first()[k], j = list_.second()[k];
+        const real rs = particles.radius[i] + particles.radius[j];
+        return (particles.x[i] - particles.x[j]).squaredNorm() < rs * rs;
+    }
+
+    void place_boundaries() {
+        std::apply([&](auto&... b) { (b.update_pose(time), ...); }, bodies);
+    }
+
+    void integrate_begin(real dt) {
+        auto& P = particles;
+        const std::size_t n = P.local_count();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec3 a = P.f[i] * P.inv_mass[i];
+            Int::begin(P.x[i], P.v[i], a, dt);
+            if constexpr (has_rotation) {
+                const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
+                Int::begin_spin(P.rot.w[i], alpha, dt);
+            }
+        }
+        std::apply([&](auto&... b) {
+            ((b.free ? Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt) : void()), ...);
+        }, bodies);
+    }
+    void integrate_end(real dt) {
+        auto& P = particles;
+        const std::size_t n = P.local_count();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            const vec3 a = P.f[i] * P.inv_mass[i];
+            Int::end(P.v[i], a, dt);
+            if constexpr (has_rotation) {
+                const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
+                Int::end_spin(P.rot.w[i], alpha, dt);
+            }
+        }
+        std::apply([&](auto&... b) { ((b.free ? Int::end(b.s_dot, b.axial_force / b.mass, dt) : void()), ...); },
+                   bodies);
+    }
+
+    [[nodiscard]] bool needs_rebuild() {
+        if (list_.needs_rebuild(particles.x)) return true;
+        const real half = real(0.5) * config.skin;
+        for (std::size_t w = 0; w < walls.size(); ++w)
+            if ((walls[w].point - wall_ref_[w]).norm() > half) return true;
+        bool moved = false;
+        for_each_part([&](auto& part, auto&, auto& ref) {
+            const real d = (part.origin - ref.origin).norm() +
+                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
+            moved = moved || d > half;
+        });
+        return moved;
+    }
+
+    struct saved_histories {
+        typename std::vector<typename contact_history<pair_history_type>::saved> pairs;
+        std::vector<std::vector<typename contact_history<wall_history_type>::saved>> walls;
+        std::vector<std::vector<typename contact_history<body_history_type>::saved>> parts;
+    };
+
+    saved_histories save_histories() {
+        saved_histories s;
+        const auto& id = particles.id;
+        const auto& fi = list_.first();
+        const auto& se = list_.second();
+        s.pairs = pair_history_.save([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
+        for (auto& bc : wall_contacts_)
+            s.walls.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+        for_each_part([&](auto&, auto& bc, auto&) {
+            s.parts.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+        });
+        return s;
+    }
+
+    void rebuild() { rebuild_from(save_histories()); }
+
+    void rebuild_from(const saved_histories& saved) {
+        auto& P = particles;
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            if (!P.x[i].allFinite() || !P.v[i].allFinite())
+                throw error(fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
+                                        "the time step is too large for this contact stiffness or speed",
+                                        P.id[i], step_count, time));
+        removed_outside += P.remove_if([&](std::size_t i) { return !config.domain.contains(P.x[i]); });
+        real r_max = 0;
+        for (auto r : P.radius) r_max = std::max(r_max, r);
+        list_.skin = config.skin;
+        if (config.sort_on_rebuild && P.local_count() > 1) {
+            neighbor::cell_list cells;
+            cells.build(P.x, P.local_count(), config.domain, 2 * r_max + config.skin);
+            std::vector<std::size_t> perm(cells.particles().begin(), cells.particles().end());
+            P.permute(perm);
+        }
+        list_.build(P.x, P.radius, P.local_count(), config.domain, r_max);
+        const auto& id = P.id;
+        const auto& fi = list_.first();
+        const auto& se = list_.second();
+        pair_history_.restore(saved.pairs, list_.size(), [&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
+        resize_pair_loads();
+
+        const real skin = config.skin;
+        wall_contacts_.resize(walls.size());
+        wall_ref_.resize(walls.size());
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            const auto& wall = walls[w];
+            auto& bc = wall_contacts_[w];
+            select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
+            bc.history.restore(w < saved.walls.size() ? saved.walls[w] : no_saved_walls_, bc.size(),
+                               [&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; });
+            bc.resize_loads(bc.size(), false);
+            wall_ref_[w] = wall.point;
+        }
+        std::size_t pi = 0;
+        for_each_part([&](auto& part, auto& bc, auto& ref) {
+            const real reach = part.shape.bounding_radius() + skin;
+            select(bc, [&](std::size_t i) {
+                const vec3 d = P.x[i] - part.origin;
+                const real rr = reach + P.radius[i];
+                if (d.squaredNorm() > rr * rr) return false;
+                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + skin;
+            });
+            bc.history.restore(pi < saved.parts.size() ? saved.parts[pi] : no_saved_parts_, bc.size(),
+                               [&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; });
+            bc.resize_loads(bc.size(), true);
+            ref.origin = part.origin;
+            ref.rotation = part.rotation;
+            ++pi;
+        });
+    }
+
+    template <class BC, class Pred>
+    void select(BC& bc, Pred&& near) {
+        const std::size_t n = particles.local_count();
+        flags_.assign(n, 0);
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) flags_[i] = near(i);
+        bc.particle.clear();
+        for (std::size_t i = 0; i < n; ++i)
+            if (flags_[i]) bc.particle.push_back(index_t(i));
+    }
+
+    void resize_pair_loads() {
+        pair_force_.assign(list_.size(), vec3::Zero());
+        if constexpr (has_rotation) {
+            pair_torque_i_.assign(list_.size(), vec3::Zero());
+            pair_torque_j_.assign(list_.size(), vec3::Zero());
+        }
+    }
+
+    void compute_forces(real dt) {
+        double t0 = omp_get_wtime();
+        pair_pass(dt);
+        gather_pass();
+        double t1 = omp_get_wtime();
+        timers.pairs += t1 - t0;
+        for (std::size_t w = 0; w < walls.size(); ++w) wall_pass(walls[w], wall_contacts_[w], dt);
+        for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
+        std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
+        timers.boundaries += omp_get_wtime() - t1;
+    }
+
+    void pair_pass(real dt) {
+        const auto& P = particles;
+        const auto* fi = list_.first().data();
+        const auto* se = list_.second().data();
+        const std::size_t m = list_.size();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t k = 0; k < m; ++k) {
+            const index_t i = fi[k], j = se[k];
+            const vec3 d = P.x[i] - P.x[j];
+            const real rsum = P.radius[i] + P.radius[j];
+            const real dist2 = d.squaredNorm();
+            if (dist2 >= rsum * rsum) {
+                pair_force_[k].setZero();
+                if constexpr (stores_history_v<pp_friction>) pair_history_[k].setZero();
+                if constexpr (has_rotation) {
+                    pair_torque_i_[k].setZero();
+                    pair_torque_j_[k].setZero();
+                }
+                continue;
+            }
+            const real dist = std::sqrt(dist2);
+            const vec3 n = d / dist;
+            const real xi = rsum - dist;
+            const real r_eff = P.radius[i] * P.radius[j] / rsum;
+            const real m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
+            vec3 v_rel = P.v[i] - P.v[j];
+            [[maybe_unused]] const real ai = P.radius[i] - real(0.5) * xi;
+            [[maybe_unused]] const real aj = P.radius[j] - real(0.5) * xi;
+            if constexpr (has_rotation) v_rel -= (ai * P.rot.w[i] + aj * P.rot.w[j]).cross(n);
+            const real vn = v_rel.dot(n);
+            const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
+            vec3 force = fn.total * n;
+            if constexpr (pp_friction::has_friction) {
+                const vec3 vt = v_rel - vn * n;
+                const vec3 ft = friction_pp.tangential(fn, contact_frame{n, xi, r_eff, m_eff}, vt, dt, pair_history_[k]);
+                force += ft;
+                const vec3 c = n.cross(ft);
+                pair_torque_i_[k] = -ai * c;
+                pair_torque_j_[k] = -aj * c;
+            } else if constexpr (has_rotation) {
+                pair_torque_i_[k].setZero();
+                pair_torque_j_[k].setZero();
+            }
+            pair_force_[k] = force;
+        }
+    }
+
+    void gather_pass() {
+        auto& P = particles;
+        const std::size_t n = P.local_count();
+        const auto* row = list_.row().data();
+        const auto* trow = list_.transpose_row().data();
+        const auto* tent = list_.transpose_entries().data();
+        const vec3 g = field.acceleration();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t i = 0; i < n; ++i) {
+            vec3 f = vec3::Zero();
+            for (index_t k = row[i]; k < row[i + 1]; ++k) f += pair_force_[k];
+            for (index_t q = trow[i]; q < trow[i + 1]; ++q) f -= pair_force_[tent[q]];
+            if constexpr (Field::active) f += P.mass[i] * g;
+            P.f[i] = f;
+            if constexpr (has_rotation) {
+                vec3 t = vec3::Zero();
+                for (index_t k = row[i]; k < row[i + 1]; ++k) t += pair_torque_i_[k];
+                for (index_t q = trow[i]; q < trow[i + 1]; ++q) t += pair_torque_j_[tent[q]];
+                P.rot.t[i] = t;
+            }
+        }
+    }
+
+    // Contact of particle i with a boundary surface: n from the surface to
+    // the particle centre, dist the centre's distance, v_b the boundary
+    // velocity at the contact point. Adds the load to particle i and returns
+    // the force on the particle.
+    template <class Friction, class H>
+    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt, H& hist) {
+        auto& P = particles;
+        const real xi = P.radius[i] - dist;
+        [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
+        vec3 v_rel = P.v[i] - v_b;
+        if constexpr (has_rotation) v_rel -= a * P.rot.w[i].cross(n);
+        const real vn = v_rel.dot(n);
+        const normal_force fn = law.normal(xi, -vn, P.radius[i], P.mass[i]);
+        vec3 force = fn.total * n;
+        if constexpr (Friction::has_friction) {
+            const vec3 vt = v_rel - vn * n;
+            const vec3 ft = fr.tangential(fn, contact_frame{n, xi, P.radius[i], P.mass[i]}, vt, dt, hist);
+            force += ft;
+            P.rot.t[i] -= a * n.cross(ft);
+        }
+        P.f[i] += force;
+        return force;
+    }
+
+    template <class BC>
+    void wall_pass(const boundary::plane& wall, BC& bc, real dt) {
+        auto& P = particles;
+        const std::size_t m = bc.size();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t k = 0; k < m; ++k) {
+            const std::size_t i = std::size_t(bc.particle[k]);
+            const real dist = wall.distance(P.x[i]);
+            if (dist >= P.radius[i]) {
+                bc.force[k].setZero();
+                if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
+                continue;
+            }
+            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k]);
+        }
+    }
+
+    template <class Part, class BC>
+    void part_pass(Part& part, BC& bc, real dt) {
+        auto& P = particles;
+        const std::size_t m = bc.size();
+        const mat3 rt = part.rotation.transpose();
+        #pragma omp parallel for schedule(static)
+        for (std::size_t k = 0; k < m; ++k) {
+            const std::size_t i = std::size_t(bc.particle[k]);
+            const body::surface_query s = part.shape.closest(rt * (P.x[i] - part.origin));
+            if (s.distance >= P.radius[i]) {
+                bc.force[k].setZero();
+                bc.moment[k].setZero();
+                bc.face[k] = -1;
+                if constexpr (stores_history_v<pb_friction>) bc.history[k].setZero();
+                continue;
+            }
+            const vec3 n = part.rotation * s.normal;
+            const vec3 point = P.x[i] - s.distance * n;
+            const vec3 f = boundary_contact(friction_pb, i, n, s.distance, part.velocity_at(point), dt, bc.history[k]);
+            bc.force[k] = f;
+            bc.moment[k] = (point - part.origin).cross(-f);
+            bc.face[k] = std::int8_t(s.face);
+        }
+        // Serial, fixed-order reduction per face: thread-count independent.
+        for (auto& fl : part.faces) fl = {};
+        for (std::size_t k = 0; k < m; ++k)
+            if (bc.face[k] >= 0) {
+                part.faces[bc.face[k]].force -= bc.force[k];
+                part.faces[bc.face[k]].torque += bc.moment[k];
+            }
+    }
+
+    template <class Body>
+    static void sum_body_loads(Body& b) {
+        vec3 f = vec3::Zero();
+        std::apply([&](const auto&... p) { ((f += p.total().force), ...); }, b.parts);
+        b.axial_force = f.dot(b.axis);
+    }
+
+    neighbor::verlet_list list_;
+    contact_history<pair_history_type> pair_history_;
+    std::vector<vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<boundary_contacts<wall_history_type>> wall_contacts_;
+    std::vector<vec3> wall_ref_;
+    std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
+    std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
+    std::vector<char> flags_;
+    bool ready_ = false;
+    inline static const std::vector<typename contact_history<wall_history_type>::saved> no_saved_walls_{};
+    inline static const std::vector<typename contact_history<body_history_type>::saved> no_saved_parts_{};
+};
+
+/// The same scene with friction policy F for the medium (particle-particle
+/// and particle-body); the walls keep theirs, as in the paper's mu = 0 cases.
+template <class Scene, class F>
+struct rebind_friction;
+template <class L, class PP, class PW, class PB, class I, class Fd, class... B, class F>
+struct rebind_friction<scene<contact_model<L, PP, PW, PB>, I, Fd, B...>, F> {
+    using type = scene<contact_model<L, F, PW, F>, I, Fd, B...>;
+};
+template <class Scene, class F>
+using rebind_friction_t = typename rebind_friction<Scene, F>::type;
+
+/// The same scene with another integrator.
+template <class Scene, class I2>
+struct rebind_integrator;
+template <class M, class I, class Fd, class... B, class I2>
+struct rebind_integrator<scene<M, I, Fd, B...>, I2> {
+    using type = scene<M, I2, Fd, B...>;
+};
+template <class Scene, class I2>
+using rebind_integrator_t = typename rebind_integrator<Scene, I2>::type;
+
+template <class Scene>
+using pair_state_t = typename Scene::pair_history_type;
+
+}  // namespace tellin

@@ -1,0 +1,62 @@
+#pragma once
+// Cundall-Strack linear spring-dashpot: F_n = k_n xi + gamma_n xi_dot with
+// gamma_n chosen per contact from the restitution coefficient e and the
+// effective mass, gamma_n = 2 sqrt(m k_n) (-ln e) / sqrt(pi^2 + ln^2 e),
+// so that an isolated impact rebounds with exactly e when the force may turn
+// attractive (clamp_attractive = false, the textbook model). The tangential
+// spring stiffness is k_t = kt_over_kn * k_n (2/7 by default).
+#include <tellin/contact/concepts.hpp>
+#include <tellin/core/error.hpp>
+
+#include <cmath>
+
+namespace tellin::plugins {
+
+struct linear_spring_dashpot {
+    static constexpr const char* name = "linear_spring_dashpot";
+    struct parameters {
+        real stiffness = 100.0;    // k_n (N/m)
+        real restitution = 0.7;    // e in (0, 1]
+        real kt_over_kn = 2.0 / 7.0;
+        bool clamp_attractive = false;
+    };
+    parameters params{};
+
+    linear_spring_dashpot() = default;
+    explicit linear_spring_dashpot(const parameters& p) : params(p) { validate(); }
+
+    void validate() const {
+        require_positive("stiffness", params.stiffness);
+        require_range("restitution", params.restitution, 1e-6, 1.0);
+        require_non_negative("kt_over_kn", params.kt_over_kn);
+    }
+
+    [[nodiscard]] real damping(real m_eff) const {
+        const real l = std::log(params.restitution);
+        const real pi = real(3.14159265358979323846);
+        return 2 * std::sqrt(m_eff * params.stiffness) * (-l) / std::sqrt(pi * pi + l * l);
+    }
+
+    [[nodiscard]] normal_force normal(real xi, real xi_dot, real /*r_eff*/, real m_eff) const {
+        normal_force out;
+        out.elastic = params.stiffness * xi;
+        out.damping = damping(m_eff);
+        out.dissipative = out.damping * xi_dot;
+        const real sum = out.elastic + out.dissipative;
+        out.total = params.clamp_attractive ? std::max(sum, real(0)) : sum;
+        out.tangential_stiffness = params.kt_over_kn * params.stiffness;
+        return out;
+    }
+    [[nodiscard]] real elastic_energy(real xi, real, real) const { return real(0.5) * params.stiffness * xi * xi; }
+
+    /// Half period of the damped oscillator: pi / sqrt(k/m - (gamma/2m)^2).
+    [[nodiscard]] real collision_time(real /*r_eff*/, real m_eff, real /*v*/) const {
+        const real w0 = params.stiffness / m_eff;
+        const real g = damping(m_eff) / (2 * m_eff);
+        return real(3.14159265358979323846) / std::sqrt(w0 - g * g);
+    }
+};
+
+static_assert(ContactLaw<linear_spring_dashpot>);
+
+}  // namespace tellin::plugins

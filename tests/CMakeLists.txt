@@ -1,0 +1,43 @@
+find_package(doctest REQUIRED)
+
+# One doctest main shared by all test executables (compile time is a budget).
+add_library(tellin_doctest_main OBJECT doctest_main.cpp)
+target_link_libraries(tellin_doctest_main PUBLIC doctest::doctest)
+
+function(tellin_test name)
+  add_executable(${name} ${ARGN} $<TARGET_OBJECTS:tellin_doctest_main>)
+  target_link_libraries(${name} PRIVATE tellin::tellin tellin_project_flags doctest::doctest)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+endfunction()
+
+tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.cpp unit/test_shapes.cpp
+            unit/test_time_step.cpp)
+tellin_test(test_contact physics/test_impact.cpp)
+tellin_test(test_dynamics physics/test_dynamics.cpp)
+tellin_test(test_scene unit/test_scene.cpp)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/io/test_io.cpp)
+  tellin_test(test_io unit/io/test_io.cpp)
+endif()
+
+# Every public header compiles on its own (Hana's habit).
+file(GLOB_RECURSE _headers RELATIVE ${PROJECT_SOURCE_DIR}
+     ${PROJECT_SOURCE_DIR}/include/tellin/*.hpp ${PROJECT_SOURCE_DIR}/plugins/*/include/tellin/*.hpp)
+set(_alone_sources)
+foreach(h IN LISTS _headers)
+  string(REGEX REPLACE "^(include|plugins/[^/]+/include)/" "" inc ${h})
+  string(MAKE_C_IDENTIFIER ${inc} id)
+  set(src ${CMAKE_CURRENT_BINARY_DIR}/alone/${id}.cpp)
+  file(WRITE ${src}.in "#include <${inc}>\n#include <${inc}>\n")
+  configure_file(${src}.in ${src} COPYONLY)
+  list(APPEND _alone_sources ${src})
+endforeach()
+add_library(tellin_header_alone OBJECT ${_alone_sources})
+target_link_libraries(tellin_header_alone PRIVATE tellin::tellin)
+
+# The installed package works from a consumer project, via find_package and
+# via add_subdirectory (fmt's habit).
+add_test(NAME package_consumer
+         COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)

@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.20)
+project(tellin_subdir_consumer C CXX)
+add_subdirectory(${TELLIN_SOURCE} tellin)
+add_executable(consumer ../consumer.cpp)
+target_link_libraries(consumer PRIVATE tellin::tellin)

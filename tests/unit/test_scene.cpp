@@ -1,0 +1,151 @@
+#include <doctest/doctest.h>
+#include <tellin/integrate/symplectic_euler.hpp>
+#include <tellin/particles/insertion.hpp>
+
+#include <omp.h>
+
+#include "support.hpp"
+
+using namespace tellin;
+
+namespace {
+using wing = body::part<body::plate, body::hinge_motion>;
+using rod = body::part<body::cylinder, body::fixed_motion>;
+using two_wings = body::compound_body<wing, wing>;
+using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
+                   field::gravity, two_wings>;
+using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
+using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
+
+// What a scene does not use it does not store.
+static_assert(std::is_empty_v<pair_state_t<medium_frictionless>>);
+static_assert(std::is_same_v<pair_state_t<base>, vec3>);
+static_assert(std::is_same_v<medium_frictionless::wall_history_type, vec3>);  // walls stay frictional
+static_assert(std::is_empty_v<medium_frictionless::body_history_type>);
+static_assert(medium_frictionless::has_rotation);  // wall friction still spins particles
+static_assert(!all_frictionless::has_rotation);
+static_assert(std::is_empty_v<detail::rotation_fields<all_frictionless::has_rotation>>);
+static_assert(sizeof(contact_history<empty>) <= 1);
+static_assert(std::is_same_v<rebind_integrator_t<base, integrate::symplectic_euler>::integrator_type,
+                             integrate::symplectic_euler>);
+
+/// A small frictional bed in a box, dropped from a random loose packing.
+template <class Scene>
+void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
+    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
+    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
+    s.walls = boundary::box_container(box);
+    polydisperse_spheres gen({.seed = seed});
+    insert_random(s.particles, gen, box, n);
+}
+
+template <class Scene>
+std::vector<vec3> run_with_threads(int threads, std::uint64_t steps) {
+    const int before = omp_get_max_threads();
+    omp_set_num_threads(threads);
+    Scene s;
+    small_bed(s, 400);
+    auto& b = std::get<0>(s.bodies);
+    b.origin0 = vec3(3e-3, 2e-3, 4e-3);
+    b.mass = 1e-4;
+    auto& w = std::get<0>(b.parts);
+    w.shape = body::plate(vec3(0.5e-3, 1.5e-3, 1.5e-3));
+    w.motion.offset = vec3(0, 1.5e-3, 0);
+    w.motion.angle = [](real t) { return 20.0 * t; };
+    w.motion.rate = [](real) { return 20.0; };
+    s.run(steps);
+    omp_set_num_threads(before);
+    std::vector<vec3> out(s.particles.size());
+    for (std::size_t i = 0; i < out.size(); ++i) out[s.particles.id[i]] = s.particles.x[i];
+    out.push_back(vec3(b.s, b.s_dot, b.axial_force));
+    return out;
+}
+}  // namespace
+
+TEST_CASE("frictionless medium: no pair history, fewer bytes per particle") {
+    base a;
+    medium_frictionless b;
+    all_frictionless c;
+    for (auto* s : {&a.particles}) (void)s;
+    small_bed(a, 200);
+    small_bed(b, 200);
+    small_bed(c, 200);
+    a.run(20);
+    b.run(20);
+    c.run(20);
+    CHECK(b.pair_history().bytes() == 0);
+    CHECK(a.pair_history().bytes() == a.neighbor_list().size() * sizeof(vec3));
+    CHECK(c.bytes_per_particle() < b.bytes_per_particle());
+    CHECK(b.bytes_per_particle() < a.bytes_per_particle());
+    MESSAGE("bytes/particle: frictional " << a.bytes_per_particle() << ", frictionless medium " << b.bytes_per_particle()
+                                          << ", all frictionless " << c.bytes_per_particle());
+}
+
+TEST_CASE("results are bit-identical for 1 and 2 threads") {
+    const auto one = run_with_threads<base>(1, 600);
+    const auto two = run_with_threads<base>(2, 600);
+    REQUIRE(one.size() == two.size());
+    bool same = true;
+    for (std::size_t i = 0; i < one.size(); ++i) same = same && one[i] == two[i];
+    CHECK(same);
+}
+
+TEST_CASE("the scene refuses an unsafe time step, naming dt and the limit") {
+    base s;
+    small_bed(s, 50);
+    const auto rep = s.time_step();
+    s.config.dt = 2 * rep.limit();
+    CHECK_THROWS_WITH_AS(s.initialize(), doctest::Contains("exceeds"), input_error);
+    s.config.allow_unsafe_dt = true;
+    CHECK_NOTHROW(s.initialize());
+}
+
+TEST_CASE("a particle leaving the domain is removed and counted, not a crash") {
+    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::no_field> s;
+    s.config.domain = {vec3::Zero(), vec3::Constant(10e-3)};
+    s.particles.add(vec3(5e-3, 5e-3, 5e-3), vec3(0, 0, 1.0), 0.5e-3, test::rho);
+    s.particles.add(vec3(2e-3, 2e-3, 2e-3), vec3::Zero(), 0.5e-3, test::rho);
+    s.config.characteristic_speed = 1.0;
+    s.run(2000);  // 1 m/s for 20 ms: far outside
+    CHECK(s.removed_outside == 1);
+    CHECK(s.particles.size() == 1);
+    CHECK(s.particles.id[0] == 1);
+}
+
+TEST_CASE("a non-finite state is an error naming the particle, never silent NaN") {
+    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::no_field> s;
+    s.config.domain = {vec3::Zero(), vec3::Constant(10e-3)};
+    s.particles.add(vec3(5e-3, 5e-3, 5e-3), vec3::Zero(), 0.5e-3, test::rho);
+    s.run(2);
+    s.particles.v[0].x() = std::nan("");
+    CHECK_THROWS_WITH_AS(s.run(5), doctest::Contains("non-finite"), error);
+}
+
+TEST_CASE("a buried plate carries the bed's weight on its top face") {
+    base s;
+    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
+    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
+    s.walls = boundary::box_container(box);
+    auto& b = std::get<0>(s.bodies);
+    b.free = false;
+    b.origin0 = vec3(3e-3, 3e-3, 3e-3);
+    std::get<0>(b.parts).shape = body::plate(vec3(2.5e-3, 0.5e-3, 0.5e-3));
+    std::get<1>(b.parts).shape = body::plate(vec3(2.5e-3, 0.5e-3, 0.5e-3));
+    std::get<1>(b.parts).motion.offset = vec3(0, 0, 20e-3);  // the second plate stays above the bed
+    s.initialize();  // places the parts
+    const auto& lower = std::get<0>(b.parts);
+    polydisperse_spheres gen({.seed = 3});
+    insert_random(s.particles, gen, box, 400, [&](const vec3& p, real r) {
+        return lower.shape.closest(lower.rotation.transpose() * (p - lower.origin)).distance > r;
+    });
+    s.particles_changed();
+    s.run(20000);
+    // the bed rests on the plate's top face (+z, index 4)
+    CHECK(lower.faces[4].force.z() < 0);
+    CHECK(std::abs(lower.faces[4].force.z()) > 10 * std::abs(lower.faces[5].force.z()));
+    CHECK(std::get<1>(b.parts).total().force.norm() == 0);
+    const real weight_on_plate = -lower.total().force.z();
+    MESSAGE("weight carried by the buried plate: " << weight_on_plate << " N; top face " << -lower.faces[4].force.z()
+                                                   << " N, bottom face " << -lower.faces[5].force.z() << " N");
+    CHECK(weight_on_plate > 0);
+}
