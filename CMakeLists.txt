@@ -21,6 +21,8 @@ find_package(Boost 1.74 REQUIRED)            # Hana is header-only
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(CLI11 REQUIRED)          # scenario front end (tellin::app)
+find_package(tomlplusplus REQUIRED)
 
 add_library(tellin INTERFACE)
 add_library(tellin::tellin ALIAS tellin)
@@ -35,6 +37,12 @@ foreach(p IN LISTS _tellin_plugins)
 endforeach()
 target_link_libraries(tellin INTERFACE Eigen3::Eigen Boost::headers fmt::fmt
                       OpenMP::OpenMP_CXX hdf5::hdf5)
+
+# The shared command-line/config front end of scenario executables.
+add_library(tellin_app INTERFACE)
+add_library(tellin::app ALIAS tellin_app)
+set_target_properties(tellin_app PROPERTIES EXPORT_NAME app)
+target_link_libraries(tellin_app INTERFACE tellin CLI11::CLI11 tomlplusplus::tomlplusplus)
 
 # Project-local flags for our own executables (never forced on users).
 add_library(tellin_project_flags INTERFACE)
@@ -51,7 +59,7 @@ if(TELLIN_INSTALL)
   foreach(p IN LISTS _tellin_plugins)
     install(DIRECTORY plugins/${p}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endforeach()
-  install(TARGETS tellin EXPORT tellinTargets)
+  install(TARGETS tellin tellin_app EXPORT tellinTargets)
   install(EXPORT tellinTargets NAMESPACE tellin::
           DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
   export(EXPORT tellinTargets NAMESPACE tellin::

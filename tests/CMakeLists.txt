@@ -34,7 +34,7 @@ foreach(h IN LISTS _headers)
   list(APPEND _alone_sources ${src})
 endforeach()
 add_library(tellin_header_alone OBJECT ${_alone_sources})
-target_link_libraries(tellin_header_alone PRIVATE tellin::tellin)
+target_link_libraries(tellin_header_alone PRIVATE tellin::app)
 
 # The installed package works from a consumer project, via find_package and
 # via add_subdirectory (fmt's habit).

@@ -42,6 +42,8 @@ void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
 template <class Scene>
 std::vector<vec3> run_with_threads(int threads, std::uint64_t steps) {
     const int before = omp_get_max_threads();
+    const std::size_t min_items = parallel_min_items;
+    parallel_min_items = 0;  // thread every loop, however small
     omp_set_num_threads(threads);
     Scene s;
     small_bed(s, 400);
@@ -55,6 +57,7 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps) {
     w.motion.rate = [](real) { return 20.0; };
     s.run(steps);
     omp_set_num_threads(before);
+    parallel_min_items = min_items;
     std::vector<vec3> out(s.particles.size());
     for (std::size_t i = 0; i < out.size(); ++i) out[s.particles.id[i]] = s.particles.x[i];
     out.push_back(vec3(b.s, b.s_dot, b.axial_force));

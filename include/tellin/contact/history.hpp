@@ -60,7 +60,7 @@ public:
     void restore(const std::vector<saved>& old, std::size_t m, PairIds&& pair_ids) {
         resize(m);
         if (old.empty()) return;
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             auto [a, b] = pair_ids(k);
             const bool flip = a > b;

@@ -2,6 +2,7 @@
 // Basic value types shared by every tellin header: 3-vectors over Eigen/Core,
 // particle ids, and the empty state type that "no state" policies store.
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
 #include <type_traits>
 
@@ -21,6 +22,12 @@ struct empty {
 
 template <class T>
 inline constexpr bool is_empty_state_v = std::is_same_v<T, empty>;
+
+/// Loops over fewer items than this run on one thread: a parallel region
+/// costs more than it saves on small scenes (and stalls badly when the
+/// machine is oversubscribed). Set to 0 to force threading (tests do).
+inline std::size_t parallel_min_items = 4096;
+inline bool parallel_worth(std::size_t n) { return n >= parallel_min_items; }
 
 /// Axis-aligned box, used for domains, insertion regions and cell grids.
 struct aabb {

@@ -98,12 +98,12 @@ public:
         std::error_code ec;
         if (!std::filesystem::exists(path, ec))
             throw io_error(fmt::format("checkpoint '{}' does not exist", path));
-        try {
-            file_ = hdf5_file::open(path, open_mode::read);
-        } catch (const io_error& e) {
-            throw io_error(fmt::format("checkpoint '{}' cannot be read (truncated, corrupt or not HDF5): {}", path,
-                                       e.what()));
-        }
+        std::string why;
+        file_ = hdf5_file::try_open(path, open_mode::read, &why);
+        if (!file_.is_open())
+            throw io_error(fmt::format("checkpoint '{}' cannot be read: truncated, corrupt, unreadable or not an "
+                                       "HDF5 file (HDF5: {})",
+                                       path, why));
         if (!file_.has_attribute("/", "format") || file_.read_attribute<std::string>("/", "format") != checkpoint_format_name)
             throw io_error(fmt::format("'{}' is an HDF5 file but not a tellin checkpoint (no format = '{}' attribute)",
                                        path, checkpoint_format_name));

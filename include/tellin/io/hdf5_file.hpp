@@ -169,6 +169,10 @@ public:
     static hdf5_file create(const std::string& path) {
         detail::quiet_hdf5();
         h5_handle fapl = access_plist(path);
+        // The HDF5 1.8 file format: its metadata carries checksums (corrupt
+        // checkpoints are refused instead of misread), and every reader
+        // since 2008 opens it (MATLAB, h5py, ParaView).
+        H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
         const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
         if (id < 0) throw io_error(fmt::format("cannot create HDF5 file '{}'{}", path, reason_suffix()));
         return hdf5_file(path, h5_file_handle(id));
@@ -177,14 +181,26 @@ public:
     /// Open an existing file. Fails (io_error) if it is missing or is not a
     /// readable HDF5 file (e.g. truncated by a crash).
     static hdf5_file open(const std::string& path, open_mode mode = open_mode::read) {
+        std::string why;
+        hdf5_file f = try_open(path, mode, &why);
+        if (!f.is_open()) throw io_error(fmt::format("cannot open '{}' as an HDF5 file: {}", path, why));
+        return f;
+    }
+
+    /// Like open(), but a failure returns a closed file and, in `why`,
+    /// HDF5's reason ("file signature not found", "truncated file: ...").
+    static hdf5_file try_open(const std::string& path, open_mode mode, std::string* why = nullptr) {
         detail::quiet_hdf5();
         h5_handle fapl = access_plist(path);
         const hid_t id =
             H5Fopen(path.c_str(), mode == open_mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, fapl.get());
-        if (id < 0)
-            throw io_error(fmt::format("cannot open '{}' as an HDF5 file (missing, unreadable, truncated or "
-                                       "not HDF5){}",
-                                       path, reason_suffix()));
+        if (id < 0) {
+            if (why) {
+                *why = detail::hdf5_reason();
+                if (why->empty()) *why = "unknown HDF5 error";
+            }
+            return {};
+        }
         return hdf5_file(path, h5_file_handle(id));
     }
 
@@ -361,6 +377,52 @@ public:
                 fail(fmt::format("cannot read attribute '{}' of '{}'", attr, object_name(object)));
             return from_stored<T>(stored);
         }
+    }
+
+    /// A 1-D array of strings as one attribute (fixed-length, null-padded:
+    /// h5py and h5dump read it as a list of names).
+    void write_string_list_attribute(const std::string& object, const std::string& attr,
+                                     const std::vector<std::string>& values) {
+        h5_handle obj = open_object(object);
+        const htri_t e = H5Aexists(obj.get(), attr.c_str());
+        if (e < 0 || (e > 0 && H5Adelete(obj.get(), attr.c_str()) < 0))
+            fail(fmt::format("cannot replace attribute '{}' of '{}'", attr, object_name(object)));
+        std::size_t len = 1;
+        for (const auto& v : values) len = std::max(len, v.size());
+        std::string buf(len * values.size(), '\0');
+        for (std::size_t k = 0; k < values.size(); ++k) buf.replace(k * len, values[k].size(), values[k]);
+        const hsize_t n = values.size();
+        h5_handle space = h5_dataspace_handle(H5Screate_simple(1, &n, nullptr));
+        h5_handle type = string_type(len);
+        h5_handle a = h5_attribute_handle(
+            H5Acreate2(obj.get(), attr.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+        if (!a || (n > 0 && H5Awrite(a.get(), type.get(), buf.data()) < 0))
+            fail(fmt::format("cannot write attribute '{}' of '{}'", attr, object_name(object)));
+    }
+
+    [[nodiscard]] std::vector<std::string> read_string_list_attribute(const std::string& object,
+                                                                      const std::string& attr) const {
+        h5_handle obj = open_object(object);
+        h5_handle a = h5_attribute_handle(H5Aopen(obj.get(), attr.c_str(), H5P_DEFAULT));
+        if (!a) fail(fmt::format("missing attribute '{}' of '{}'", attr, object_name(object)));
+        h5_handle ftype = h5_type_handle(H5Aget_type(a.get()));
+        if (H5Tget_class(ftype.get()) != H5T_STRING || H5Tis_variable_str(ftype.get()) > 0)
+            fail(fmt::format("attribute '{}' of '{}' is not a fixed-length string array", attr, object_name(object)));
+        const std::size_t len = H5Tget_size(ftype.get());
+        h5_handle space = h5_dataspace_handle(H5Aget_space(a.get()));
+        const hssize_t n = H5Sget_simple_extent_npoints(space.get());
+        if (n < 0) fail(fmt::format("cannot read the size of attribute '{}' of '{}'", attr, object_name(object)));
+        std::string buf(len * std::size_t(n), '\0');
+        h5_handle mtype = string_type(len);
+        if (n > 0 && H5Aread(a.get(), mtype.get(), buf.data()) < 0)
+            fail(fmt::format("cannot read attribute '{}' of '{}'", attr, object_name(object)));
+        std::vector<std::string> out;
+        for (std::size_t k = 0; k < std::size_t(n); ++k) {
+            std::string s = buf.substr(k * len, len);
+            s.resize(std::min(s.find('\0'), s.size()));
+            out.push_back(std::move(s));
+        }
+        return out;
     }
 
     // ---- low level, for extendable datasets (time series) ----------------

@@ -29,7 +29,7 @@ public:
         cells_.build(x, n, domain, 2 * r_max + skin);
         row_.assign(n + 1, 0);
         // pass 1: count, pass 2: fill; both parallel and deterministic.
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) {
             index_t c = 0;
             scan(x, r, n_local, i, [&](index_t) { ++c; });
@@ -39,7 +39,7 @@ public:
         const std::size_t m = std::size_t(row_[n]);
         first_.resize(m);
         second_.resize(m);
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) {
             index_t k = row_[i];
             scan(x, r, n_local, i, [&](index_t j) {
@@ -70,7 +70,7 @@ public:
         if (x.size() != x_ref_.size()) return true;
         const real lim2 = real(0.25) * skin * skin;
         bool any = false;
-        #pragma omp parallel for schedule(static) reduction(|| : any)
+        #pragma omp parallel for schedule(static) if (parallel_worth(x.size())) reduction(|| : any)
         for (std::size_t i = 0; i < x.size(); ++i) any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
         return any;
     }

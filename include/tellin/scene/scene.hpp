@@ -398,7 +398,7 @@ private:
     void integrate_begin(real dt) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) {
             const vec3 a = P.f[i] * P.inv_mass[i];
             Int::begin(P.x[i], P.v[i], a, dt);
@@ -414,7 +414,7 @@ private:
     void integrate_end(real dt) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) {
             const vec3 a = P.f[i] * P.inv_mass[i];
             Int::end(P.v[i], a, dt);
@@ -521,7 +521,7 @@ private:
     void select(BC& bc, Pred&& near) {
         const std::size_t n = particles.local_count();
         flags_.assign(n, 0);
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) flags_[i] = near(i);
         bc.particle.clear();
         for (std::size_t i = 0; i < n; ++i)
@@ -553,7 +553,7 @@ private:
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const std::size_t m = list_.size();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const index_t i = fi[k], j = se[k];
             const vec3 d = P.x[i] - P.x[j];
@@ -602,7 +602,7 @@ private:
         const auto* trow = list_.transpose_row().data();
         const auto* tent = list_.transpose_entries().data();
         const vec3 g = field.acceleration();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) {
             vec3 f = vec3::Zero();
             for (index_t k = row[i]; k < row[i + 1]; ++k) f += pair_force_[k];
@@ -646,7 +646,7 @@ private:
     void wall_pass(const boundary::plane& wall, BC& bc, real dt) {
         auto& P = particles;
         const std::size_t m = bc.size();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const real dist = wall.distance(P.x[i]);
@@ -664,7 +664,7 @@ private:
         auto& P = particles;
         const std::size_t m = bc.size();
         const mat3 rt = part.rotation.transpose();
-        #pragma omp parallel for schedule(static)
+        #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const body::surface_query s = part.shape.closest(rt * (P.x[i] - part.origin));

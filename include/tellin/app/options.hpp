@@ -1,0 +1,224 @@
+#pragma once
+// The command-line and configuration front end shared by every scenario.
+//
+// A scenario declares its options once (key, default, help, range); they can
+// then be set in a TOML file (--config run.toml; nested tables give dotted
+// keys, e.g. [contact] mu = 0.4 -> contact.mu) and overridden by flags
+// (--contact.mu 0.3). Precedence: default < config file < flag. Unknown keys
+// in the file, unknown flags and values out of range are errors that name
+// the key, the value and the limit; --print-config writes the effective
+// configuration as TOML (a config file that reproduces the run).
+#include <tellin/core/error.hpp>
+
+#include <CLI/CLI.hpp>
+#include <fmt/core.h>
+#include <toml++/toml.h>
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace tellin::app {
+
+class options {
+public:
+    using value = std::variant<double, std::int64_t, bool, std::string>;
+
+    explicit options(std::string program, std::string description) : cli_(std::move(description), std::move(program)) {
+        cli_.add_option("--config", config_path_, "TOML configuration file (keys as below, dotted keys = tables)");
+        cli_.add_flag("--print-config", print_config_, "print the effective configuration as TOML and exit");
+    }
+
+    /// Declare an option bound to `target` (its current value is the default).
+    template <class T>
+    void add(const std::string& key, T& target, const std::string& help,
+             double lo = -std::numeric_limits<double>::infinity(), double hi = std::numeric_limits<double>::infinity()) {
+        entry e;
+        e.key = key;
+        e.help = help;
+        e.lo = lo;
+        e.hi = hi;
+        if constexpr (std::is_same_v<T, bool>) e.kind = kind_bool;
+        else if constexpr (std::is_integral_v<T>) e.kind = kind_int;
+        else if constexpr (std::is_floating_point_v<T>) e.kind = kind_double;
+        else e.kind = kind_string;
+        e.set = [&target](const value& v) {
+            if constexpr (std::is_same_v<T, bool>) target = std::get<bool>(v);
+            else if constexpr (std::is_integral_v<T>) target = T(std::get<std::int64_t>(v));
+            else if constexpr (std::is_floating_point_v<T>) target = T(std::get<double>(v));
+            else target = std::get<std::string>(v);
+        };
+        e.get = [&target]() -> value {
+            if constexpr (std::is_same_v<T, bool>) return target;
+            else if constexpr (std::is_integral_v<T>) return std::int64_t(target);
+            else if constexpr (std::is_floating_point_v<T>) return double(target);
+            else return std::string(target);
+        };
+        auto& stored = entries_[key] = std::move(e);
+        std::string desc = help;
+        if (stored.kind == kind_double || stored.kind == kind_int) {
+            if (std::isfinite(lo) || std::isfinite(hi)) desc += fmt::format(" [{}, {}]", lo, hi);
+        }
+        cli_.add_option("--" + key, stored.flag_text, desc)->default_str(to_text(stored.get()));
+    }
+
+    /// Parse argv, then the config file, then apply flags. Returns false when
+    /// the program should exit 0 (--help, --print-config). Throws input_error.
+    bool parse(int argc, char** argv) {
+        try {
+            cli_.parse(argc, argv);
+        } catch (const CLI::CallForHelp&) {
+            std::fputs(cli_.help().c_str(), stdout);
+            return false;
+        } catch (const CLI::ParseError& e) {
+            throw input_error(fmt::format("command line: {}", e.what()));
+        }
+        if (!config_path_.empty()) load_file(config_path_);
+        for (auto& [key, e] : entries_)
+            if (!e.flag_text.empty()) e.set(convert(e, e.flag_text, "--" + key));
+        validate();
+        if (print_config_) {
+            std::fputs(to_toml().c_str(), stdout);
+            return false;
+        }
+        return true;
+    }
+
+    /// The effective configuration as TOML (stored with every run's output).
+    [[nodiscard]] std::string to_toml() const {
+        std::map<std::string, std::vector<std::pair<std::string, std::string>>> tables;
+        for (const auto& [key, e] : entries_) {
+            const auto dot = key.rfind('.');
+            const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
+            const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
+            std::string text = to_text(e.get());
+            if (e.kind == kind_string) text = toml_quote(text);
+            tables[table].emplace_back(leaf, text + "  # " + e.help);
+        }
+        std::string out;
+        for (const auto& [t, kv] : tables) {
+            if (!t.empty()) out += "\n[" + t + "]\n";
+            for (const auto& [k, v] : kv) out += k + " = " + v + "\n";
+        }
+        return out;
+    }
+
+    CLI::App& cli() { return cli_; }
+
+private:
+    enum kind_t { kind_double, kind_int, kind_bool, kind_string };
+    struct entry {
+        std::string key, help, flag_text;
+        kind_t kind = kind_double;
+        double lo = 0, hi = 0;
+        std::function<void(const value&)> set;
+        std::function<value()> get;
+    };
+
+    static std::string to_text(const value& v) {
+        return std::visit([](const auto& x) -> std::string {
+            using X = std::decay_t<decltype(x)>;
+            if constexpr (std::is_same_v<X, bool>) return x ? "true" : "false";
+            else if constexpr (std::is_same_v<X, std::string>) return x;
+            else if constexpr (std::is_same_v<X, double>) return fmt::format("{}", x);
+            else return std::to_string(x);
+        }, v);
+    }
+    static std::string toml_quote(const std::string& s) {
+        std::ostringstream o;
+        o << toml::value<std::string>(s);
+        return o.str();
+    }
+
+    static value convert(const entry& e, const std::string& text, const std::string& where) {
+        try {
+            std::size_t used = 0;
+            switch (e.kind) {
+                case kind_double: {
+                    const double d = std::stod(text, &used);
+                    if (used != text.size()) break;
+                    return d;
+                }
+                case kind_int: {
+                    const long long i = std::stoll(text, &used);
+                    if (used != text.size()) break;
+                    return std::int64_t(i);
+                }
+                case kind_bool:
+                    if (text == "true" || text == "1") return true;
+                    if (text == "false" || text == "0") return false;
+                    break;
+                case kind_string: return text;
+            }
+        } catch (const std::exception&) {
+        }
+        fail("{}: '{}' is not a valid {} for {}", where, text,
+             e.kind == kind_double ? "number" : e.kind == kind_int ? "integer" : "boolean (true/false)", e.key);
+    }
+
+    void load_file(const std::string& path) {
+        toml::table tbl;
+        try {
+            tbl = toml::parse_file(path);
+        } catch (const toml::parse_error& err) {
+            throw input_error(fmt::format("config file '{}': {} (line {})", path, err.description(),
+                                          err.source().begin.line));
+        }
+        std::vector<std::string> unknown;
+        walk(tbl, "", path, unknown);
+        if (!unknown.empty()) {
+            std::string list;
+            for (const auto& u : unknown) list += (list.empty() ? "" : ", ") + u;
+            fail("config file '{}': unknown key(s) {} (run with --print-config to list the valid keys)", path, list);
+        }
+    }
+
+    void walk(const toml::table& t, const std::string& prefix, const std::string& path, std::vector<std::string>& unknown) {
+        for (const auto& [k, node] : t) {
+            const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+            if (const auto* sub = node.as_table()) {
+                walk(*sub, key, path, unknown);
+                continue;
+            }
+            auto it = entries_.find(key);
+            if (it == entries_.end()) {
+                unknown.push_back(key);
+                continue;
+            }
+            auto& e = it->second;
+            const std::string where = fmt::format("config file '{}', key {}", path, key);
+            if (e.kind == kind_double && (node.is_floating_point() || node.is_integer()))
+                e.set(node.value<double>().value());
+            else if (e.kind == kind_int && node.is_integer())
+                e.set(std::int64_t(node.value<std::int64_t>().value()));
+            else if (e.kind == kind_bool && node.is_boolean())
+                e.set(node.value<bool>().value());
+            else if (e.kind == kind_string && node.is_string())
+                e.set(node.value<std::string>().value());
+            else
+                fail("{}: wrong type (expected {})", where,
+                     e.kind == kind_double ? "a number" : e.kind == kind_int ? "an integer" : e.kind == kind_bool ? "true/false" : "a string");
+        }
+    }
+
+    void validate() const {
+        for (const auto& [key, e] : entries_) {
+            if (e.kind != kind_double && e.kind != kind_int) continue;
+            const value v = e.get();
+            const double d = e.kind == kind_double ? std::get<double>(v) : double(std::get<std::int64_t>(v));
+            if (!(d >= e.lo && d <= e.hi)) fail("{} = {} is out of range [{}, {}] ({})", key, d, e.lo, e.hi, e.help);
+        }
+    }
+
+    CLI::App cli_;
+    std::string config_path_;
+    bool print_config_ = false;
+    std::map<std::string, entry> entries_;
+};
+
+}  // namespace tellin::app

@@ -1,0 +1,47 @@
+#pragma once
+// A progress line for long runs: steps done, simulated time, rate and ETA,
+// printed at most every `interval` seconds of wall time.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <cstdint>
+#include <cstdio>
+#include <string>
+
+namespace tellin::app {
+
+class progress {
+public:
+    progress(std::string label, std::uint64_t total_steps, double interval_s = 5.0, std::FILE* out = stderr)
+        : label_(std::move(label)), total_(total_steps), interval_(interval_s), out_(out), start_(clock::now()), last_(start_) {}
+
+    void update(std::uint64_t done, double sim_time, std::size_t particles = 0, bool force = false) {
+        const auto now = clock::now();
+        if (!force && seconds(now - last_) < interval_) return;
+        last_ = now;
+        const double el = seconds(now - start_);
+        const double rate = el > 0 ? done / el : 0;
+        const double eta = rate > 0 ? (total_ - done) / rate : 0;
+        fmt::print(out_, "[{}] step {}/{} ({:.1f}%)  t = {:.4f} s  {:.0f} steps/s  {:.3g} particle-steps/s  elapsed {}  ETA {}\n",
+                   label_, done, total_, total_ ? 100.0 * done / total_ : 100.0, sim_time, rate, rate * particles,
+                   hms(el), hms(eta));
+        std::fflush(out_);
+    }
+    [[nodiscard]] double elapsed() const { return seconds(clock::now() - start_); }
+
+    static std::string hms(double s) {
+        const long t = long(s + 0.5);
+        return fmt::format("{:02}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
+    }
+
+private:
+    using clock = std::chrono::steady_clock;
+    static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
+    std::string label_;
+    std::uint64_t total_;
+    double interval_;
+    std::FILE* out_;
+    clock::time_point start_, last_;
+};
+
+}  // namespace tellin::app
