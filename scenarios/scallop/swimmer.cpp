@@ -82,7 +82,6 @@ void settle(Scene& s, double d, double threshold, double t_max, const char* labe
     for (std::uint64_t k = 0; k < total; k += chunk) {
         s.run(chunk);
         bar.update(k + chunk, s.time, s.particles.size());
-        if (std::getenv("TELLIN_DEBUG")) fmt::print("  t={:.4f} entries={} contacts={} builds={}\n", s.time, s.neighbor_list().size(), s.pair_contact_count(), s.neighbor_list().builds());
         if (k * s.config.dt > 0.05 && mean_ke_ratio(s, d) < threshold) break;
     }
     fmt::print("{}: t = {:.3f} s, mean KE / (m g d) = {:.2e}, list entries {}, contacts {}, rebuilds {}\n", label, s.time,

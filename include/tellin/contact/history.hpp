@@ -21,7 +21,7 @@ namespace detail {
 template <class H>
 bool is_fresh(const H& h) {
     if constexpr (std::is_same_v<H, vec3>) return h.isZero(0);
-    else return h == H{};
+    else return h == H{};  // value-initialised
 }
 }  // namespace detail
 
@@ -29,7 +29,12 @@ template <class H>
 class contact_history {
 public:
     std::vector<H> values;
-    void resize(std::size_t m) { values.assign(m, H{}); }
+    // Eigen's default constructor leaves a vec3 uninitialised: zero explicitly.
+    static H fresh() {
+        if constexpr (std::is_same_v<H, vec3>) return vec3::Zero();
+        else return H{};
+    }
+    void resize(std::size_t m) { values.assign(m, fresh()); }
     H& operator[](std::size_t k) { return values[k]; }
     [[nodiscard]] std::size_t bytes() const { return values.size() * sizeof(H); }
 

@@ -287,12 +287,20 @@ public:
         if (ar.loading()) particles.resize_local(n_local);
         particles.set_next_id(next);
         particles.for_each_field([&](const char* name, auto& a) { ar.array(std::string("particles/") + name, a); });
+        std::uint64_t ready = ready_;
+        ar.value("ready", ready);  // a scene saved before its first step has no lists yet
         std::vector<index_t> first = list_.first(), second = list_.second();
         std::vector<vec3> xref = list_.reference_positions();
         ar.array("list/first", first);
         ar.array("list/second", second);
         ar.array("list/reference_positions", xref);
         if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
+        // last evaluated pair loads, so that a snapshot right after a restart is complete
+        ar.array("list/force", pair_force_);
+        if constexpr (has_rotation) {
+            ar.array("list/torque_i", pair_torque_i_);
+            ar.array("list/torque_j", pair_torque_j_);
+        }
         std::uint64_t nw = walls.size();
         ar.value("wall_count", nw);
         if (ar.loading() && nw != walls.size())
@@ -328,6 +336,10 @@ public:
             ref.rotation = Eigen::Map<const mat3>(rot.data());
             serialize_contacts(ar, p, bc, true);
         });
+        if (ar.loading() && !ready) {
+            ready_ = false;  // step() will initialize()
+            return;
+        }
         if (ar.loading()) {
             if (first.size() != second.size() || xref.size() != particles.size())
                 throw io_error("checkpoint neighbour list does not match its particles");
@@ -335,7 +347,10 @@ public:
             list_.restore(std::move(first), std::move(second), std::move(xref));
             if constexpr (!is_empty_state_v<pair_history_type>)
                 if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
-            resize_pair_loads();
+            if (pair_force_.size() != list_.size()) throw io_error("checkpoint pair force size mismatch");
+            if constexpr (has_rotation)
+                if (pair_torque_i_.size() != list_.size() || pair_torque_j_.size() != list_.size())
+                    throw io_error("checkpoint pair torque size mismatch");
             place_boundaries();
             ready_ = true;
         }
@@ -382,7 +397,13 @@ private:
         ar.array(p + "particles", bc.particle);
         using H = decltype(bc.history);
         if constexpr (!std::is_same_v<H, contact_history<empty>>) ar.array(p + "history", bc.history.values);
-        if (ar.loading()) bc.resize_loads(bc.particle.size(), with_faces);
+        ar.array(p + "force", bc.force);
+        if (with_faces) {
+            ar.array(p + "moment", bc.moment);
+            ar.array(p + "face", bc.face);
+        }
+        if (ar.loading() && (bc.force.size() != bc.size() || (with_faces && bc.face.size() != bc.size())))
+            throw io_error(fmt::format("checkpoint boundary contacts '{}' are inconsistent", p));
     }
 
     [[nodiscard]] bool touching(std::size_t k) const {

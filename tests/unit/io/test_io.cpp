@@ -160,12 +160,9 @@ TEST_CASE("checkpoint: a restart reproduces the original run bit for bit") {
     }
 }
 
-// A checkpoint taken before the first step (right after adding particles)
-// cannot be restored today: serialize() does not store whether the scene was
-// initialised and marks the loaded scene ready with the empty neighbour list
-// of the writer (see the I/O report). Kept as may_fail until scene.hpp
-// stores the flag.
-TEST_CASE("checkpoint: before the first step" * doctest::may_fail()) {
+// A checkpoint taken before the first step (right after adding particles):
+// the loaded scene initialises itself on its first step.
+TEST_CASE("checkpoint: before the first step") {
     temp_dir dir("step0");
     const std::string path = dir.file("state.h5");
     frictional_scene original = dropped_scene();
