@@ -41,3 +41,6 @@ target_link_libraries(tellin_header_alone PRIVATE tellin::app)
 add_test(NAME package_consumer
          COMMAND ${CMAKE_COMMAND} -DSOURCE=${PROJECT_SOURCE_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/package/run.cmake)
+
+tellin_test(test_scallop scenarios/test_scallop.cpp)
+target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)

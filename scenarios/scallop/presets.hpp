@@ -31,7 +31,9 @@ inline preset find_preset(const std::string& name) {
     if (name == "small") return {"small", 2.0e-3, 64e-3, 52e-3, 26e-3, 2.0e-5, 0.5, 3, 0.8};
     if (name == "medium") return {"medium", 1.5e-3, 80e-3, 65e-3, 32.5e-3, 1.5e-5, 1.0, 5, 1.0};
     if (name == "full") return {"full", 1.0e-3, 80e-3, 65e-3, 32.5e-3, 1.0e-5, 2.0, 5, 1.5};
-    tellin::fail("unknown preset '{}' (valid: tiny, small, medium, full)", name);
+    // for the scenario tests only: ~1,700 coarse spheres, seconds to prepare
+    if (name == "ci") return {"ci", 4.0e-3, 52e-3, 36e-3, 18e-3, 4.0e-5, 0.2, 1, 0.3};
+    tellin::fail("unknown preset '{}' (valid: tiny, small, medium, full, ci)", name);
 }
 
 }  // namespace scallop

@@ -1,0 +1,283 @@
+#pragma once
+// One case of the scallop study: its configuration, the preparation protocol
+// and the measurements of a prepared bed, shared by tellin-swimmer and the
+// scenario tests.
+#include <tellin/app/options.hpp>
+#include <tellin/app/progress.hpp>
+#include <tellin/particles/insertion.hpp>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "scallop/presets.hpp"
+#include "scallop/scenes.hpp"
+
+namespace scallop {
+
+struct run_config {
+    std::string variant = "base";
+    std::string preset_name = "tiny";
+    std::string out;  // default runs/<variant>_<preset>
+    std::string beds = "runs/beds";
+    double mass = 0.60e-3;  // m_s (kg)
+    double period = 0;      // T (s), 0 = preset
+    int cycles = 0;         // 0 = preset
+    double theta_c_deg = 20, theta_o_deg = 80;
+    double gap = 11e-3;  // S (m)
+    double mu = 0.4;     // particle-particle and particle-swimmer (frictional variants)
+    double wall_mu = 0.4;
+    double youngs = 1e6, poisson = 0.34, dissipation = 1.63e-5, density = 1050;
+    double dt = 0;  // 0 = preset
+    double rod_diameter = 2e-3;
+    double ke_threshold = 1e-5;        // equilibrium: mean KE per particle < this x m g d
+    double output_interval = 0.002;    // in units of T
+    double checkpoint_interval = 120;  // s of wall time
+    std::string snapshot_angles;       // e.g. "25,50,75" (deg), both strokes
+    int snapshot_cycles = 1;           // snapshots in the last N cycles
+    std::int64_t seed = 1;
+    bool resume = true;
+    double ps_l = 2.91;  // P_s L (N/m), one value for all cases as in the paper
+};
+
+inline void add_options(tellin::app::options& opt, run_config& c) {
+    opt.add("variant", c.variant, "scene: base, frictionless, one_wing, mid_body, rods");
+    opt.add("preset", c.preset_name, "tiny, small, medium, full (see scenarios/scallop/presets.hpp)");
+    opt.add("out", c.out, "output directory (default runs/<variant>_<preset>)");
+    opt.add("beds", c.beds, "directory of prepared beds (reused across cases)");
+    opt.add("swimmer.mass", c.mass, "swimmer mass m_s (kg)", 1e-9, 1e4);
+    opt.add("swimmer.gap", c.gap, "hub gap S (m)", 0, 0.1);
+    opt.add("swimmer.rod_diameter", c.rod_diameter, "mounting rod diameter (m), rods variant", 1e-5, 0.02);
+    opt.add("stroke.period", c.period, "period T (s), 0 = preset", 0, 100);
+    opt.add("stroke.cycles", c.cycles, "number of cycles, 0 = preset", 0, 1000);
+    opt.add("stroke.theta_c", c.theta_c_deg, "closed angle (deg)", 0, 90);
+    opt.add("stroke.theta_o", c.theta_o_deg, "open angle (deg)", 0, 90);
+    opt.add("contact.mu", c.mu, "particle-particle / particle-swimmer friction (frictional variants)", 0, 10);
+    opt.add("contact.wall_mu", c.wall_mu, "container wall friction", 0, 10);
+    opt.add("contact.youngs_modulus", c.youngs, "E (Pa)", 1e3, 1e12);
+    opt.add("contact.poisson_ratio", c.poisson, "nu", 0, 0.5);
+    opt.add("contact.dissipation", c.dissipation, "A_gamma (s)", 0, 1);
+    opt.add("particles.density", c.density, "rho (kg/m^3)", 1, 1e5);
+    opt.add("particles.seed", c.seed, "random seed of the bed", 0, 1e15);
+    opt.add("run.dt", c.dt, "time step (s), 0 = preset", 0, 1);
+    opt.add("run.ke_threshold", c.ke_threshold, "equilibrium criterion: mean KE / (m g d)", 1e-12, 1);
+    opt.add("run.output_interval", c.output_interval, "time-series interval in units of T", 1e-6, 1);
+    opt.add("run.checkpoint_interval", c.checkpoint_interval, "wall seconds between checkpoints", 1, 1e6);
+    opt.add("run.resume", c.resume, "resume from <out>/run.h5 if present");
+    opt.add("output.snapshot_angles", c.snapshot_angles, "wing angles (deg, comma list) for snapshots in both strokes");
+    opt.add("output.snapshot_cycles", c.snapshot_cycles, "take snapshots in the last N cycles", 0, 1000);
+    opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
+}
+
+inline geometry make_geometry(const run_config& c, const preset& p) {
+    geometry g;
+    g.width = p.width;
+    g.height = p.height;
+    g.depth = p.depth;
+    g.gap = c.gap;
+    g.rod_diameter = c.rod_diameter;
+    return g;
+}
+
+/// The stroke, held closed until `start` is set.
+inline std::shared_ptr<stroke> make_stroke(const run_config& c, const preset& p) {
+    auto st = std::make_shared<stroke>();
+    st->theta_c = c.theta_c_deg * M_PI / 180;
+    st->theta_o = c.theta_o_deg * M_PI / 180;
+    st->period = c.period > 0 ? c.period : p.period;
+    st->start = 1e300;
+    return st;
+}
+
+/// Geometric consistency of a case: clear errors naming the values.
+inline void validate_case(const run_config& c, const preset& p, const geometry& g, const stroke& st) {
+    if (!(st.theta_o > st.theta_c))
+        tellin::fail("stroke.theta_o = {} deg must exceed stroke.theta_c = {} deg", c.theta_o_deg, c.theta_c_deg);
+    const double reach = std::max(g.gap / 2 + g.wing_length * std::sin(st.theta_o), g.wing_length);
+    if (!(reach + p.diameter < g.width / 2))
+        tellin::fail("container width {} m is too small for the swimmer (wings reach |x| = {} m, plus d = {} m)", g.width,
+                     reach, p.diameter);
+    if (!(g.depth + g.wing_length / 2 < g.height && g.depth > g.wing_length / 2))
+        tellin::fail("swimmer depth {} m puts the wings outside the bed of height {} m", g.depth, g.height);
+}
+
+template <class Scene>
+void configure(Scene& s, const run_config& c, const preset& p, const geometry& g, std::shared_ptr<const stroke> st) {
+    s.law = law({.youngs_modulus = c.youngs, .poisson_ratio = c.poisson, .dissipation = c.dissipation});
+    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = frictional({.friction_coefficient = c.mu});
+    if constexpr (Scene::pb_friction::has_friction) s.friction_pb = frictional({.friction_coefficient = c.mu});
+    s.friction_pw = frictional({.friction_coefficient = c.wall_mu});
+    s.config.dt = c.dt > 0 ? c.dt : p.dt;
+    s.config.skin = 0.15 * p.diameter;
+    const double half_w = g.width / 2;
+    const aabb container{vec3(-half_w, -half_w, 0), vec3(half_w, half_w, 2.6 * g.height)};
+    s.config.domain = {container.lo - vec3::Constant(p.diameter), container.hi + vec3::Constant(p.diameter)};
+    s.walls = boundary::box_container(container);
+    s.config.characteristic_speed = st->omega() * g.wing_length;
+    build_swimmer(s, g, st, c.mass);
+}
+
+template <class Scene>
+double mean_ke_ratio(const Scene& s, double d) {
+    if (s.particles.local_count() == 0) return 0;
+    double m = 0;
+    for (auto mi : s.particles.mass) m += mi;
+    m /= s.particles.local_count();
+    return s.kinetic_energy() / s.particles.local_count() / (m * 9.81 * d);
+}
+
+/// Run until the mean kinetic energy per particle is below threshold x m g d
+/// (after at least 0.05 s), or for t_max.
+template <class Scene>
+void settle(Scene& s, double d, double threshold, double t_max, const char* label, bool quiet = false) {
+    const std::uint64_t chunk = 500, total = std::uint64_t(t_max / s.config.dt);
+    tellin::app::progress bar(label, total, quiet ? 1e30 : 5.0);
+    for (std::uint64_t k = 0; k < total; k += chunk) {
+        s.run(chunk);
+        bar.update(k + chunk, s.time, s.particles.size());
+        if (k * s.config.dt > 0.05 && mean_ke_ratio(s, d) < threshold) break;
+    }
+    if (!quiet)
+        fmt::print("{}: t = {:.3f} s, mean KE / (m g d) = {:.2e}, contacts {}, list rebuilds {}\n", label, s.time,
+                   mean_ke_ratio(s, d), s.pair_contact_count(), s.neighbor_list().builds());
+}
+
+/// True when a sphere at x of radius r is clear of every part of the swimmer.
+template <class Scene>
+bool clear_of_swimmer(const Scene& s, const vec3& x, double r) {
+    bool clear = true;
+    std::apply([&](const auto&... part) {
+        ((clear = clear && part.shape.closest(part.rotation.transpose() * (x - part.origin)).distance > r), ...);
+    }, std::get<0>(s.bodies).parts);
+    return clear;
+}
+
+/// The preparation protocol (paper section 2): insert above the swimmer
+/// with the wings closed, settle, lower a deletion plane to H, equilibrate.
+template <class Scene>
+void prepare(Scene& s, const run_config& c, const preset& p, const geometry& g, bool quiet = false) {
+    polydisperse_spheres gen({.mean_diameter = p.diameter, .half_width = 0.12 * p.diameter, .density = c.density,
+                              .seed = std::uint64_t(c.seed)});
+    const double half_w = g.width / 2;
+    const double v_mean = M_PI / 6 * std::pow(p.diameter, 3) * (1 + 0.12 * 0.12);  // <d^3> for uniform d
+    const std::size_t target = std::size_t(1.12 * 0.62 * g.width * g.width * g.height / v_mean);
+    const double fill = std::min(2.5 * g.height, target * v_mean / (0.30 * g.width * g.width));
+    s.initialize();  // places the swimmer with the wings closed
+    const auto rep = insert_random(s.particles, gen, {vec3(-half_w, -half_w, 0), vec3(half_w, half_w, fill)}, target,
+                                   [&](const vec3& x, double r) { return clear_of_swimmer(s, x, r); });
+    if (!quiet)
+        fmt::print("inserted {} particles in z < {:.1f} mm ({} found no room)\n", rep.inserted, fill * 1e3, rep.failed);
+    s.particles_changed();
+    settle(s, p.diameter, 10 * c.ke_threshold, p.settle_max, "settle", quiet);
+    deletion_plane plane;
+    for (std::size_t i = 0; i < s.particles.size(); ++i)
+        plane.height = std::max(plane.height, s.particles.x[i].z() + s.particles.radius[i]);
+    plane.stop_height = g.height;
+    plane.speed = 0.1;
+    while (!plane.done()) {
+        s.step();
+        plane.advance(s, s.config.dt);
+    }
+    if (!quiet) fmt::print("deletion plane removed {} particles; {} remain\n", plane.deleted, s.particles.size());
+    settle(s, p.diameter, c.ke_threshold, p.settle_max / 2, "equilibrate", quiet);
+}
+
+/// Copy the particles of a prepared bed into another scene, leaving out those
+/// that would overlap its swimmer (a variant with extra parts reusing the
+/// base bed, as the scenario tests do).
+template <class From, class To>
+std::size_t copy_bed(const From& bed, To& s, double max_overlap_fraction = 0.05) {
+    s.initialize();
+    std::size_t skipped = 0;
+    const auto& P = bed.particles;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (!clear_of_swimmer(s, P.x[i], (1 - max_overlap_fraction) * P.radius[i])) {
+            ++skipped;
+            continue;
+        }
+        const double rho = P.mass[i] / (4.0 / 3 * M_PI * std::pow(P.radius[i], 3));
+        s.particles.add(P.x[i], P.v[i], P.radius[i], rho);
+    }
+    s.particles_changed();
+    return skipped;
+}
+
+struct bed_stats {
+    double phi = 0;           // packing fraction in the bulk
+    double coordination = 0;  // mean particle-particle contacts per bulk particle
+};
+
+/// Packing fraction and coordination number of the bulk: the container less
+/// 2 d at the walls, floor and free surface, less a box 2 d around the
+/// swimmer (wings open or closed). Spheres are counted by their centres, so
+/// the estimate carries an error of order d / (region size).
+template <class Scene>
+bed_stats measure_bed(const Scene& s, const geometry& g, double d) {
+    const double hw = g.width / 2 - 2 * d;
+    const tellin::aabb region{tellin::vec3(-hw, -hw, 2 * d), tellin::vec3(hw, hw, g.height - 2 * d)};
+    const double reach = g.gap / 2 + g.wing_length + 2 * d;
+    const tellin::aabb swimmer{tellin::vec3(-reach, -2 * d, g.hub_z() - g.wing_length / 2 - 2 * d),
+                               tellin::vec3(reach, g.wing_length + 2 * d, g.hub_z() + g.wing_length / 2 + 2 * d)};
+    auto volume = [](const tellin::aabb& b) {
+        const tellin::vec3 e = b.extent().cwiseMax(0.0);
+        return e.x() * e.y() * e.z();
+    };
+    const tellin::aabb both{region.lo.cwiseMax(swimmer.lo), region.hi.cwiseMin(swimmer.hi)};
+    const double bulk_volume = volume(region) - volume(both);
+    const auto& P = s.particles;
+    std::vector<int> contacts(P.size(), 0);
+    s.for_each_pair_contact([&](std::size_t i, std::size_t j, const vec3&, const vec3&, const vec3&) {
+        ++contacts[i];
+        ++contacts[j];
+    });
+    double vol = 0, z_sum = 0, n = 0;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (!region.contains(P.x[i]) || swimmer.contains(P.x[i])) continue;
+        vol += 4.0 / 3 * M_PI * std::pow(P.radius[i], 3);
+        z_sum += contacts[i];
+        ++n;
+    }
+    return {vol / bulk_volume, n > 0 ? z_sum / n : 0};
+}
+
+/// Net displacement per cycle (in units of L) from a sampled y(t), t from the stroke start.
+inline std::vector<double> per_cycle_displacement(const std::vector<double>& t, const std::vector<double>& y,
+                                                  double period, double length) {
+    std::vector<double> out;
+    auto y_at = [&](double tt) {
+        for (std::size_t k = 1; k < t.size(); ++k)
+            if (t[k] >= tt) return y[k - 1] + (y[k] - y[k - 1]) * (tt - t[k - 1]) / (t[k] - t[k - 1]);
+        return y.back();
+    };
+    if (t.empty()) return out;
+    for (int k = 1; k * period <= t.back() + 1e-9 * period; ++k) out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
+    return out;
+}
+
+/// Parse "25, 50,75" into radians.
+inline std::vector<double> parse_angles(const std::string& text) {
+    std::vector<double> out;
+    std::size_t pos = 0;
+    while (pos < text.size()) {
+        const std::size_t next = text.find(',', pos);
+        const std::string item = text.substr(pos, next == std::string::npos ? std::string::npos : next - pos);
+        if (item.find_first_not_of(" \t") != std::string::npos) {
+            std::size_t used = 0;
+            double v = 0;
+            try {
+                v = std::stod(item, &used);
+            } catch (const std::exception&) {
+                tellin::fail("output.snapshot_angles: '{}' is not a number", item);
+            }
+            if (item.find_first_not_of(" \t", used) != std::string::npos) tellin::fail("output.snapshot_angles: '{}' is not a number", item);
+            if (!(v >= 0 && v <= 90)) tellin::fail("output.snapshot_angles: {} deg is out of range [0, 90]", v);
+            out.push_back(v * M_PI / 180);
+        }
+        if (next == std::string::npos) break;
+        pos = next + 1;
+    }
+    return out;
+}
+
+}  // namespace scallop

@@ -1,0 +1,90 @@
+#!/usr/bin/env python3
+"""Sweep runner for the scallop study: each case a separate tellin-swimmer
+process, resumable (a case with a summary.toml is skipped; an interrupted case
+resumes from its own checkpoint), one summary table at the end.
+
+usage: sweep.py [--preset small] [--exe build/scenarios/tellin-swimmer]
+                [--root runs/sweep_<preset>] [--only REGEX] [--list] [-- extra args]
+
+The default list (issue "Scallop swimmer scenes"):
+  geometry: S in {0, 2.75, 5.5, 11, 22} mm, one wing, mid-body, rods at the
+            base m_s = 0.60 g, the preset's T, mu = 0.4; the base case at mu = 0
+  inertia, for mu = 0.4 and mu = 0: m_s = 0.60 g at T in {2, 1, 0.5, 0.2, 0.1, 0.05} s;
+            T = 0.05 s at m_s in {0.012, 1.19, 2.38, 9.53, 29.78} g; m_s = 1370 g at T = 2 s
+Prepared beds are shared through --beds (one per geometry, friction, preset).
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+import tomllib
+
+
+def default_cases():
+    cases = []
+    for s in (0.0, 2.75, 5.5, 11.0, 22.0):
+        cases.append((f"geom_S{s:g}", ["--variant", "base", "--swimmer.gap", f"{s * 1e-3:.6g}"]))
+    cases.append(("geom_one_wing", ["--variant", "one_wing"]))
+    cases.append(("geom_mid_body", ["--variant", "mid_body"]))
+    cases.append(("geom_rods", ["--variant", "rods"]))
+    cases.append(("geom_mu0", ["--variant", "frictionless"]))
+    for variant, tag in (("base", "mu0.4"), ("frictionless", "mu0")):
+        for T in (2, 1, 0.5, 0.2, 0.1, 0.05):
+            cases.append((f"inertia_{tag}_m0.60_T{T:g}", ["--variant", variant, "--stroke.period", f"{T:g}"]))
+        for m in (0.012, 1.19, 2.38, 9.53, 29.78):
+            cases.append((f"inertia_{tag}_m{m:g}_T0.05",
+                          ["--variant", variant, "--stroke.period", "0.05", "--swimmer.mass", f"{m * 1e-3:.6g}"]))
+        cases.append((f"inertia_{tag}_m1370_T2", ["--variant", variant, "--stroke.period", "2", "--swimmer.mass", "1.37"]))
+    return cases
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--preset", default="small")
+    ap.add_argument("--exe", default="build/scenarios/tellin-swimmer")
+    ap.add_argument("--root", default=None)
+    ap.add_argument("--beds", default="runs/beds")
+    ap.add_argument("--only", default=None, help="run only cases whose name matches this regex")
+    ap.add_argument("--list", action="store_true", help="list the cases and exit")
+    ap.add_argument("extra", nargs="*", help="arguments passed to every case (after --)")
+    a = ap.parse_args()
+    root = a.root or f"runs/sweep_{a.preset}"
+    cases = [c for c in default_cases() if not a.only or re.search(a.only, c[0])]
+    if a.list:
+        for name, args in cases:
+            print(name, " ".join(args))
+        return 0
+    os.makedirs(root, exist_ok=True)
+    failed = []
+    for name, args in cases:
+        out = os.path.join(root, name)
+        if os.path.exists(os.path.join(out, "summary.toml")):
+            print(f"[sweep] {name}: done, skipped")
+            continue
+        cmd = [a.exe, "--preset", a.preset, "--out", out, "--beds", a.beds] + args + a.extra
+        print("[sweep] " + " ".join(cmd), flush=True)
+        os.makedirs(out, exist_ok=True)
+        with open(os.path.join(out, "log.txt"), "a") as log:
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        if rc != 0:
+            failed.append(name)
+            print(f"[sweep] {name}: exit {rc}, see {out}/log.txt", file=sys.stderr)
+    rows = []
+    for name, _ in default_cases():
+        path = os.path.join(root, name, "summary.toml")
+        if os.path.exists(path):
+            with open(path, "rb") as f:
+                m = tomllib.load(f)
+            rows.append((name, m["preset"], m["Tc_over_T"], m["dy_over_L_mean"], m["dy_over_L_spread"], m["wall_time_s"]))
+    table = os.path.join(root, "summary.csv")
+    with open(table, "w") as f:
+        f.write("case,preset,Tc_over_T,dy_over_L,spread,wall_time_s\n")
+        for r in rows:
+            f.write(",".join(str(v) for v in r) + "\n")
+    print(f"[sweep] {len(rows)} cases in {table}; failed: {failed or 'none'}")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,143 @@
+// Every scallop scene type takes steps from one shared prepared bed.
+#include <doctest/doctest.h>
+
+#include "scallop/case.hpp"
+
+using namespace scallop;
+
+namespace {
+template <class Body, class Part>
+constexpr bool has_part = []<std::size_t... I>(std::index_sequence<I...>) {
+    return (std::is_same_v<std::tuple_element_t<I, decltype(Body::parts)>, Part> || ...);
+}(std::make_index_sequence<Body::part_count>{});
+
+template <class Scene>
+using body_of = std::tuple_element_t<0, decltype(Scene::bodies)>;
+
+// What a scene does not contain it does not compile.
+static_assert(!has_part<body_of<base_swimmer>, rod> && !has_part<body_of<base_swimmer>, mid_body>);
+static_assert(has_part<body_of<rod_swimmer>, rod> && !has_part<body_of<rod_swimmer>, mid_body>);
+static_assert(has_part<body_of<mid_body_swimmer>, mid_body> && !has_part<body_of<mid_body_swimmer>, rod>);
+static_assert(body_of<one_wing_swimmer>::part_count == 1);
+static_assert(std::is_empty_v<tellin::pair_state_t<frictionless_swimmer>>);
+static_assert(!std::is_same_v<base_swimmer, frictionless_swimmer> && !std::is_same_v<base_swimmer, rod_swimmer>);
+
+struct shared_bed {
+    run_config config;
+    preset p = find_preset("ci");
+    geometry g = make_geometry(config, p);
+    std::shared_ptr<stroke> st = make_stroke(config, p);
+    base_swimmer bed;
+    shared_bed() {
+        validate_case(config, p, g, *st);
+        configure(bed, config, p, g, st);
+        prepare(bed, config, p, g, true);
+    }
+};
+const shared_bed& the_bed() {
+    static const shared_bed b;
+    return b;
+}
+
+template <class Scene>
+std::size_t run_variant(const char* name) {
+    const auto& b = the_bed();
+    auto st = make_stroke(b.config, b.p);
+    Scene s;
+    configure(s, b.config, b.p, b.g, st);
+    const std::size_t skipped = copy_bed(b.bed, s);
+    st->start = s.time;
+    std::get<0>(s.bodies).free = true;
+    const auto steps0 = s.step_count;
+    s.run(300);
+    const auto& body = std::get<0>(s.bodies);
+    bool finite = std::isfinite(body.s) && std::isfinite(body.axial_force);
+    for (std::size_t i = 0; i < s.particles.size(); ++i) finite = finite && s.particles.x[i].allFinite() && s.particles.v[i].allFinite();
+    double wing_load = 0;
+    std::apply([&](const auto&... part) { ((wing_load += part.total().force.norm()), ...); }, body.parts);
+    MESSAGE(std::string(name) << ": " << s.particles.size() << " particles (" << skipped << " left out), y = " << body.s
+                 << " m, |F| on parts = " << wing_load << " N, stroke theta = " << st->theta(s.time) * 180 / M_PI);
+    CHECK(s.step_count == steps0 + 300);
+    CHECK(finite);
+    CHECK(wing_load > 0);  // the swimmer is buried and loaded
+    CHECK(s.removed_outside == 0);
+    return skipped;
+}
+}  // namespace
+
+TEST_CASE("the shared ci bed is a settled bed of the expected depth") {
+    const auto& b = the_bed();
+    const auto stats = measure_bed(b.bed, b.g, b.p.diameter);
+    double z_max = 0;
+    for (std::size_t i = 0; i < b.bed.particles.size(); ++i)
+        z_max = std::max(z_max, b.bed.particles.x[i].z() + b.bed.particles.radius[i]);
+    MESSAGE("ci bed: " << b.bed.particles.size() << " particles, phi0 = " << stats.phi << ", Z = " << stats.coordination
+                       << ", top " << z_max << " m, KE ratio " << mean_ke_ratio(b.bed, b.p.diameter));
+    CHECK(z_max <= b.g.height + 1e-12);
+    CHECK(stats.phi > 0.5);
+    CHECK(stats.phi < 0.66);
+    CHECK(mean_ke_ratio(b.bed, b.p.diameter) < 1e-3);
+}
+
+TEST_CASE("every scene variant steps from the shared bed") {
+    CHECK(run_variant<base_swimmer>("base") == 0);  // the bed was prepared around this swimmer
+    CHECK(run_variant<frictionless_swimmer>("frictionless") == 0);
+    run_variant<one_wing_swimmer>("one_wing");
+    CHECK(run_variant<mid_body_swimmer>("mid_body") > 0);  // the extra part displaces particles
+    CHECK(run_variant<rod_swimmer>("rods") > 0);
+}
+
+TEST_CASE("stroke: theta between theta_c and theta_o at constant omega, opening first") {
+    stroke st;
+    st.period = 2;
+    st.start = 1;
+    CHECK(st.theta(0.5) == doctest::Approx(st.theta_c));  // held closed before the start
+    CHECK(st.theta(1.0) == doctest::Approx(st.theta_c));
+    CHECK(st.theta(2.0) == doctest::Approx(st.theta_o));
+    CHECK(st.theta(1.5) == doctest::Approx(50 * M_PI / 180));
+    CHECK(st.theta(2.5) == doctest::Approx(50 * M_PI / 180));
+    CHECK(st.opening(1.2));
+    CHECK_FALSE(st.opening(2.2));
+    CHECK(st.omega() == doctest::Approx(2 * 60 * M_PI / 180 / 2));
+    CHECK(st.rate(2.2) == doctest::Approx(-st.omega()));
+}
+
+TEST_CASE("wing geometry: tips at (S/2 + L sin theta, L cos theta) and mirrored") {
+    base_swimmer s;
+    run_config c;
+    const preset p = find_preset("tiny");
+    auto st = make_stroke(c, p);
+    st->start = 0;
+    configure(s, c, p, make_geometry(c, p), st);
+    auto& body = std::get<0>(s.bodies);
+    const double t = 0.1, theta = st->theta(t), L = 15e-3, S = 11e-3;
+    body.update_pose(t);
+    const auto& right = std::get<0>(body.parts);
+    const auto& left = std::get<1>(body.parts);
+    const tellin::vec3 r_tip = right.origin + right.rotation * tellin::vec3(0, L / 2, 0);
+    const tellin::vec3 l_tip = left.origin + left.rotation * tellin::vec3(0, L / 2, 0);
+    CHECK(r_tip.x() == doctest::Approx(S / 2 + L * std::sin(theta)));
+    CHECK(r_tip.y() == doctest::Approx(L * std::cos(theta)));
+    CHECK(l_tip.x() == doctest::Approx(-S / 2 - L * std::sin(theta)));
+    CHECK(l_tip.y() == doctest::Approx(L * std::cos(theta)));
+    // opening: the right tip moves towards +x, i.e. the wing sweeps backwards (-y at the tip)
+    CHECK(right.velocity_at(r_tip).x() > 0);
+    CHECK(right.velocity_at(r_tip).y() < 0);
+    // the right wing's local +x face is its outer face (away from x = 0)
+    CHECK((right.rotation * tellin::vec3::UnitX()).x() > 0);
+    CHECK((left.rotation * tellin::vec3::UnitX()).x() > 0);  // left wing: local +x is its inner face
+}
+
+TEST_CASE("bad geometry is refused with the numbers") {
+    run_config c;
+    preset p = find_preset("tiny");
+    p.width = 30e-3;
+    CHECK_THROWS_WITH_AS(validate_case(c, p, make_geometry(c, p), *make_stroke(c, p)), doctest::Contains("too small"),
+                         tellin::input_error);
+    c.theta_o_deg = 10;
+    CHECK_THROWS_WITH_AS(validate_case(c, find_preset("tiny"), make_geometry(c, find_preset("tiny")), *make_stroke(c, find_preset("tiny"))),
+                         doctest::Contains("theta_o"), tellin::input_error);
+    CHECK_THROWS_AS(find_preset("huge"), tellin::input_error);
+    CHECK_THROWS_AS(parse_angles("25, abc"), tellin::input_error);
+    CHECK(parse_angles("25, 50,75").size() == 3);
+}
