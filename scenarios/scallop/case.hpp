@@ -251,7 +251,8 @@ inline std::vector<double> per_cycle_displacement(const std::vector<double>& t, 
         return y.back();
     };
     if (t.empty()) return out;
-    for (int k = 1; k * period <= t.back() + 1e-9 * period; ++k) out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
+    // the last sample may fall a fraction of a step short of k T
+    for (int k = 1; k * period <= t.back() + 1e-3 * period; ++k) out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
     return out;
 }
 

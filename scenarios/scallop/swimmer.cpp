@@ -120,7 +120,8 @@ int run_case(const run_config& c, const preset& p) {
     auto& body = std::get<0>(s.bodies);
     body.free = true;
     if (!resumed) std::ofstream(out + "/run_meta.toml") << fmt::format("t_start = {:.17g}\n", t_start);
-    s.initialize();  // re-checks dt against the stroke's speeds
+    if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
+    else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
     const double dt = s.config.dt;
     const std::uint64_t steps = std::uint64_t(std::llround(cycles * st->period / dt));
     const std::uint64_t done0 = std::uint64_t(std::llround((s.time - t_start) / dt));

@@ -141,3 +141,39 @@ TEST_CASE("bad geometry is refused with the numbers") {
     CHECK_THROWS_AS(parse_angles("25, abc"), tellin::input_error);
     CHECK(parse_angles("25, 50,75").size() == 3);
 }
+
+#include <tellin/io/checkpoint.hpp>
+
+#include <filesystem>
+
+TEST_CASE("a swimmer run restarted from its checkpoint continues bit-identically") {
+    const auto& b = the_bed();
+    auto fresh = [&](std::shared_ptr<stroke> st) {
+        auto s = std::make_unique<base_swimmer>();
+        configure(*s, b.config, b.p, b.g, st);
+        return s;
+    };
+    auto st = make_stroke(b.config, b.p);
+    auto a = fresh(st);
+    copy_bed(b.bed, *a);
+    st->start = a->time;
+    std::get<0>(a->bodies).free = true;
+    a->run(200);
+    const auto path = (std::filesystem::temp_directory_path() / "tellin_swimmer_restart.h5").string();
+    tellin::io::write_checkpoint(*a, path, "test");
+    a->run(200);
+    auto st2 = make_stroke(b.config, b.p);
+    st2->start = st->start;
+    auto c = fresh(st2);  // configured as at the start: body held (free = false) until the checkpoint says otherwise
+    tellin::io::read_checkpoint(*c, path, "test");
+    c->run(200);
+    const auto& ba = std::get<0>(a->bodies);
+    const auto& bc = std::get<0>(c->bodies);
+    CHECK(bc.free);
+    CHECK(ba.s == bc.s);
+    CHECK(ba.s_dot == bc.s_dot);
+    bool same = a->particles.size() == c->particles.size();
+    for (std::size_t i = 0; same && i < a->particles.size(); ++i) same = a->particles.x[i] == c->particles.x[i];
+    CHECK(same);
+    std::filesystem::remove(path);
+}

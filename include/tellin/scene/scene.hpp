@@ -322,6 +322,7 @@ public:
                  ar.value(p + "s", b.s);
                  ar.value(p + "s_dot", b.s_dot);
                  ar.value(p + "axial_force", b.axial_force);
+                 ar.value(p + "free", b.free);  // a prescribed body would be moved back to its s(t)
              }()),
              ...);
         }, bodies);
