@@ -177,3 +177,37 @@ TEST_CASE("a swimmer run restarted from its checkpoint continues bit-identically
     CHECK(same);
     std::filesystem::remove(path);
 }
+
+TEST_CASE("extreme swimmer masses (0.012 g, 1370 g) at T = 0.05 s and dt = 1e-5 s stay stable over many strokes") {
+    const auto& b = the_bed();
+    for (double mass : {0.012e-3, 1.37}) {
+        run_config c = b.config;
+        c.mass = mass;
+        c.period = 0.05;
+        c.dt = 1e-5;
+        auto st = make_stroke(c, b.p);
+        base_swimmer s;
+        configure(s, c, b.p, b.g, st);
+        copy_bed(b.bed, s);
+        st->start = s.time;
+        auto& body = std::get<0>(s.bodies);
+        body.free = true;
+        s.initialize();
+        double y_min = 0, y_max = 0;
+        bool finite = true;
+        for (int k = 0; k < 4 * 5000; ++k) {  // 4 cycles, 8 strokes
+            s.step();
+            finite = finite && std::isfinite(body.s) && std::isfinite(body.s_dot);
+            y_min = std::min(y_min, body.s);
+            y_max = std::max(y_max, body.s);
+        }
+        double v_max = 0;
+        for (const auto& v : s.particles.v) v_max = std::max(v_max, v.norm());
+        MESSAGE("m_s = " << mass * 1e3 << " g: y in [" << y_min << ", " << y_max << "] m, final ydot " << body.s_dot
+                         << " m/s, max particle speed " << v_max << " m/s, removed " << s.removed_outside);
+        CHECK(finite);
+        CHECK(std::max(-y_min, y_max) < 0.25 * b.g.width);  // swims, but stays well inside the container
+        CHECK(v_max < 5.0);  // wing tips move at omega L = 0.63 m/s
+        CHECK(s.removed_outside == 0);
+    }
+}
