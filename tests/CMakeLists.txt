@@ -48,3 +48,6 @@ target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
   add_subdirectory(verification)  # defines more tests with tellin_test()
 endif()
+if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
+  add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
+endif()
