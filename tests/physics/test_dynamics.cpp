@@ -126,3 +126,52 @@ TEST_CASE("sphere on an incline: rolls without slip below tan(beta) = 3.5 mu, sl
         }
     }
 }
+
+namespace {
+struct budget_run {
+    real worst = 0, released = 0;
+    frictional_incline::energy_budget e;
+};
+budget_run settle_with_budget(bool moving_wall, real dt) {
+    frictional_incline s;  // frictional, gravity
+    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 12e-3)};
+    s.config.domain = {vec3::Constant(-1e-3), vec3(7e-3, 7e-3, 14e-3)};
+    s.walls = boundary::box_container(box);
+    if (moving_wall) s.walls[1].velocity = vec3(0.02, 0, 0);  // the x_lo wall pushes into the bed
+    s.config.track_energy = true;
+    polydisperse_spheres gen({.seed = 8});
+    insert_random(s.particles, gen, box, 250);
+    s.config.dt = dt;
+    s.initialize();
+    const real b0 = s.energy_balance(), pe0 = s.potential_energy();
+    budget_run out;
+    const int chunk = int(std::lround(1e-3 / dt));
+    for (int k = 0; k < 40; ++k) {
+        s.run(chunk);
+        out.worst = std::max(out.worst, std::abs(s.energy_balance() - b0));
+    }
+    out.released = pe0 - s.potential_energy();
+    out.e = s.energy;
+    return out;
+}
+}  // namespace
+
+TEST_CASE("energy budget closes for a frictional bed settling in a box, and with a moving wall") {
+    for (bool moving_wall : {false, true}) {
+        const auto a = settle_with_budget(moving_wall, 2e-6), b = settle_with_budget(moving_wall, 1e-6);
+        const auto& e = a.e;
+        const real scale = a.released + std::abs(e.prescribed_work);
+        MESSAGE(std::string(moving_wall ? "moving wall" : "static box") << ": PE released " << a.released << " J, dissipated normal "
+                << e.dissipated_normal << " J, tangential " << e.dissipated_tangential << " J, stored tangential "
+                << e.tangential_stored << " J, prescribed work " << e.prescribed_work << " J; worst imbalance "
+                << a.worst / scale << " (dt = 2 us), " << b.worst / scale << " (1 us) of the energy released, order "
+                << std::log2(a.worst / b.worst));
+        CHECK(a.released > 0);
+        CHECK(e.dissipated_normal > 0);
+        CHECK(e.dissipated_tangential > 0);
+        CHECK(a.worst < 1e-3 * scale);
+        CHECK(a.worst > 2.0 * b.worst);  // an integrator error, not a missing term: it falls faster than dt
+        if (moving_wall) CHECK(e.prescribed_work > 0);
+        else CHECK(e.prescribed_work == 0);
+    }
+}

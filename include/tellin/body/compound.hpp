@@ -70,6 +70,7 @@ struct part {
     vec3 omega = vec3::Zero();
     vec3 pivot = vec3::Zero();
     vec3 frame_velocity = vec3::Zero();  // s_dot axis
+    bool frame_free = false;             // s is a free coordinate (its work goes to the body's kinetic energy)
 
     std::array<face_loads, S::face_count> faces{};
 
@@ -127,6 +128,7 @@ private:
         p.omega = r.omega;
         p.pivot = o + r.pivot;
         p.frame_velocity = s_dot * axis;
+        p.frame_free = free;
     }
 };
 

@@ -4,6 +4,7 @@
 // (keyed by particle id across rebuilds) and the last evaluated loads.
 #include <tellin/contact/history.hpp>
 
+#include <array>
 #include <vector>
 
 namespace tellin {
@@ -15,6 +16,7 @@ struct boundary_contacts {
     std::vector<vec3> force;         // on the particle (N), per candidate
     std::vector<vec3> moment;        // on the boundary about its origin (N m), bodies only
     std::vector<std::int8_t> face;   // face of the contact, bodies only
+    std::vector<std::array<real, 4>> energy;  // energy-budget terms of the last step (when tracked)
 
     [[nodiscard]] std::size_t size() const { return particle.size(); }
     void resize_loads(std::size_t m, bool with_faces) {

@@ -85,7 +85,22 @@ public:
         real safe_fraction = 0.1;         // of the collision time, see contact/time_step.hpp
         bool allow_unsafe_dt = false;
         real characteristic_speed = 0;    // m/s, impact/boundary speed for the time-step check
+        bool track_energy = false;        // accumulate the energy budget (a few % slower)
     };
+
+    /// Energy budget (J), accumulated each step when config.track_energy:
+    ///   kinetic (particles and free bodies) + potential + normal elastic +
+    ///   tangential elastic + dissipated (normal, tangential) - work of the
+    ///   prescribed boundary motions = constant, to round-off plus the
+    ///   integrator's error (powers use the velocities of the force evaluation).
+    struct energy_budget {
+        real dissipated_normal = 0;      // sum of (F_n - F_el) xi_dot dt: viscous term and clamp
+        real dissipated_tangential = 0;  // -F_t . v_t dt not stored in the tangential springs (damping, slip)
+        real tangential_stored = 0;      // sum of k_t |delta|^2 / 2 over open contacts
+        real prescribed_work = 0;        // sum of F . v_prescribed dt done by moving walls and prescribed parts
+        real tangential_work = 0;        // sum of -F_t . v_t dt (kept to split the tangential terms)
+    };
+    energy_budget energy{};
 
     law_type law{};
     pp_friction friction_pp{};
@@ -212,6 +227,18 @@ public:
         });
         return e;
     }
+    /// Kinetic energy of the free coordinates of the bodies.
+    [[nodiscard]] real body_kinetic_energy() const {
+        real e = 0;
+        std::apply([&](const auto&... b) { ((e += b.free ? real(0.5) * b.mass * b.s_dot * b.s_dot : real(0)), ...); }, bodies);
+        return e;
+    }
+    /// The conserved sum of the energy budget (see energy_budget).
+    [[nodiscard]] real energy_balance() const {
+        return kinetic_energy() + body_kinetic_energy() + potential_energy() + elastic_energy() + energy.tangential_stored +
+               energy.dissipated_normal + energy.dissipated_tangential - energy.prescribed_work;
+    }
+
     /// Number of touching particle pairs.
     [[nodiscard]] std::size_t pair_contact_count() const {
         std::size_t c = 0;
@@ -280,6 +307,11 @@ public:
         ar.value("time", time);
         ar.value("step", step_count);
         ar.value("removed_outside", removed_outside);
+        ar.value("energy/dissipated_normal", energy.dissipated_normal);
+        ar.value("energy/dissipated_tangential", energy.dissipated_tangential);
+        ar.value("energy/tangential_stored", energy.tangential_stored);
+        ar.value("energy/prescribed_work", energy.prescribed_work);
+        ar.value("energy/tangential_work", energy.tangential_work);
         particle_id next = particles.next_id();
         ar.value("next_id", next);
         std::uint64_t n_local = particles.local_count();
@@ -560,6 +592,10 @@ private:
 
     void compute_forces(real dt) {
         double t0 = omp_get_wtime();
+        if (config.track_energy) {
+            previous_force_ = particles.f;
+            if constexpr (has_rotation) previous_torque_ = particles.rot.t;
+        }
         pair_pass(dt);
         gather_pass();
         double t1 = omp_get_wtime();
@@ -567,7 +603,59 @@ private:
         for (std::size_t w = 0; w < walls.size(); ++w) wall_pass(walls[w], wall_contacts_[w], dt);
         for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
         std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
+        if (config.track_energy) accumulate_energy();
         timers.boundaries += omp_get_wtime() - t1;
+    }
+
+    // Velocity of particle i at the time of the force evaluation, for the
+    // energy budget only. Velocity Verlet evaluates forces at x(t + dt) with
+    // the half-step velocity; sampling powers with it would make the budget
+    // first order in dt. The previous acceleration completes the half kick
+    // to second order; compute_forces
+    // keeps a copy of it while the budget is tracked.
+    [[nodiscard]] vec3 energy_velocity(std::size_t i) const {
+        const auto& P = particles;
+        return P.v[i] + (velocity_lag * config.dt * P.inv_mass[i]) * previous_force_[i];
+    }
+    [[nodiscard]] vec3 energy_spin(std::size_t i) const {
+        if constexpr (has_rotation) {
+            const auto& P = particles;
+            return P.rot.w[i] + (velocity_lag * config.dt * P.rot.inv_inertia[i]) * previous_torque_[i];
+        } else {
+            return vec3::Zero();
+        }
+    }
+    static constexpr real velocity_lag = std::is_same_v<Int, integrate::velocity_verlet> ? real(0.5) : real(0);
+
+    template <class H>
+    static real tangential_energy(const normal_force& fn, const H& h) {
+        if constexpr (std::is_same_v<H, vec3>) return real(0.5) * fn.tangential_stiffness * h.squaredNorm();
+        else return 0;
+    }
+
+    // Serial, fixed-order sums of the per-contact terms of this evaluation.
+    void accumulate_energy() {
+        real dn = 0, wt = 0, et = 0, wb = 0;
+        for (const auto& e : pair_energy_) {
+            dn += e[0];
+            wt += e[1];
+            et += e[2];
+        }
+        auto add = [&](const auto& bc) {
+            for (const auto& e : bc.energy) {
+                dn += e[0];
+                wt += e[1];
+                et += e[2];
+                wb += e[3];
+            }
+        };
+        for (const auto& bc : wall_contacts_) add(bc);
+        for_each_part([&](auto&, auto& bc, auto&) { add(bc); });
+        energy.dissipated_normal += dn;
+        energy.tangential_work += wt;
+        energy.dissipated_tangential += wt - (et - energy.tangential_stored);
+        energy.tangential_stored = et;
+        energy.prescribed_work += wb;
     }
 
     void pair_pass(real dt) {
@@ -575,6 +663,8 @@ private:
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const std::size_t m = list_.size();
+        const bool track = config.track_energy;
+        if (track) pair_energy_.assign(m, {0, 0, 0});
         #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const index_t i = fi[k], j = se[k];
@@ -602,10 +692,21 @@ private:
             const real vn = v_rel.dot(n);
             const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
             vec3 force = fn.total * n;
+            // energy terms use the velocity at the time of the forces (see energy_velocity)
+            [[maybe_unused]] vec3 v_e = vec3::Zero();
+            if (track) {
+                v_e = energy_velocity(i) - energy_velocity(j);
+                if constexpr (has_rotation) v_e -= (ai * energy_spin(i) + aj * energy_spin(j)).cross(n);
+                pair_energy_[k][0] = (fn.total - fn.elastic) * (-v_e.dot(n)) * dt;
+            }
             if constexpr (pp_friction::has_friction) {
                 const vec3 vt = v_rel - vn * n;
                 const vec3 ft = friction_pp.tangential(fn, contact_frame{n, xi, r_eff, m_eff}, vt, dt, pair_history_[k]);
                 force += ft;
+                if (track) {
+                    pair_energy_[k][1] = -ft.dot(v_e) * dt;
+                    pair_energy_[k][2] = tangential_energy(fn, pair_history_[k]);
+                }
                 const vec3 c = n.cross(ft);
                 pair_torque_i_[k] = -ai * c;
                 pair_torque_j_[k] = -aj * c;
@@ -645,7 +746,8 @@ private:
     // velocity at the contact point. Adds the load to particle i and returns
     // the force on the particle.
     template <class Friction, class H>
-    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt, H& hist) {
+    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt, H& hist,
+                          const vec3& v_prescribed, std::array<real, 4>* e) {
         auto& P = particles;
         const real xi = P.radius[i] - dist;
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
@@ -654,12 +756,23 @@ private:
         const real vn = v_rel.dot(n);
         const normal_force fn = law.normal(xi, -vn, P.radius[i], P.mass[i]);
         vec3 force = fn.total * n;
+        [[maybe_unused]] vec3 v_e = vec3::Zero();
+        if (e) {
+            v_e = energy_velocity(i) - v_b;
+            if constexpr (has_rotation) v_e -= a * energy_spin(i).cross(n);
+            *e = {(fn.total - fn.elastic) * (-v_e.dot(n)) * dt, 0, 0, 0};
+        }
         if constexpr (Friction::has_friction) {
             const vec3 vt = v_rel - vn * n;
             const vec3 ft = fr.tangential(fn, contact_frame{n, xi, P.radius[i], P.mass[i]}, vt, dt, hist);
             force += ft;
+            if (e) {
+                (*e)[1] = -ft.dot(v_e) * dt;
+                (*e)[2] = tangential_energy(fn, hist);
+            }
             P.rot.t[i] -= a * n.cross(ft);
         }
+        if (e) (*e)[3] = force.dot(v_prescribed) * dt;
         P.f[i] += force;
         return force;
     }
@@ -668,6 +781,8 @@ private:
     void wall_pass(const boundary::plane& wall, BC& bc, real dt) {
         auto& P = particles;
         const std::size_t m = bc.size();
+        const bool track = config.track_energy;
+        if (track) bc.energy.assign(m, {0, 0, 0, 0});
         #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
@@ -677,7 +792,8 @@ private:
                 if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
                 continue;
             }
-            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k]);
+            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k], wall.velocity,
+                                           track ? &bc.energy[k] : nullptr);
         }
     }
 
@@ -686,6 +802,8 @@ private:
         auto& P = particles;
         const std::size_t m = bc.size();
         const mat3 rt = part.rotation.transpose();
+        const bool track = config.track_energy;
+        if (track) bc.energy.assign(m, {0, 0, 0, 0});
         #pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
@@ -699,7 +817,11 @@ private:
             }
             const vec3 n = part.rotation * s.normal;
             const vec3 point = P.x[i] - s.distance * n;
-            const vec3 f = boundary_contact(friction_pb, i, n, s.distance, part.velocity_at(point), dt, bc.history[k]);
+            const vec3 v_b = part.velocity_at(point);
+            // the free coordinate's share of v_b exchanges energy with the body, not with the outside
+            const vec3 v_prescribed = part.frame_free ? vec3(v_b - part.frame_velocity) : v_b;
+            const vec3 f = boundary_contact(friction_pb, i, n, s.distance, v_b, dt, bc.history[k], v_prescribed,
+                                            track ? &bc.energy[k] : nullptr);
             bc.force[k] = f;
             bc.moment[k] = (point - part.origin).cross(-f);
             bc.face[k] = std::int8_t(s.face);
@@ -723,6 +845,8 @@ private:
     neighbor::verlet_list list_;
     contact_history<pair_history_type> pair_history_;
     std::vector<vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<std::array<real, 3>> pair_energy_;
+    std::vector<vec3> previous_force_, previous_torque_;  // energy budget only  // per entry: dissipated normal, tangential work, stored tangential
     std::vector<boundary_contacts<wall_history_type>> wall_contacts_;
     std::vector<vec3> wall_ref_;
     std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
