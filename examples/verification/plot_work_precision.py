@@ -162,7 +162,7 @@ def main():
     w = L.append
     w("# Work-precision study at contact level")
     w("")
-    w("Regenerate (about 15 s of run time, then the plots and this file):")
+    w("Regenerate (about 10 s of run time after the build, then the plots and this file):")
     w("")
     w("```sh")
     w(REGENERATE)
@@ -191,10 +191,14 @@ def main():
     w("* **wall time per collision**: the scene steps one collision takes (contact plus one step), on batches of "
       "copies of the prepared scene; median of 9 batches of at least 5 ms each.")
     w("")
+    fast = refs[-1]
+    n400 = series(visco, INTEGRATORS[0], fast["speed"])[-1]
     w("**Reference**: `tellin::simulate_head_on` (classical RK4 on the contact ODE, "
       "`include/tellin/contact/restitution.hpp`) at t_c / 100000. Cross-check: both scene integrators at "
-      "t_c / 20000 agree with it to the deviations below (first order in dt, see the orders), so the "
-      "reference is converged well below the errors studied here.")
+      "t_c / 20000 deviate from it by the amounts below, which continue the sweep's first-order trend "
+      f"(e.g. duration at {fast['speed'] * 1e3:g} mm/s: {fmt_e(n400['err_duration'])} at N = 400, "
+      f"x 400/20000 = {fmt_e(n400['err_duration'] * 400 / 20000)}, measured "
+      f"{fmt_e(fast['vv20000_err_duration'])}), so the reference is converged far below the errors studied here.")
     w("")
     w("| speed (mm/s) | t_c (s) | e | duration (s) | max overlap (m) | VV at t_c/20000: dev. e / duration / overlap "
       "| SE at t_c/20000 |")
@@ -228,6 +232,10 @@ def main():
             w(f"| {integ} | {v * 1e3:g} | " + " | ".join(cells) + " |")
         cells = [f"{orders[('elastic', integ, 4e-3, q)]:.2f}" for q, _ in QUANTITIES]
         w(f"| {integ} | 4, elastic control (A = 0) | " + " | ".join(cells) + " |")
+    w("")
+    w("The restitution error is small and irregular at low speed (below 1e-4 for N >= 30 at 0.4 mm/s; it depends "
+      "on where the contact starts and ends within a step), so its slope there means little; the duration and "
+      "overlap errors are smooth.")
     w("")
     mean_p = {integ: np.mean([orders[("visco", integ, v, q)] for v in speeds for q in ("err_duration", "err_overlap")])
               for integ in INTEGRATORS}
@@ -309,6 +317,29 @@ def main():
           "and the first-order error comes from the dissipative force. "
           + (f"For comparison, the elastic control reaches 1e-3 in every quantity from N = "
              f"{el['steps_per_collision']:.1f} on (second order)." if el else ""))
+    # The paper's own step, dt = 1e-5 s (section 2), on the same collisions: N = t_c / dt per speed and
+    # the errors interpolated (log-log in N) from the sweep.
+    dt_paper = 1e-5
+    w("")
+    w(f"**The paper's dt = {dt_paper:g} s** on these d = 1 mm collisions (velocity Verlet; errors interpolated "
+      "log-log in N from the sweep; the paper's smallest spheres, d = 0.88 mm, have slightly shorter t_c):")
+    w("")
+    w("| speed (mm/s) | N = t_c / dt | e | duration | max overlap |")
+    w("|---|---|---|---|---|")
+    for r in refs:
+        n = r["t_c"] / dt_paper
+        s_ = series(visco, INTEGRATORS[0], r["speed"])
+        ns = np.log([x["steps_per_collision"] for x in s_])
+        cells = []
+        for q, _ in QUANTITIES:
+            errs = [x[q] for x in s_]
+            if ns[0] <= math.log(n) <= ns[-1] and all(e < 0 for e in errs):
+                cells.append(fmt_e(-math.exp(np.interp(math.log(n), ns, np.log([-e for e in errs])))))
+            elif ns[0] <= math.log(n) <= ns[-1]:
+                cells.append(f"{fmt_e(np.interp(math.log(n), ns, errs))} (linear)")
+            else:
+                cells.append("outside the sweep")
+        w(f"| {r['speed'] * 1e3:g} | {n:.1f} | " + " | ".join(cells) + " |")
     w("")
     w("## Cost per step")
     w("")
@@ -317,7 +348,7 @@ def main():
       "step for both policies). In a two-sphere scene nearly all of it is OpenMP: each of the step's "
       "`#pragma omp parallel for ... if (parallel_worth(n))` loops (integrate begin/end, `needs_rebuild`, pair "
       "pass, gather pass) still enters the OpenMP runtime when the `if` is false, about 1 us each on this "
-      "machine (perf: libgomp and the kernel's futex paths take about 90 % of the samples). In a bed of "
+      "machine (perf: libgomp and the kernel calls it makes take about 85 % of the samples). In a bed of "
       "10^4-10^5 particles this is negligible, and the ranking of the schemes does not depend on it.")
     w("")
     w("## Data")

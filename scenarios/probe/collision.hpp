@@ -15,6 +15,10 @@
 //     v1 = speed (sin(theta) t - cos(theta) n)
 // and is placed so that it touches first at entry_phase x dt (a fixed,
 // arbitrary phase of the first step, the same for every dt).
+// n and t are the frame of the first touch. A wall's normal stays fixed; the
+// line of centres of two spheres turns during an oblique contact (by about
+// v_t t_c / (R1 + R2)), so there part of the normal impulse shows along t
+// (a frictionless d = 1 mm pair at 30 deg, 4 mm/s, paper law: V_s'/V_s = 1.0017).
 //
 // Measured (crossings interpolated as in tests/physics/test_impact.cpp):
 //   contact duration  from the linearly interpolated zero crossings of the overlap

@@ -85,7 +85,7 @@ void add_options(app::options& opt, probe_config& c) {
 }
 
 /// Non-physical values are errors that name the value (input_error -> exit 2).
-void validate(const probe_config& c, const app::options& opt) {
+void validate(const probe_config& c, app::options& opt) {
     require_positive("E", c.youngs);
     if (!(c.poisson > -1 && c.poisson < 0.5)) fail("nu = {} must be in (-1, 0.5)", c.poisson);
     require_non_negative("A", c.dissipation);
@@ -97,7 +97,9 @@ void validate(const probe_config& c, const app::options& opt) {
     if (!(c.angle >= 0 && c.angle < 90)) fail("angle = {} deg must be in [0, 90)", c.angle);
     if (!std::isfinite(c.spin)) fail("spin = {} rad/s is not finite", c.spin);
     require_non_negative("at-speed", c.at_speed);
-    auto& cli = const_cast<app::options&>(opt).cli();
+    // --dt and --restitution have sentinel defaults (-1 = not given); given
+    // explicitly, even as -1, they must be physical.
+    auto& cli = opt.cli();
     if (cli.count("--dt") > 0 || c.dt != unset) require_positive("dt", c.dt);
     if (cli.count("--restitution") > 0 || c.restitution != unset)
         if (!(c.restitution > 0 && c.restitution <= 1)) fail("restitution = {} must be in (0, 1]", c.restitution);
