@@ -24,7 +24,7 @@ import numpy as np  # noqa: E402
 
 QUANTITIES = [("err_restitution", "restitution e"), ("err_duration", "contact duration"),
               ("err_overlap", "max overlap")]
-INTEGRATORS = ["velocity_verlet", "symplectic_euler"]
+INTEGRATORS = ["velocity_verlet", "symplectic_euler", "velocity_verlet_predictor"]
 TARGET = 1e-3  # relative error asked for in every quantity
 
 REGENERATE = ("cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && "
@@ -103,7 +103,8 @@ def main():
     # ---- plots --------------------------------------------------------
     colors = plt.cm.viridis(np.linspace(0, 0.85, len(speeds)))
     style = {"velocity_verlet": dict(ls="-", marker="o", ms=4, mfc="none"),
-             "symplectic_euler": dict(ls="--", marker="x", ms=5)}
+             "symplectic_euler": dict(ls="--", marker="x", ms=5),
+             "velocity_verlet_predictor": dict(ls=":", marker="s", ms=4)}
     for xkey, fname, xlabel in [("wall_time_s", "work_precision_cost.png", "wall time per collision (s)"),
                                 ("steps_per_collision", "work_precision_steps.png", "steps per collision N = t_c / dt")]:
         fig, axes = plt.subplots(1, 3, figsize=(15, 4.6), sharey=True)
@@ -215,7 +216,8 @@ def main():
     w("")
     w("![error vs steps per collision](work_precision_steps.png)")
     w("")
-    w("Circles/solid: velocity Verlet; crosses/dashed: symplectic Euler (they lie on top of each other, see below). "
+    w("Circles/solid: velocity Verlet; crosses/dashed: symplectic Euler (they lie on top of each other, see below); "
+      "squares/dotted: velocity Verlet with the predicted force velocity (`velocity_verlet_predictor`). "
       "Grey: elastic control (A_gamma = 0) at 4 mm/s against the analytic Hertz solution. Red dotted: 1e-3.")
     w("")
     w("## Observed order of convergence")
@@ -240,8 +242,10 @@ def main():
     mean_p = {integ: np.mean([orders[("visco", integ, v, q)] for v in speeds for q in ("err_duration", "err_overlap")])
               for integ in INTEGRATORS}
     w(f"Mean order of duration and overlap over the four speeds: velocity Verlet {mean_p['velocity_verlet']:.2f}, "
-      f"symplectic Euler {mean_p['symplectic_euler']:.2f}. **Both schemes converge at first order on the "
-      "viscoelastic law and at second order on the elastic one.**")
+      f"symplectic Euler {mean_p['symplectic_euler']:.2f}, velocity Verlet with predicted force velocity "
+      f"{mean_p['velocity_verlet_predictor']:.2f}. **Plain velocity Verlet and symplectic Euler converge at first "
+      "order on the viscoelastic law and at second order on the elastic one; the predictor restores second "
+      "order on the viscoelastic law** (it was added after this study found the cause below).")
     w("")
     w("### Why: the two policies are one scheme, and the dissipative force lags by dt/2")
     w("")
@@ -310,8 +314,9 @@ def main():
         w("")
         el = cheapest(series(elastic, INTEGRATORS[0], 4e-3))
         e_lo, e_hi = refs[0]["restitution"], refs[-1]["restitution"]
-        w(f"The least cost is {fastest[0]} at N = {fastest[1]:.0f}, but only by timing noise: both policies "
-          "take the same steps with the same trajectory, so they need the same N and cost the same. "
+        w(f"The least cost is {fastest[0]} at N = {fastest[1]:.0f}. velocity_verlet and symplectic_euler "
+          "take the same steps with the same trajectory, so they need the same N and cost the same; the predictor "
+          "costs one more pass over the particles per step and needs fewer steps for the same error. "
           "Per speed, N* grows with the speed because the dissipation grows with it "
           f"(e = {e_lo:.3f} at {refs[0]['speed'] * 1e3:g} mm/s, {e_hi:.3f} at {refs[-1]['speed'] * 1e3:g} mm/s) "
           "and the first-order error comes from the dissipative force. "

@@ -1,6 +1,6 @@
 // Work-precision study at contact level (docs/verification/work_precision.md).
 //
-// For each integrator policy (velocity_verlet, symplectic_euler) and time
+// For each integrator policy (velocity_verlet, symplectic_euler, velocity_verlet_predictor) and time
 // steps dt = t_c / N, N from 10 to 400 (17 values, log-spaced), a
 // viscoelastic Hertz sphere-sphere impact (eqs. 2.1-2.2, paper table 1:
 // d = 1 mm, rho = 1050 kg/m^3, E = 1 MPa, nu = 0.34, A_gamma = 1.63e-5 s) at
@@ -27,6 +27,7 @@
 #include <tellin/app/options.hpp>
 #include <tellin/contact/restitution.hpp>
 #include <tellin/integrate/symplectic_euler.hpp>
+#include <tellin/integrate/velocity_verlet_predictor.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 
@@ -235,6 +236,7 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         sweep<integrate::velocity_verlet>(cfg, "viscoelastic", law, speeds, refs, ns, out);
         sweep<integrate::symplectic_euler>(cfg, "viscoelastic", law, speeds, refs, ns, out);
+        sweep<integrate::velocity_verlet_predictor>(cfg, "viscoelastic", law, speeds, refs, ns, out);
         // Control: the elastic law (A_gamma = 0) against the analytic Hertz
         // solution (e = 1, t_c and xi_max of hertz_viscoelastic, whose
         // constant 2 sqrt(pi) Gamma(7/5) / Gamma(9/10) is exact), at 4 mm/s.
@@ -247,6 +249,7 @@ int main(int argc, char** argv) {
             {1.0, elastic.collision_time(e4.r_eff, e4.m_eff, 4e-3), elastic.max_overlap(e4.r_eff, e4.m_eff, 4e-3)}};
         sweep<integrate::velocity_verlet>(cfg, "elastic", elastic, {4e-3}, exact, ns, out);
         sweep<integrate::symplectic_euler>(cfg, "elastic", elastic, {4e-3}, exact, ns, out);
+        sweep<integrate::velocity_verlet_predictor>(cfg, "elastic", elastic, {4e-3}, exact, ns, out);
         std::fclose(out);
         fmt::print("wrote {} and {}_reference.csv ({:.1f} s)\n", cfg.out, stem, seconds_since(t0));
         return 0;

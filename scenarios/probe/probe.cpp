@@ -19,6 +19,7 @@
 #include <tellin/app/options.hpp>
 #include <tellin/contact/restitution.hpp>
 #include <tellin/integrate/symplectic_euler.hpp>
+#include <tellin/integrate/velocity_verlet_predictor.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/linear_spring_dashpot.hpp>
@@ -62,7 +63,7 @@ struct probe_config {
 void add_options(app::options& opt, probe_config& c) {
     opt.add("law", c.law, "normal contact law: hertz_viscoelastic (eqs 2.1-2.2) | linear_spring_dashpot");
     opt.add("friction", c.friction, "friction: mindlin_coulomb (eqs 2.3-2.5) | frictionless");
-    opt.add("integrator", c.integrator, "velocity_verlet | symplectic_euler");
+    opt.add("integrator", c.integrator, "velocity_verlet | symplectic_euler | velocity_verlet_predictor");
     opt.add("E", c.youngs, "Young's modulus E (Pa), > 0 (Hertz)");
     opt.add("nu", c.poisson, "Poisson ratio nu, in (-1, 0.5) (Hertz)");
     opt.add("A", c.dissipation, "dissipation constant A_gamma (s) of eq. (2.2), >= 0 (Hertz)");
@@ -209,7 +210,8 @@ template <class Law, class Friction>
 int pick_integrator(const probe_config& c) {
     if (c.integrator == "velocity_verlet") return run<Law, Friction, integrate::velocity_verlet>(c);
     if (c.integrator == "symplectic_euler") return run<Law, Friction, integrate::symplectic_euler>(c);
-    fail("integrator = '{}' is unknown (valid: velocity_verlet, symplectic_euler)", c.integrator);
+    if (c.integrator == "velocity_verlet_predictor") return run<Law, Friction, integrate::velocity_verlet_predictor>(c);
+    fail("integrator = '{}' is unknown (valid: velocity_verlet, symplectic_euler, velocity_verlet_predictor)", c.integrator);
 }
 template <class Law>
 int pick_friction(const probe_config& c) {

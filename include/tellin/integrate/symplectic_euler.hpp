@@ -1,7 +1,11 @@
 #pragma once
-// Semi-implicit (symplectic) Euler: v += a dt, then x += v dt. First order
-// and the cheapest scheme; kept as the comparison point for the
-// accuracy-against-cost study.
+// Semi-implicit (symplectic) Euler: v += a dt, then x += v dt, forces at the
+// new x with the new v. Note: this is kick-drift leapfrog, so its positions
+// are those of velocity Verlet started from v(0) + a(0) dt/2: the stored
+// velocity is the half-step one, and the trajectory error against a given
+// v(0) is first order (tests/unit/test_bodies.cpp). Kept as the simplest
+// comparison point; velocity_verlet_predictor is the scheme that differs in
+// accuracy for damped contacts.
 #include <tellin/integrate/concepts.hpp>
 
 namespace tellin::integrate {

@@ -27,6 +27,7 @@
 #include <tellin/contact/time_step.hpp>
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
+#include <tellin/integrate/velocity_verlet_predictor.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
 #include <tellin/scene/fields.hpp>
@@ -592,6 +593,7 @@ private:
 
     void compute_forces(real dt) {
         double t0 = omp_get_wtime();
+        prepare_force_velocities(dt);
         if (config.track_energy) {
             previous_force_ = particles.f;
             if constexpr (has_rotation) previous_torque_ = particles.rot.t;
@@ -614,18 +616,37 @@ private:
     // to second order; compute_forces
     // keeps a copy of it while the budget is tracked.
     [[nodiscard]] vec3 energy_velocity(std::size_t i) const {
-        const auto& P = particles;
-        return P.v[i] + (velocity_lag * config.dt * P.inv_mass[i]) * previous_force_[i];
+        if constexpr (velocity_lag == 0) return force_v_[i];
+        else return particles.v[i] + (velocity_lag * config.dt * particles.inv_mass[i]) * previous_force_[i];
     }
     [[nodiscard]] vec3 energy_spin(std::size_t i) const {
-        if constexpr (has_rotation) {
-            const auto& P = particles;
-            return P.rot.w[i] + (velocity_lag * config.dt * P.rot.inv_inertia[i]) * previous_torque_[i];
-        } else {
-            return vec3::Zero();
+        if constexpr (!has_rotation) return vec3::Zero();
+        else if constexpr (velocity_lag == 0) return force_w_[i];
+        else return particles.rot.w[i] + (velocity_lag * config.dt * particles.rot.inv_inertia[i]) * previous_torque_[i];
+    }
+    // velocity Verlet's force velocity lags by dt/2; the predictor and
+    // symplectic Euler evaluate with the velocity of the force's time
+    static constexpr real velocity_lag = std::is_same_v<Int, integrate::velocity_verlet> ? real(0.5) : real(0);
+
+    // The velocities the contact laws see: the stored ones, or for an
+    // integrator that predicts them, v + a dt/2 with the previous a.
+    void prepare_force_velocities(real dt) {
+        const auto& P = particles;
+        force_v_ = P.v.data();
+        if constexpr (has_rotation) force_w_ = P.rot.w.data();
+        if constexpr (integrate::predicts_velocity_v<Int>) {
+            const std::size_t n = P.size();
+            predicted_v_.resize(n);
+            if constexpr (has_rotation) predicted_w_.resize(n);
+            #pragma omp parallel for schedule(static) if (parallel_worth(n))
+            for (std::size_t i = 0; i < n; ++i) {
+                predicted_v_[i] = P.v[i] + (real(0.5) * dt * P.inv_mass[i]) * P.f[i];
+                if constexpr (has_rotation) predicted_w_[i] = P.rot.w[i] + (real(0.5) * dt * P.rot.inv_inertia[i]) * P.rot.t[i];
+            }
+            force_v_ = predicted_v_.data();
+            if constexpr (has_rotation) force_w_ = predicted_w_.data();
         }
     }
-    static constexpr real velocity_lag = std::is_same_v<Int, integrate::velocity_verlet> ? real(0.5) : real(0);
 
     template <class H>
     static real tangential_energy(const normal_force& fn, const H& h) {
@@ -685,10 +706,10 @@ private:
             const real xi = rsum - dist;
             const real r_eff = P.radius[i] * P.radius[j] / rsum;
             const real m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-            vec3 v_rel = P.v[i] - P.v[j];
+            vec3 v_rel = force_v_[i] - force_v_[j];
             [[maybe_unused]] const real ai = P.radius[i] - real(0.5) * xi;
             [[maybe_unused]] const real aj = P.radius[j] - real(0.5) * xi;
-            if constexpr (has_rotation) v_rel -= (ai * P.rot.w[i] + aj * P.rot.w[j]).cross(n);
+            if constexpr (has_rotation) v_rel -= (ai * force_w_[i] + aj * force_w_[j]).cross(n);
             const real vn = v_rel.dot(n);
             const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
             vec3 force = fn.total * n;
@@ -751,8 +772,8 @@ private:
         auto& P = particles;
         const real xi = P.radius[i] - dist;
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
-        vec3 v_rel = P.v[i] - v_b;
-        if constexpr (has_rotation) v_rel -= a * P.rot.w[i].cross(n);
+        vec3 v_rel = force_v_[i] - v_b;
+        if constexpr (has_rotation) v_rel -= a * force_w_[i].cross(n);
         const real vn = v_rel.dot(n);
         const normal_force fn = law.normal(xi, -vn, P.radius[i], P.mass[i]);
         vec3 force = fn.total * n;
@@ -846,7 +867,10 @@ private:
     contact_history<pair_history_type> pair_history_;
     std::vector<vec3> pair_force_, pair_torque_i_, pair_torque_j_;
     std::vector<std::array<real, 3>> pair_energy_;
-    std::vector<vec3> previous_force_, previous_torque_;  // energy budget only  // per entry: dissipated normal, tangential work, stored tangential
+    std::vector<vec3> previous_force_, previous_torque_;  // energy budget only
+    std::vector<vec3> predicted_v_, predicted_w_;         // predicting integrators only
+    const vec3* force_v_ = nullptr;                       // velocities the contact laws see
+    const vec3* force_w_ = nullptr;  // per entry: dissipated normal, tangential work, stored tangential
     std::vector<boundary_contacts<wall_history_type>> wall_contacts_;
     std::vector<vec3> wall_ref_;
     std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
