@@ -67,9 +67,9 @@ TEST_CASE("stiff beds settling: E x 10, 100, 1000 stable at the proposed step, 2
 TEST_CASE("largest stable step: how far beyond the check's limit a bed settling under gravity survives") {
     // Informative: the check's limit against the step at which the bed first
     // goes unstable (energy rise or NaN), for each stiffness.
-    for (real factor : {1.0, 100.0}) {
+    for (real factor : {1.0, 10.0, 100.0, 1000.0}) {
         real largest = 0;
-        for (real mult : {1.0, 2.0, 4.0, 8.0, 16.0}) {
+        for (real mult : {1.0, 1.5, 2.0, 3.0, 4.0, 8.0}) {
             frictional_bed s;
             settled_bed(s, 1e6 * factor);
             s.run(0);
@@ -77,10 +77,10 @@ TEST_CASE("largest stable step: how far beyond the check's limit a bed settling 
             s.config.allow_unsafe_dt = true;
             real rise = 0;
             s.initialize();
-            if (!stays_stable(s, 0.03, rise)) break;
+            if (!stays_stable(s, 0.02, rise)) break;
             largest = mult;
         }
-        MESSAGE("E = " << factor << " MPa: bed settling under gravity stable up to " << largest << " x the check's limit (tested 1, 2, 4, 8, 16)");
+        MESSAGE("E = " << factor << " MPa: bed settling under gravity stable up to " << largest << " x the check's limit (tested 1, 1.5, 2, 3, 4, 8)");
         CHECK(largest >= 1);
     }
 }
