@@ -1,0 +1,191 @@
+// tellin-bench: the dense-bed throughput benchmark (issue "Performance").
+//
+// The canonical scene of ../shared/bench/lammps: N polydisperse spheres
+// (d = 1.0 mm +/- 0.12 mm, rho = 1050 kg/m^3), the paper's contact law,
+// friction mu (0.4 or 0), a box of side L = floor(80 d sqrt(N/128000) /
+// 1.15 mm) x 1.15 mm with frictional walls (x, y, bottom), gravity, dt = 1e-5 s.
+// The bed is settled by tellin (a simple-cubic lattice of spacing 1.15 mm
+// with random velocities +/- 0.05 m/s, 20000 steps, as the LAMMPS script
+// does) or read from a LAMMPS data file (--lammps-data), so both codes time
+// the same particles. After --warmup steps, --steps steps are timed.
+//
+//   tellin-bench --n 32000 --threads 2 --mu 0.4
+//   tellin-bench --lammps-data /tmp/lmp_bench/N32000_mu0.4.data --threads 1
+//
+// Prints particle-steps/s, the split of the step time, bytes per particle,
+// and one machine-readable line: particle_steps_per_s=<number>.
+#include <tellin/app/options.hpp>
+#include <tellin/app/progress.hpp>
+#include <tellin/friction/frictionless.hpp>
+#include <tellin/particles/generator.hpp>
+#include <tellin/plugins/hertz_viscoelastic.hpp>
+#include <tellin/plugins/mindlin_coulomb.hpp>
+#include <tellin/scene/scene.hpp>
+
+#include <omp.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+using namespace tellin;
+
+namespace {
+using frictional_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
+using frictionless_bed = rebind_friction_t<frictional_bed, friction::frictionless>;
+
+struct config {
+    std::int64_t n = 32000;
+    double mu = 0.4;
+    int threads = 0;  // 0 = OpenMP default
+    std::int64_t steps = 2000, warmup = 500, settle = 20000;
+    std::int64_t seed = 12345;
+    std::string lammps_data;
+    std::string table;  // append a row to this CSV
+};
+
+/// Read positions, radii (diameter / 2) and velocities of an `atom_style sphere`
+/// LAMMPS data file ("Atoms # sphere": id type diameter density x y z ...).
+struct lammps_bed {
+    std::vector<vec3> x, v;
+    std::vector<double> r;
+    double box = 0;
+};
+lammps_bed read_lammps_data(const std::string& path) {
+    std::ifstream in(path);
+    if (!in) throw io_error(fmt::format("cannot open LAMMPS data file '{}'", path));
+    lammps_bed bed;
+    std::string line;
+    std::size_t atoms = 0;
+    std::map<long, std::size_t> index;
+    while (std::getline(in, line)) {
+        std::istringstream ls(line);
+        double a = 0, b = 0;
+        std::string w1, w2;
+        if (line.find("atoms") != std::string::npos && (ls >> atoms)) continue;
+        if (line.find("xlo xhi") != std::string::npos) {
+            std::istringstream l2(line);
+            l2 >> a >> b;
+            bed.box = b - a;
+            continue;
+        }
+        if (line.rfind("Atoms", 0) == 0) {
+            std::getline(in, line);  // blank
+            for (std::size_t k = 0; k < atoms && std::getline(in, line); ++k) {
+                std::istringstream al(line);
+                long id = 0, type = 0;
+                double d = 0, rho = 0, x = 0, y = 0, z = 0;
+                if (!(al >> id >> type >> d >> rho >> x >> y >> z))
+                    throw io_error(fmt::format("LAMMPS data file '{}': bad Atoms line '{}'", path, line));
+                index[id] = bed.x.size();
+                bed.x.emplace_back(x, y, z);
+                bed.r.push_back(d / 2);
+                bed.v.emplace_back(0, 0, 0);
+            }
+            continue;
+        }
+        if (line.rfind("Velocities", 0) == 0) {
+            std::getline(in, line);
+            for (std::size_t k = 0; k < atoms && std::getline(in, line); ++k) {
+                std::istringstream vl(line);
+                long id = 0;
+                double vx = 0, vy = 0, vz = 0;
+                if (vl >> id >> vx >> vy >> vz) bed.v[index.at(id)] = vec3(vx, vy, vz);
+            }
+        }
+    }
+    if (bed.x.empty() || bed.x.size() != atoms) throw io_error(fmt::format("LAMMPS data file '{}': found {} of {} atoms", path, bed.x.size(), atoms));
+    return bed;
+}
+
+template <class Scene>
+int run(const config& c) {
+    Scene s;
+    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = plugins::mindlin_coulomb({.friction_coefficient = c.mu});
+    s.friction_pw = plugins::mindlin_coulomb({.friction_coefficient = c.mu > 0 ? c.mu : 0.4});
+    s.config.dt = 1e-5;
+    s.config.skin = 1e-4;  // as the LAMMPS input (neighbor 1.0e-4 bin)
+    double box = 0;
+    if (!c.lammps_data.empty()) {
+        const auto bed = read_lammps_data(c.lammps_data);
+        box = bed.box;
+        for (std::size_t i = 0; i < bed.x.size(); ++i) s.particles.add(bed.x[i], bed.v[i], bed.r[i], 1050);
+    } else {
+        const double a = 1.15e-3;
+        const int nx = int(std::floor(80e-3 * std::sqrt(c.n / 128000.0) / a));
+        box = nx * a;
+        rng g(std::uint64_t(c.seed));
+        polydisperse_spheres gen({.seed = std::uint64_t(c.seed)});
+        for (std::int64_t k = 0; k < c.n; ++k) {
+            const std::int64_t ix = k % nx, iy = (k / nx) % nx, iz = k / (std::int64_t(nx) * nx);
+            const vec3 x((ix + 0.5) * a, (iy + 0.5) * a, (iz + 0.5) * a);
+            const vec3 v(g.uniform(-0.05, 0.05), g.uniform(-0.05, 0.05), g.uniform(-0.05, 0.05));
+            s.particles.add(x, v, gen.radius(), 1050);
+        }
+    }
+    const double top = 2 * box + 0.05;
+    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(box + 1e-3, box + 1e-3, top)};
+    s.walls = boundary::box_container({vec3::Zero(), vec3(box, box, top)});
+    s.initialize();
+    const std::size_t n = s.particles.size();
+    if (c.lammps_data.empty()) {
+        app::progress bar("settle", std::uint64_t(c.settle));
+        for (std::int64_t k = 0; k < c.settle; k += 500) {
+            s.run(500);
+            bar.update(std::uint64_t(k + 500), s.time, n);
+        }
+    }
+    s.run(std::uint64_t(c.warmup));
+    s.timers = {};
+    const auto builds0 = s.neighbor_list().builds();
+    const auto t0 = std::chrono::steady_clock::now();
+    s.run(std::uint64_t(c.steps));
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double rate = double(n) * double(c.steps) / wall;
+    const auto& t = s.timers;
+    const double tot = t.total();
+    fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, {} steps in {:.3f} s\n", n, c.mu,
+               omp_get_max_threads(), box * 1e3, c.steps, wall);
+    fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
+               100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
+               100 * t.pairs / wall, 100 * t.boundaries / wall, 100 * (wall - tot) / wall);
+    fmt::print("  contacts {}, list entries {} ({:.2f} per particle), {:.0f} bytes per particle\n", s.pair_contact_count(),
+               s.neighbor_list().size(), double(s.neighbor_list().size()) / n, s.bytes_per_particle());
+    fmt::print("particle_steps_per_s={:.6g}\n", rate);
+    if (!c.table.empty()) {
+        const bool fresh = !std::ifstream(c.table).good();
+        std::ofstream tab(c.table, std::ios::app);
+        if (fresh) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
+        tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu, omp_get_max_threads(),
+                           c.steps, wall, rate, t.integrate / wall, t.neighbor / wall, t.pairs / wall, t.boundaries / wall,
+                           s.bytes_per_particle());
+    }
+    return 0;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+    config c;
+    app::options opt("tellin-bench", "Dense-bed throughput benchmark (the LAMMPS comparison scene)");
+    opt.add("n", c.n, "particle count when tellin settles the bed", 8, 1e8);
+    opt.add("mu", c.mu, "particle friction (0 = frictionless medium; walls keep 0.4)", 0, 10);
+    opt.add("threads", c.threads, "OpenMP threads (0 = default)", 0, 1024);
+    opt.add("steps", c.steps, "timed steps", 1, 1e9);
+    opt.add("warmup", c.warmup, "steps before timing", 0, 1e9);
+    opt.add("settle", c.settle, "settling steps when tellin builds the bed", 0, 1e9);
+    opt.add("seed", c.seed, "random seed", 0, 1e15);
+    opt.add("lammps-data", c.lammps_data, "read the bed from this LAMMPS data file instead");
+    opt.add("table", c.table, "append a CSV row to this file");
+    try {
+        if (!opt.parse(argc, argv)) return 0;
+        if (c.threads > 0) omp_set_num_threads(c.threads);
+        return c.mu > 0 ? run<frictional_bed>(c) : run<frictionless_bed>(c);
+    } catch (const input_error& e) {
+        fmt::print(stderr, "tellin-bench: error: {}\n", e.what());
+        return 2;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "tellin-bench: {}\n", e.what());
+        return 1;
+    }
+}
