@@ -15,6 +15,7 @@
 // 6 times larger), and mu = 0.1 at 0.01 m/s (gross sliding from 35 deg).
 //
 //   oblique --out docs/verification/oblique.csv
+#include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
@@ -57,7 +58,7 @@ int main(int argc, char** argv) {
     app::options opt("oblique", "Oblique elastic sphere-wall impacts with Mindlin-Coulomb friction vs theory");
     opt.add("out", out, "CSV file to write");
     opt.add("steps-per-collision", steps, "steps per Hertz collision time at the normal speed", 10, 1e6);
-    try {
+    return tellin::app::guarded_main("oblique", [&] {
         if (!opt.parse(argc, argv)) return 0;
         std::FILE* f = std::fopen(out.c_str(), "w");
         if (!f) throw io_error(fmt::format("cannot write {}", out));
@@ -110,11 +111,5 @@ int main(int argc, char** argv) {
         std::fclose(g);
         fmt::print("wrote {} and {}_convergence.csv\n", out, stem);
         return 0;
-    } catch (const input_error& e) {
-        fmt::print(stderr, "oblique: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "oblique: {}\n", e.what());
-        return 1;
-    }
+    });
 }

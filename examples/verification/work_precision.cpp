@@ -24,6 +24,7 @@
 // median over --repeats batches is reported (the machine is shared).
 //
 //   work_precision --out docs/verification/work_precision.csv
+#include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/contact/restitution.hpp>
 #include <tellin/integrate/symplectic_euler.hpp>
@@ -180,7 +181,7 @@ int main(int argc, char** argv) {
     opt.add("repeats", cfg.repeats, "timing batches per point (median)", 1, 1000);
     opt.add("min-batch-time", cfg.min_batch_time, "seconds per timing batch", 1e-5, 10);
     opt.add("reference-steps", cfg.reference_steps, "RK4 steps per collision time of the reference", 1000, 1e7);
-    try {
+    return tellin::app::guarded_main("work_precision", [&] {
         if (!opt.parse(argc, argv)) return 0;
         const std::vector<real> speeds{0.4e-3, 4e-3, 40e-3, 400e-3};
         std::vector<real> ns;
@@ -253,11 +254,5 @@ int main(int argc, char** argv) {
         std::fclose(out);
         fmt::print("wrote {} and {}_reference.csv ({:.1f} s)\n", cfg.out, stem, seconds_since(t0));
         return 0;
-    } catch (const input_error& e) {
-        fmt::print(stderr, "work_precision: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "work_precision: {}\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -14,6 +14,7 @@
 //
 // Prints particle-steps/s, the split of the step time, bytes per particle,
 // and one machine-readable line: particle_steps_per_s=<number>.
+#include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
@@ -177,15 +178,9 @@ int main(int argc, char** argv) {
     opt.add("seed", c.seed, "random seed", 0, 1e15);
     opt.add("lammps-data", c.lammps_data, "read the bed from this LAMMPS data file instead");
     opt.add("table", c.table, "append a CSV row to this file");
-    try {
+    return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);
         return c.mu > 0 ? run<frictional_bed>(c) : run<frictionless_bed>(c);
-    } catch (const input_error& e) {
-        fmt::print(stderr, "tellin-bench: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "tellin-bench: {}\n", e.what());
-        return 1;
-    }
+    });
 }

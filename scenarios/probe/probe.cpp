@@ -16,6 +16,7 @@
 //
 // Exit codes: 0 ok, 2 bad input (unknown flag, non-physical value, unsafe
 // time step), 1 anything else (e.g. the contact never ended).
+#include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/contact/restitution.hpp>
 #include <tellin/integrate/symplectic_euler.hpp>
@@ -231,15 +232,9 @@ int main(int argc, char** argv) {
     probe_config c;
     app::options opt("tellin-probe", "One collision in a tellin scene: restitution, contact duration, overlap, force");
     add_options(opt, c);
-    try {
+    return tellin::app::guarded_main("tellin-probe", [&] {
         if (!opt.parse(argc, argv)) return 0;
         validate(c, opt);
         return dispatch(c);
-    } catch (const input_error& e) {
-        fmt::print(stderr, "tellin-probe: error: {}\n", e.what());
-        return 2;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "tellin-probe: {}\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -9,6 +9,7 @@
 // H, equilibrate (mean kinetic energy per particle below run.ke_threshold x
 // m g d), checkpoint the prepared bed, then run the cycles. A prepared bed
 // is reused by every case with the same geometry, friction and preset.
+#include <tellin/app/main.hpp>
 #include <tellin/io/checkpoint.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/io/time_series.hpp>
@@ -205,7 +206,7 @@ int main(int argc, char** argv) {
     run_config c;
     tellin::app::options opt("tellin-swimmer", "Scallop-like swimmer in a granular bed (Nazemi & Xiao, J. Fluid Mech.)");
     add_options(opt, c);
-    try {
+    return tellin::app::guarded_main("tellin-swimmer", [&] {
         if (!opt.parse(argc, argv)) return 0;
         const preset p = find_preset(c.preset_name);
         if (c.variant == "base") return run_case<base_swimmer>(c, p);
@@ -214,14 +215,5 @@ int main(int argc, char** argv) {
         if (c.variant == "mid_body") return run_case<mid_body_swimmer>(c, p);
         if (c.variant == "rods") return run_case<rod_swimmer>(c, p);
         tellin::fail("unknown variant '{}' (valid: base, frictionless, one_wing, mid_body, rods)", c.variant);
-    } catch (const tellin::input_error& e) {
-        fmt::print(stderr, "tellin-swimmer: error: {}\n", e.what());
-        return 2;
-    } catch (const tellin::io_error& e) {
-        fmt::print(stderr, "tellin-swimmer: I/O error: {}\n", e.what());
-        return 3;
-    } catch (const std::exception& e) {
-        fmt::print(stderr, "tellin-swimmer: {}\n", e.what());
-        return 1;
-    }
+    });
 }

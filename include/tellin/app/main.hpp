@@ -1,0 +1,31 @@
+#pragma once
+// The one place where scenario executables turn tellin's errors into exit
+// codes: 2 for bad input (a value out of range, an unknown key, an unsafe
+// time step), 3 for files (an unreadable checkpoint), 1 for anything else,
+// each with "<program>: error: <message>" on stderr.
+#include <tellin/core/error.hpp>
+
+#include <fmt/core.h>
+
+#include <cstdio>
+#include <exception>
+
+namespace tellin::app {
+
+template <class Body>
+int guarded_main(const char* program, Body&& body) noexcept {
+    try {
+        return body();
+    } catch (const input_error& e) {
+        fmt::print(stderr, "{}: error: {}\n", program, e.what());
+        return 2;
+    } catch (const io_error& e) {
+        fmt::print(stderr, "{}: I/O error: {}\n", program, e.what());
+        return 3;
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "{}: {}\n", program, e.what());
+        return 1;
+    }
+}
+
+}  // namespace tellin::app
