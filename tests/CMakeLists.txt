@@ -51,3 +51,6 @@ endif()
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
   add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
 endif()
+if(TELLIN_BUILD_SCENARIOS)
+  add_test(NAME bench_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bench_bad_input.sh $<TARGET_FILE:tellin-bench>)
+endif()

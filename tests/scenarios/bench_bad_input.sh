@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Bad input to tellin-bench: non-zero exit and a message naming the value.
+# usage: bench_bad_input.sh /path/to/tellin-bench
+set -u
+exe=$1
+work=$(mktemp -d /tmp/tellin_bench_bad.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+failures=0
+expect() {  # expect CODE PATTERN ARGS...
+    local code=$1 pattern=$2; shift 2
+    out=$("$exe" "$@" 2>&1); rc=$?
+    if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out"; then
+        echo "FAIL: $* -> rc=$rc (want $code): $out"; failures=$((failures + 1))
+    else
+        echo "ok:   $* -> rc=$rc: $(grep -m1 -- "$pattern" <<<"$out")"
+    fi
+}
+printf 'LAMMPS data file\n\n10 atoms\n\nAtoms # sphere\n\n1 1 0.001 1050 0 0 0\n' > "$work/short.data"
+expect 2 "n = -5 is out of range" --n -5
+expect 2 "mu = -1 is out of range" --mu -1
+expect 2 "steps = 0 is out of range" --steps 0
+expect 2 "not expected\|command line" --bogus 1
+expect 3 "cannot open LAMMPS data file '$work/missing.data'" --lammps-data "$work/missing.data"
+expect 3 "found 1 of 10 atoms" --lammps-data "$work/short.data"
+echo "$failures failure(s)"
+[ "$failures" -eq 0 ]
