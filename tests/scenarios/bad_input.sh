@@ -6,19 +6,12 @@
 # usage: bad_input.sh /path/to/tellin-swimmer
 set -u
 exe=$1
+source "$(cd "$(dirname "$0")" && pwd)/expect.sh"
 work=$(mktemp -d /tmp/tellin_bad_input.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 cd "$work"
-failures=0
 mkdir -p runs/existing && echo "precious" > runs/existing/series.h5 && cp runs/existing/series.h5 guard
-expect() {  # expect CODE PATTERN ARGS...
-    local code=$1 pattern=$2; shift 2
-    out=$("$exe" "$@" 2>&1); rc=$?
-    if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out"; then
-        echo "FAIL: $* -> rc=$rc (want $code), output: $out"; failures=$((failures + 1))
-    else
-        echo "ok:   $* -> rc=$rc: $(grep -m1 -- "$pattern" <<<"$out")"
-    fi
+after_each() {  # bad input must leave existing outputs byte-identical
     cmp -s guard runs/existing/series.h5 || { echo "FAIL: $* modified an existing output"; failures=$((failures + 1)); }
 }
 printf 'bogus_key = 1\n' > unknown.toml

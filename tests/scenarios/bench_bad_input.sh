@@ -3,18 +3,9 @@
 # usage: bench_bad_input.sh /path/to/tellin-bench
 set -u
 exe=$1
+source "$(cd "$(dirname "$0")" && pwd)/expect.sh"
 work=$(mktemp -d /tmp/tellin_bench_bad.XXXXXX)
 trap 'rm -rf "$work"' EXIT
-failures=0
-expect() {  # expect CODE PATTERN ARGS...
-    local code=$1 pattern=$2; shift 2
-    out=$("$exe" "$@" 2>&1); rc=$?
-    if [ "$rc" -ne "$code" ] || ! grep -q -- "$pattern" <<<"$out"; then
-        echo "FAIL: $* -> rc=$rc (want $code): $out"; failures=$((failures + 1))
-    else
-        echo "ok:   $* -> rc=$rc: $(grep -m1 -- "$pattern" <<<"$out")"
-    fi
-}
 printf 'LAMMPS data file\n\n10 atoms\n\nAtoms # sphere\n\n1 1 0.001 1050 0 0 0\n' > "$work/short.data"
 expect 2 "n = -5 is out of range" --n -5
 expect 2 "mu = -1 is out of range" --mu -1
