@@ -45,6 +45,7 @@ add_test(NAME package_consumer
 tellin_test(test_scallop scenarios/test_scallop.cpp)
 target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 
+add_subdirectory(analysis)  # defines test_analysis from tests/analysis/test_*.cpp
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
   add_subdirectory(verification)  # defines more tests with tellin_test()
 endif()
