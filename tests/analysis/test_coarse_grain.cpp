@@ -1,15 +1,27 @@
 // Exact sphere-box overlap volume against an independent quadrature, and the
 // coarse-grained fields built on it (tellin/analysis/sphere_box.hpp,
 // tellin/analysis/coarse_grain.hpp).
+#include <tellin/analysis/coarse_grain.hpp>
+#include <tellin/analysis/coarse_grain_io.hpp>
 #include <tellin/analysis/sphere_box.hpp>
+#include <tellin/io/hdf5_file.hpp>
 
+#include <Eigen/Geometry>
 #include <doctest/doctest.h>
+#include <fmt/core.h>
+#include <omp.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <numbers>
 #include <random>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -233,4 +245,261 @@ TEST_CASE("sphere-box volume: a partition of space sums to the sphere volume") {
         CHECK(e < 1e-12);
     }
     MESSAGE("partition sums: worst relative difference to 4/3 pi r^3 " << worst);
+}
+
+// ---- coarse-grained fields --------------------------------------------------
+
+namespace {
+
+// A simple cubic lattice of spacing a (radius r < a/2) filling [lo, hi].
+analysis::particle_frame cubic_lattice(const vec3& lo, const vec3& hi, double a, double r, const vec3& first) {
+    analysis::particle_frame f;
+    for (double z = first.z(); z < hi.z(); z += a)
+        for (double y = first.y(); y < hi.y(); y += a)
+            for (double x = first.x(); x < hi.x(); x += a) {
+                const vec3 p(x, y, z);
+                if ((p.array() < lo.array()).any()) continue;
+                f.position.push_back(p);
+                f.velocity.push_back(vec3::Zero());
+                f.radius.push_back(r);
+                f.id.push_back(f.id.size());
+            }
+    return f;
+}
+
+constexpr double mm = 1e-3;
+
+// Grid of 7 x 5 x 3 bins of edge 2a at an arbitrary offset, and a lattice
+// that covers it with a margin: every bin then holds exactly the solid of 8
+// lattice cells, phi = (4/3 pi r^3) / a^3.
+struct lattice_case {
+    double a = 1 * mm, r = 0.45 * mm;
+    analysis::grid g;
+    analysis::particle_frame f;
+    lattice_case() {
+        g.origin = vec3(0.3137, -0.2718, 0.1414) * mm;
+        g.bin = vec3::Constant(2 * a);
+        g.n = {7, 5, 3};
+        const vec3 top = g.origin + g.bin.cwiseProduct(vec3(g.n[0], g.n[1], g.n[2]));
+        f = cubic_lattice(g.origin - vec3::Constant(2 * a), top + vec3::Constant(2 * a), a, r,
+                          g.origin - vec3::Constant(2 * a) + vec3(0.123, 0.456, 0.789) * mm);
+    }
+};
+
+}  // namespace
+
+TEST_CASE("coarse-graining: packing fraction of a cubic lattice, uniform velocity reproduced") {
+    lattice_case L;
+    const vec3 v0(0.0123, -0.0456, 0.0789);
+    for (auto& v : L.f.velocity) v = v0;
+    const auto F = analysis::coarse_grain(L.f, L.g);
+    const double phi = ball(L.r) / (L.a * L.a * L.a);
+    double worst_phi = 0, worst_v = 0;
+    for (std::size_t b = 0; b < L.g.size(); ++b) {
+        worst_phi = std::max(worst_phi, relative(F.phi[b], phi));
+        worst_v = std::max(worst_v, (F.velocity[b] - v0).norm() / v0.norm());
+        CHECK(F.valid[b] == 1);
+    }
+    CHECK(worst_phi < 1e-12);
+    CHECK(worst_v < 1e-14);
+    MESSAGE("cubic lattice, phi = " << phi << ": worst relative error of phi " << worst_phi
+                                    << ", of a uniform velocity " << worst_v);
+
+    // Shifting particles and grid together (the swimmer's frame) changes nothing.
+    analysis::particle_frame moved = L.f;
+    const vec3 shift(0, 3.21 * mm, 0);
+    for (auto& p : moved.position) p += shift;
+    const auto G = analysis::coarse_grain(moved, L.g, shift);
+    for (std::size_t b = 0; b < L.g.size(); ++b) CHECK(G.phi[b] == doctest::Approx(F.phi[b]).epsilon(1e-12));
+
+    // A grid half outside the lattice: the outer half is empty, not valid.
+    analysis::grid half = L.g;
+    half.origin.x() = L.g.origin.x() + 4 * L.g.bin.x();
+    const auto H = analysis::coarse_grain(L.f, half);
+    CHECK(H.phi[half.index(0, 2, 1)] == doctest::Approx(phi).epsilon(1e-12));
+    CHECK(H.phi[half.index(6, 2, 1)] == 0);
+    CHECK(H.valid[half.index(6, 2, 1)] == 0);
+}
+
+TEST_CASE("coarse-graining: phase average over frames, thread count does not matter") {
+    lattice_case L;
+    analysis::field_accumulator acc(L.g);
+    analysis::particle_frame f1 = L.f, f2 = L.f;
+    const vec3 dy(0, 1.7 * mm, 0);
+    for (auto& p : f2.position) p += dy;  // the swimmer moved by dy between cycles
+    for (auto& v : f1.velocity) v = vec3(1, 0, 0);
+    for (auto& v : f2.velocity) v = vec3(3, 0, 0);
+    acc.add(f1);
+    acc.add(f2, dy);
+    const auto F = acc.finish();
+    CHECK(F.frames == 2);
+    const double phi = ball(L.r) / (L.a * L.a * L.a);
+    for (std::size_t b = 0; b < L.g.size(); ++b) {
+        CHECK(F.phi[b] == doctest::Approx(phi).epsilon(1e-12));
+        CHECK(F.velocity[b].x() == doctest::Approx(2.0).epsilon(1e-14));
+    }
+
+    // Random polydisperse spheres, bins smaller than some of them: the
+    // sums are bit-identical for 1 and 2 threads (forced parallel).
+    std::mt19937_64 gen(7);
+    std::uniform_real_distribution<double> u(0, 1);
+    analysis::particle_frame R;
+    for (int p = 0; p < 3000; ++p) {
+        R.position.push_back(L.g.origin + vec3(u(gen) * 14, u(gen) * 10, u(gen) * 6) * mm);
+        R.velocity.push_back(vec3(u(gen), u(gen), u(gen)));
+        R.radius.push_back((0.3 + 1.5 * u(gen)) * mm);
+        R.id.push_back(p);
+    }
+    const std::size_t saved = parallel_min_items;
+    parallel_min_items = 0;
+    std::vector<analysis::coarse_fields> out;
+    for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        out.push_back(analysis::coarse_grain(R, L.g));
+    }
+    parallel_min_items = saved;
+    CHECK(std::memcmp(out[0].phi.data(), out[1].phi.data(), out[0].phi.size() * sizeof(double)) == 0);
+    CHECK(std::memcmp(out[0].velocity.data(), out[1].velocity.data(), out[0].velocity.size() * sizeof(vec3)) == 0);
+    // Total solid inside the grid: every sphere here lies inside it... up to
+    // the ones sticking out; compare with the sum of exact volumes clipped
+    // to the grid's box.
+    const vec3 top = L.g.origin + L.g.bin.cwiseProduct(vec3(L.g.n[0], L.g.n[1], L.g.n[2]));
+    double clipped = 0, binned = 0;
+    for (std::size_t p = 0; p < R.size(); ++p) clipped += sphere_box_volume(R.position[p], R.radius[p], L.g.origin, top);
+    for (double x : out[0].phi) binned += x * L.g.bin_volume();
+    CHECK(binned == doctest::Approx(clipped).epsilon(1e-12));
+    MESSAGE("3000 random spheres: binned solid / solid inside the grid - 1 = " << binned / clipped - 1);
+}
+
+TEST_CASE("strain rate: rigid rotation gives zero, pure shear and extension the known gamma_dot") {
+    lattice_case L;
+    const vec3 Omega(0.3, -1.1, 0.7), V(0.01, 0.02, -0.03);  // rad/s, m/s
+    for (std::size_t p = 0; p < L.f.size(); ++p) L.f.velocity[p] = Omega.cross(L.f.position[p]) + V;
+    const auto R = analysis::coarse_grain(L.f, L.g);
+    double worst_rot = 0;
+    for (double g : R.gamma_dot) worst_rot = std::max(worst_rot, g / Omega.norm());
+    CHECK(worst_rot < 1e-10);
+
+    const double shear = 2.5;  // 1/s
+    for (std::size_t p = 0; p < L.f.size(); ++p) L.f.velocity[p] = vec3(shear * L.f.position[p].y(), 0, 0);
+    const auto S = analysis::coarse_grain(L.f, L.g);
+    double worst_shear = 0;
+    for (double g : S.gamma_dot) worst_shear = std::max(worst_shear, relative(g, shear));  // sqrt(2 D':D') = shear
+    CHECK(worst_shear < 1e-9);
+    MESSAGE("lattice fields: rigid rotation gamma_dot / |Omega| <= " << worst_rot
+                                                                    << "; simple shear: worst relative error "
+                                                                    << worst_shear);
+
+    // On an analytic cell-centred field (edges one-sided, also exact for a
+    // linear field): pure shear, and plane extension u = (e x, -e y, 0)
+    // with D' = diag(e, -e, 0), gamma_dot = sqrt(2 * 2 e^2) = 2 e.
+    analysis::grid g = analysis::grid::centred(vec3(0.01, 0.02, 0.03), vec3(0.01, 0.008, 0.006), 0.002);
+    std::vector<vec3> u(g.size());
+    const double e = 0.8;
+    for (index_t k = 0; k < g.n[2]; ++k)
+        for (index_t j = 0; j < g.n[1]; ++j)
+            for (index_t i = 0; i < g.n[0]; ++i) {
+                const vec3 c = g.centre(i, j, k);
+                u[g.index(i, j, k)] = vec3(e * c.x(), -e * c.y(), 0);
+            }
+    const auto D = analysis::strain_rate_tensors(g, u);
+    for (const auto& d : D) {
+        CHECK(analysis::shear_rate(d) == doctest::Approx(2 * e).epsilon(1e-12));
+        CHECK(analysis::second_invariant(d) == doctest::Approx(e * e).epsilon(1e-12));  // J2 = gamma_dot^2 / 4
+    }
+    mat3 simple = mat3::Zero();
+    simple(0, 1) = simple(1, 0) = shear / 2;
+    CHECK(analysis::shear_rate(simple) == doctest::Approx(shear).epsilon(1e-15));
+    // An isotropic expansion has no deviator.
+    CHECK(analysis::shear_rate(mat3::Identity() * 3.0) == doctest::Approx(0.0));
+}
+
+TEST_CASE("grid: centred has a bin centred on the centre, odd counts, covers the extent") {
+    const vec3 c(0.001, -0.002, 0.0325), ext(0.055, 0.040, 0.025);
+    const auto g = analysis::grid::centred(c, ext, 0.002);
+    for (int a = 0; a < 3; ++a) {
+        CHECK(g.n[a] % 2 == 1);
+        CHECK(g.n[a] * g.bin[a] >= ext[a] - 1e-15);
+        CHECK(g.n[a] * g.bin[a] < ext[a] + 2 * g.bin[a]);
+    }
+    const vec3 mid = g.centre(g.n[0] / 2, g.n[1] / 2, g.n[2] / 2);
+    CHECK((mid - c).norm() < 1e-15);
+    CHECK(g.layer(2, c.z()) == g.n[2] / 2);
+    CHECK(g.layer(2, g.origin.z() - 1e-9) == -1);
+    CHECK_THROWS(analysis::grid::centred(c, ext, 0));
+}
+
+TEST_CASE("coarse-grained output: HDF5 + XDMF readable back, CSV slice") {
+    namespace fs = std::filesystem;
+    const fs::path dir = fs::temp_directory_path() / fmt::format("tellin_cg_{}", ::getpid());
+    fs::create_directories(dir);
+    lattice_case L;
+    for (std::size_t p = 0; p < L.f.size(); ++p) L.f.velocity[p] = vec3(2.0 * L.f.position[p].y(), 0, 0.5);
+    const auto F = analysis::coarse_grain(L.f, L.g);
+    const std::string h5 = (dir / "fields.h5").string();
+    analysis::write_fields(F, h5, vec3(0, 0.01, 0), 1.5);
+    REQUIRE(fs::exists(h5));
+    REQUIRE(fs::exists(dir / "fields.xdmf"));
+
+    const auto f = io::hdf5_file::open(h5);
+    using dims = std::vector<hsize_t>;
+    CHECK(f.read_attribute<std::string>("/", "format") == "tellin-fields");
+    CHECK(f.dims("fields/phi") == dims{3, 5, 7});
+    CHECK(f.dims("fields/velocity") == dims{3, 5, 7, 3});
+    CHECK(f.dims("fields/gamma_dot") == dims{3, 5, 7});
+    CHECK(f.dims("fields/valid") == dims{3, 5, 7});
+    const auto origin = f.read<double>("grid/origin");
+    CHECK(origin[1] == doctest::Approx(L.g.origin.y() + 0.01));
+    CHECK(f.read<std::int32_t>("grid/counts") == std::vector<std::int32_t>{7, 5, 3});
+    // Values round-trip (C order, x fastest).
+    std::vector<double> vel(3 * L.g.size());
+    {
+        auto d = f.open_dataset("fields/velocity");
+        REQUIRE(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, vel.data()) >= 0);
+    }
+    const std::size_t b = L.g.index(4, 3, 2);
+    CHECK(vel[3 * b] == F.velocity[b].x());
+    CHECK(vel[3 * b + 2] == F.velocity[b].z());
+
+    // Every dataset the sidecar names exists, with the shape it declares.
+    std::ifstream in(dir / "fields.xdmf");
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string x = text.str();
+    CHECK(x.find("3DCoRectMesh") != std::string::npos);
+    CHECK(x.find("Dimensions=\"4 6 8\"") != std::string::npos);  // nodes, z y x
+    const std::regex item("<DataItem Dimensions=\"([0-9 ]+)\"[^>]*Format=\"HDF\">([^:<]+):/([^<]+)</DataItem>");
+    int n_items = 0;
+    for (auto it = std::sregex_iterator(x.begin(), x.end(), item); it != std::sregex_iterator(); ++it) {
+        ++n_items;
+        CHECK((*it)[2].str() == "fields.h5");
+        const std::string name = (*it)[3].str();
+        REQUIRE(f.exists(name));
+        std::string shape;
+        for (auto d : f.dims(name)) {
+            if (!shape.empty()) shape += ' ';
+            shape += std::to_string(d);
+        }
+        CHECK(shape == (*it)[1].str());
+    }
+    CHECK(n_items == 4);
+
+    // The mid-plane slice (x-y through the central layer) as CSV.
+    const double zmid = L.g.centre(0, 0, 1).z();
+    const auto s = analysis::slice(F, 2, zmid);
+    CHECK(s.nu == 7);
+    CHECK(s.nw == 5);
+    CHECK(s.coordinate == doctest::Approx(zmid));
+    CHECK(s.velocity[s.at(4, 3)].x() == F.velocity[L.g.index(4, 3, 1)].x());
+    const std::string csv = (dir / "slice.csv").string();
+    analysis::write_slice_csv(s, csv);
+    std::ifstream c(csv);
+    std::string line;
+    int rows = 0;
+    std::getline(c, line);
+    CHECK(line == "x,y,z,phi,ux,uy,uz,gamma_dot,valid");
+    while (std::getline(c, line)) ++rows;
+    CHECK(rows == 35);
+    CHECK_THROWS(analysis::slice(F, 2, 1.0));
+    fs::remove_all(dir);
 }
