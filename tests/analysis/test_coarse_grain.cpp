@@ -501,5 +501,27 @@ TEST_CASE("coarse-grained output: HDF5 + XDMF readable back, CSV slice") {
     while (std::getline(c, line)) ++rows;
     CHECK(rows == 35);
     CHECK_THROWS(analysis::slice(F, 2, 1.0));
+
+    // A temporal collection over two fields files (the second moved with
+    // the swimmer), each referenced relative to the series file.
+    const std::string h5b = (dir / "sub" / "fields_b.h5").string();
+    fs::create_directories(dir / "sub");
+    analysis::write_fields(F, h5b, vec3(0, 0.02, 0), 2.5);
+    const std::string series = (dir / "series.xdmf").string();
+    analysis::write_fields_series({h5, h5b}, {}, series);
+    std::ifstream sin(series);
+    std::stringstream st;
+    st << sin.rdbuf();
+    const std::string sx = st.str();
+    CHECK(sx.find("CollectionType=\"Temporal\"") != std::string::npos);
+    CHECK(sx.find("<Time Value=\"2.5\"/>") != std::string::npos);
+    int refs = 0;
+    for (auto it = std::sregex_iterator(sx.begin(), sx.end(), item); it != std::sregex_iterator(); ++it) {
+        ++refs;
+        CHECK(fs::exists(dir / (*it)[2].str()));
+    }
+    CHECK(refs == 8);
+    CHECK(sx.find("sub/fields_b.h5:/fields/phi") != std::string::npos);
+    CHECK_THROWS_AS(analysis::write_fields_series({csv}, {}, series), io_error);  // not HDF5
     fs::remove_all(dir);
 }

@@ -2,7 +2,8 @@
 // Output of coarse-grained fields (coarse_grain.hpp): a plane slice as a 2-D
 // array or CSV (figure 3 shows the x-y mid-plane of the swimmer, z = hub
 // depth), and the full 3-D fields as HDF5 with an XDMF sidecar that ParaView
-// opens as a regular grid with cell-centred attributes (figure 10).
+// opens as a regular grid with cell-centred attributes (figure 10), and a
+// temporal collection over several such files (write_fields_series).
 //
 // HDF5 layout (arrays in C order, x fastest, as grid::index):
 //   /grid/origin, /grid/bin   3        m, the grid's placement as written
@@ -109,14 +110,39 @@ void write_block(io::hdf5_file& f, const std::string& name, const std::vector<hs
         f.fail(fmt::format("cannot write dataset '{}'", name));
 }
 
-inline std::string cell_attribute(const std::string& h5, const char* name, const char* dataset, const grid& g,
-                                  bool vector, const char* type, int precision) {
-    const std::string dims = fmt::format("{} {} {}{}", g.n[2], g.n[1], g.n[0], vector ? " 3" : "");
+inline std::string cell_attribute(const std::string& ind, const std::string& h5, const char* name,
+                                  const char* dataset, const std::array<index_t, 3>& n, bool vector, const char* type,
+                                  int precision) {
+    const std::string dims = fmt::format("{} {} {}{}", n[2], n[1], n[0], vector ? " 3" : "");
     return fmt::format(
-        "      <Attribute Name=\"{}\" AttributeType=\"{}\" Center=\"Cell\">\n"
-        "        <DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:/{}</DataItem>\n"
-        "      </Attribute>\n",
-        name, vector ? "Vector" : "Scalar", dims, type, precision, io::detail::xml_escape(h5), dataset);
+        "{0}<Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"Cell\">\n"
+        "{0}  <DataItem Dimensions=\"{3}\" NumberType=\"{4}\" Precision=\"{5}\" Format=\"HDF\">{6}:/{7}</DataItem>\n"
+        "{0}</Attribute>\n",
+        ind, name, vector ? "Vector" : "Scalar", dims, type, precision, io::detail::xml_escape(h5), dataset);
+}
+
+/// One Uniform grid element for a fields file: a 3DCoRectMesh (node counts,
+/// origin and spacing in z y x order) with the cell-centred attributes.
+inline std::string fields_grid_xml(const std::string& ind, const std::string& h5, const vec3& origin, const vec3& bin,
+                                   const std::array<index_t, 3>& n, double time) {
+    std::string g = fmt::format(
+        "{0}<Grid Name=\"fields\" GridType=\"Uniform\">\n"
+        "{0}  <Time Value=\"{1}\"/>\n"
+        "{0}  <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{2} {3} {4}\"/>\n"
+        "{0}  <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
+        "{0}    <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{5:.17g} {6:.17g} "
+        "{7:.17g}</DataItem>\n"
+        "{0}    <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{8:.17g} {9:.17g} "
+        "{10:.17g}</DataItem>\n"
+        "{0}  </Geometry>\n",
+        ind, time, n[2] + 1, n[1] + 1, n[0] + 1, origin.z(), origin.y(), origin.x(), bin.z(), bin.y(), bin.x());
+    const std::string a = ind + "  ";
+    g += cell_attribute(a, h5, "phi", "fields/phi", n, false, "Float", 8);
+    g += cell_attribute(a, h5, "velocity", "fields/velocity", n, true, "Float", 8);
+    g += cell_attribute(a, h5, "gamma_dot", "fields/gamma_dot", n, false, "Float", 8);
+    g += cell_attribute(a, h5, "valid", "fields/valid", n, false, "UChar", 1);
+    g += ind + "</Grid>\n";
+    return g;
 }
 
 }  // namespace detail
@@ -151,25 +177,34 @@ inline void write_fields(const coarse_fields& f, const std::string& h5_path, con
 
     const std::string xdmf_path = io::xdmf_sidecar_path(h5_path);
     const std::string h5 = io::detail::relative_to_file(h5_path, xdmf_path);
-    // 3DCoRectMesh: node counts and origin/spacing in z y x order.
-    std::string body = fmt::format(
-        "    <Grid Name=\"fields\" GridType=\"Uniform\">\n"
-        "      <Time Value=\"{}\"/>\n"
-        "      <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"{} {} {}\"/>\n"
-        "      <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-        "        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g} "
-        "{:.17g}</DataItem>\n"
-        "        <DataItem Dimensions=\"3\" NumberType=\"Float\" Precision=\"8\" Format=\"XML\">{:.17g} {:.17g} "
-        "{:.17g}</DataItem>\n"
-        "      </Geometry>\n",
-        time, g.n[2] + 1, g.n[1] + 1, g.n[0] + 1, origin.z(), origin.y(), origin.x(), g.bin.z(), g.bin.y(),
-        g.bin.x());
-    body += detail::cell_attribute(h5, "phi", "fields/phi", g, false, "Float", 8);
-    body += detail::cell_attribute(h5, "velocity", "fields/velocity", g, true, "Float", 8);
-    body += detail::cell_attribute(h5, "gamma_dot", "fields/gamma_dot", g, false, "Float", 8);
-    body += detail::cell_attribute(h5, "valid", "fields/valid", g, false, "UChar", 1);
-    body += "    </Grid>\n";
-    io::detail::write_text_atomically(xdmf_path, io::detail::xdmf_document(body));
+    io::detail::write_text_atomically(xdmf_path,
+                                      io::detail::xdmf_document(detail::fields_grid_xml("    ", h5, origin, g.bin, g.n, time)));
+}
+
+/// One XDMF temporal collection over several fields files (e.g. one per
+/// wing angle, to step through a stroke in ParaView). With `times` empty,
+/// each file's stored time is used. Paths are relative to `xdmf_path`.
+inline void write_fields_series(const std::vector<std::string>& h5_files, const std::vector<double>& times,
+                                const std::string& xdmf_path) {
+    if (!times.empty() && times.size() != h5_files.size())
+        fail("write_fields_series: {} files but {} times", h5_files.size(), times.size());
+    std::string grids;
+    for (std::size_t k = 0; k < h5_files.size(); ++k) {
+        const io::hdf5_file h = io::hdf5_file::open(h5_files[k]);
+        if (!h.has_attribute("/", "format") || h.read_attribute<std::string>("/", "format") != fields_format_name)
+            throw io_error(fmt::format("'{}' is not a tellin fields file (no format = '{}')", h5_files[k],
+                                       fields_format_name));
+        const auto o = h.read<double>("grid/origin"), b = h.read<double>("grid/bin");
+        const auto n = h.read<std::int32_t>("grid/counts");
+        if (o.size() != 3 || b.size() != 3 || n.size() != 3) h.fail("grid/origin, bin, counts must have 3 entries");
+        const double t = times.empty() ? h.read_attribute<double>("/", "time") : times[k];
+        grids += detail::fields_grid_xml("      ", io::detail::relative_to_file(h5_files[k], xdmf_path),
+                                         vec3(o[0], o[1], o[2]), vec3(b[0], b[1], b[2]), {n[0], n[1], n[2]}, t);
+    }
+    io::detail::write_text_atomically(
+        xdmf_path, io::detail::xdmf_document("    <Grid Name=\"fields\" GridType=\"Collection\" "
+                                             "CollectionType=\"Temporal\">\n" +
+                                             grids + "    </Grid>\n"));
 }
 
 }  // namespace tellin::analysis
