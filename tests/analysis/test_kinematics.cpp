@@ -190,6 +190,12 @@ TEST_CASE("test_fit_master_curve: beta, n of eq. (3.3) with alpha fixed, exact a
     CHECK(f.converged);
     CHECK(f.beta == doctest::Approx(beta).epsilon(1e-9));
     CHECK(f.n == doctest::Approx(n).epsilon(1e-9));
+    // from a poor start (beta = 1, n = 1.5) Levenberg-Marquardt walks to the same minimum
+    f = fit_master_curve(x, u, y, alpha, 200, Eigen::Vector2d(1.0, 1.5));
+    MESSAGE("exact data from (1, 1.5): beta = " << f.beta << ", n = " << f.n << " after " << f.iterations << " iterations");
+    CHECK(f.converged);
+    CHECK(f.beta == doctest::Approx(beta).epsilon(1e-8));
+    CHECK(f.n == doctest::Approx(n).epsilon(1e-8));
     // noise sigma = 0.01 on dy/L: coverage of the covariance errors over 300 data sets
     rng g(7);
     const int trials = 300;

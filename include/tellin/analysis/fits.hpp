@@ -52,8 +52,10 @@ struct master_fit {
 
 /// Fit beta, n of dy/L = alpha dN_c - beta (T_c/T)^n with alpha fixed.
 /// x = dN_c, u = T_c/T (> 0), y = dy/L.
+/// start = (beta0, n0); NaN (default): the log-linear fit of the positive g.
 inline master_fit fit_master_curve(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& y,
-                                   double alpha, int max_iterations = 200) {
+                                   double alpha, int max_iterations = 200,
+                                   Eigen::Vector2d start = Eigen::Vector2d::Constant(std::nan(""))) {
     const std::size_t m = y.size();
     if (x.size() != m || u.size() != m || m < 3) fail("fit_master_curve: need >= 3 points with x, u, y of the same length");
     for (double v : u)
@@ -62,7 +64,8 @@ inline master_fit fit_master_curve(const std::vector<double>& x, const std::vect
     Eigen::VectorXd g(m);
     for (std::size_t i = 0; i < m; ++i) g[i] = alpha * x[i] - y[i];
     Eigen::Vector2d p(0.1, 0.5);
-    {
+    if (std::isfinite(start[0]) && std::isfinite(start[1])) p = start;
+    else {
         double sl = 0, sg = 0, sll = 0, slg = 0, k = 0;
         for (std::size_t i = 0; i < m; ++i)
             if (g[i] > 0) {
