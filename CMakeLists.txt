@@ -37,6 +37,9 @@ foreach(p IN LISTS _tellin_plugins)
 endforeach()
 target_link_libraries(tellin INTERFACE Eigen3::Eigen Boost::headers fmt::fmt
                       OpenMP::OpenMP_CXX hdf5::hdf5)
+# sqrt must not set errno, or the contact loops (#pragma omp simd) cannot be
+# vectorised. Changes no floating-point result.
+target_compile_options(tellin INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-math-errno>)
 
 # The shared command-line/config front end of scenario executables.
 add_library(tellin_app INTERFACE)

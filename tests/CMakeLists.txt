@@ -16,7 +16,7 @@ tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.
             unit/test_time_step.cpp)
 tellin_test(test_contact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
-tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp)
+tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp unit/test_pair_kernel.cpp)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/io/test_io.cpp)
   tellin_test(test_io unit/io/test_io.cpp)
 endif()

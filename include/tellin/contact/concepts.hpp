@@ -11,6 +11,7 @@
 // none) and computes the tangential force. friction::frictionless is the
 // neutral element: no history, no force, no rotation.
 #include <tellin/core/types.hpp>
+#include <tellin/core/v3.hpp>
 
 #include <concepts>
 
@@ -25,13 +26,16 @@ struct normal_force {
     real tangential_stiffness = 0;  // k_t (N/m) for the tangential spring (eq. 2.4)
 };
 
-/// Geometry of one contact, in the frame of particle i.
-struct contact_frame {
-    vec3 n;        // unit normal, from the partner (j or boundary) towards i
+/// Geometry of one contact, in the frame of particle i. V is vec3 in
+/// serial code and v3 inside the vectorised pair kernel.
+template <class V>
+struct basic_contact_frame {
+    V n;           // unit normal, from the partner (j or boundary) towards i
     real overlap;  // xi > 0
     real r_eff;    // effective radius (R for a boundary)
     real m_eff;    // effective mass (m for a boundary)
 };
+using contact_frame = basic_contact_frame<vec3>;
 
 template <class L>
 concept ContactLaw = requires(const L& law, real xi, real xi_dot, real r, real m, real v) {
@@ -42,13 +46,19 @@ concept ContactLaw = requires(const L& law, real xi, real xi_dot, real r, real m
     { L::name } -> std::convertible_to<const char*>;
 };
 
+// tangential() is called with Eigen vectors (boundaries) and, inside the
+// vectorised pair kernel, with v3 and the kernel form of the history
+// (kernel_state_t): write it as a template over the vector type, branch-free
+// (plugins/mindlin_coulomb is the example).
 template <class F>
 concept FrictionLaw = requires(const F& fr, const normal_force& fn, const contact_frame& c,
-                               const vec3& v_t, real dt, typename F::history_type& h) {
+                               const basic_contact_frame<v3>& ck, const vec3& v_t, const v3& v_tk, real dt,
+                               typename F::history_type& h, kernel_state_t<typename F::history_type>& hk) {
     typename F::history_type;
     typename F::parameters;
     { F::has_friction } -> std::convertible_to<bool>;
     { fr.tangential(fn, c, v_t, dt, h) } -> std::same_as<vec3>;
+    { fr.tangential(fn, ck, v_tk, dt, hk) } -> std::same_as<v3>;
     { F::name } -> std::convertible_to<const char*>;
 };
 

@@ -6,6 +6,14 @@
 #include <cstdint>
 #include <type_traits>
 
+// Contact-law and friction functions are called inside vectorised loops
+// over contacts: they must be inlined there for the loop to vectorise.
+#if defined(__GNUC__)
+#define TELLIN_INLINE [[gnu::always_inline]] inline
+#else
+#define TELLIN_INLINE inline
+#endif
+
 namespace tellin {
 
 using real = double;
@@ -19,6 +27,12 @@ using index_t = std::int32_t;
 struct empty {
     friend constexpr bool operator==(empty, empty) { return true; }
 };
+
+/// Per-component select, so that branch-free code stays branch-free.
+TELLIN_INLINE vec3 select(bool c, const vec3& a, const vec3& b) {
+    return vec3(c ? a.x() : b.x(), c ? a.y() : b.y(), c ? a.z() : b.z());
+}
+TELLIN_INLINE empty select(bool, empty, empty) { return {}; }
 
 template <class T>
 inline constexpr bool is_empty_state_v = std::is_same_v<T, empty>;

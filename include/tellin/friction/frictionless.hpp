@@ -3,6 +3,8 @@
 // whose interaction classes are all frictionless integrates no rotation.
 #include <tellin/contact/concepts.hpp>
 
+#include <type_traits>
+
 namespace tellin::friction {
 
 struct frictionless {
@@ -12,8 +14,10 @@ struct frictionless {
     struct parameters {};
     parameters params{};
 
-    vec3 tangential(const normal_force&, const contact_frame&, const vec3&, real, empty&) const {
-        return vec3::Zero();
+    template <class V>
+    TELLIN_INLINE V tangential(const normal_force&, const basic_contact_frame<V>&, const std::type_identity_t<V>&, real,
+                               empty&) const {
+        return V::Zero();
     }
 };
 

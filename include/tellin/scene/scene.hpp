@@ -330,7 +330,7 @@ public:
         if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
         // last evaluated pair loads, so that a snapshot right after a restart is complete
         ar.array("list/force", pair_force_);
-        if constexpr (has_rotation) {
+        if constexpr (pair_torques) {
             ar.array("list/torque_i", pair_torque_i_);
             ar.array("list/torque_j", pair_torque_j_);
         }
@@ -382,7 +382,7 @@ public:
             if constexpr (!is_empty_state_v<pair_history_type>)
                 if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
             if (pair_force_.size() != list_.size()) throw io_error("checkpoint pair force size mismatch");
-            if constexpr (has_rotation)
+            if constexpr (pair_torques)
                 if (pair_torque_i_.size() != list_.size() || pair_torque_j_.size() != list_.size())
                     throw io_error("checkpoint pair torque size mismatch");
             place_boundaries();
@@ -585,7 +585,7 @@ private:
 
     void resize_pair_loads() {
         pair_force_.assign(list_.size(), vec3::Zero());
-        if constexpr (has_rotation) {
+        if constexpr (pair_torques) {
             pair_torque_i_.assign(list_.size(), vec3::Zero());
             pair_torque_j_.assign(list_.size(), vec3::Zero());
         }
@@ -650,7 +650,8 @@ private:
 
     template <class H>
     static real tangential_energy(const normal_force& fn, const H& h) {
-        if constexpr (std::is_same_v<H, vec3>) return real(0.5) * fn.tangential_stiffness * h.squaredNorm();
+        if constexpr (std::is_same_v<H, vec3> || std::is_same_v<H, v3>)
+            return real(0.5) * fn.tangential_stiffness * h.squaredNorm();
         else return 0;
     }
 
@@ -679,63 +680,138 @@ private:
         energy.prescribed_work += wb;
     }
 
+    // The pair pass runs over the list in blocks of pair_block entries, each
+    // block through one branch-free kernel (pair_block_kernel) that the
+    // compiler vectorises: non-touching entries are computed with a safe
+    // overlap of zero and masked out. The last, partial block goes through
+    // the same kernel on a padded copy, so every entry is computed by the
+    // same instructions whatever the thread count (bit-identical results).
+    static constexpr std::size_t pair_block = 64;
+    static constexpr bool pair_torques = pp_friction::has_friction;
+
+    struct pair_outputs {
+        vec3* force;
+        vec3* torque_i;  // pair_torques only
+        vec3* torque_j;
+        pair_history_type* history;  // stores_history_v<pp_friction> only
+        std::array<real, 3>* energy;  // Track only
+    };
+
     void pair_pass(real dt) {
-        const auto& P = particles;
+        const std::size_t m = list_.size();
+        if (config.track_energy) {
+            pair_energy_.assign(m, {0, 0, 0});
+            pair_pass_blocks<true>(dt);
+        } else {
+            pair_pass_blocks<false>(dt);
+        }
+    }
+
+    template <bool Track>
+    void pair_pass_blocks(real dt) {
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const std::size_t m = list_.size();
-        const bool track = config.track_energy;
-        if (track) pair_energy_.assign(m, {0, 0, 0});
-        #pragma omp parallel for schedule(static) if (parallel_worth(m))
-        for (std::size_t k = 0; k < m; ++k) {
-            const index_t i = fi[k], j = se[k];
-            const vec3 d = P.x[i] - P.x[j];
-            const real rsum = P.radius[i] + P.radius[j];
-            const real dist2 = d.squaredNorm();
-            if (dist2 >= rsum * rsum) {
-                pair_force_[k].setZero();
-                if constexpr (stores_history_v<pp_friction>) pair_history_[k].setZero();
-                if constexpr (has_rotation) {
-                    pair_torque_i_[k].setZero();
-                    pair_torque_j_[k].setZero();
-                }
-                continue;
+        const std::size_t full = m / pair_block;
+        auto outputs_at = [&](std::size_t k0) {
+            pair_outputs o{pair_force_.data() + k0, nullptr, nullptr, nullptr, nullptr};
+            if constexpr (pair_torques) {
+                o.torque_i = pair_torque_i_.data() + k0;
+                o.torque_j = pair_torque_j_.data() + k0;
             }
-            const real dist = std::sqrt(dist2);
-            const vec3 n = d / dist;
-            const real xi = rsum - dist;
-            const real r_eff = P.radius[i] * P.radius[j] / rsum;
-            const real m_eff = P.mass[i] * P.mass[j] / (P.mass[i] + P.mass[j]);
-            vec3 v_rel = force_v_[i] - force_v_[j];
-            [[maybe_unused]] const real ai = P.radius[i] - real(0.5) * xi;
-            [[maybe_unused]] const real aj = P.radius[j] - real(0.5) * xi;
-            if constexpr (has_rotation) v_rel -= (ai * force_w_[i] + aj * force_w_[j]).cross(n);
+            if constexpr (stores_history_v<pp_friction>) o.history = pair_history_.values.data() + k0;
+            if constexpr (Track) o.energy = pair_energy_.data() + k0;
+            return o;
+        };
+        #pragma omp parallel for schedule(static) if (parallel_worth(m))
+        for (std::size_t b = 0; b < full; ++b) {
+            const std::size_t k0 = b * pair_block;
+            pair_block_kernel<Track>(fi + k0, se + k0, pair_block, outputs_at(k0), dt);
+        }
+        const std::size_t k0 = full * pair_block, rest = m - k0;
+        if (rest == 0) return;
+        // padded copy of the tail: lanes >= rest are masked inside the kernel
+        std::array<index_t, pair_block> ti{}, tj{};
+        std::array<vec3, pair_block> tf, tti, ttj;
+        std::array<pair_history_type, pair_block> th;
+        std::array<std::array<real, 3>, pair_block> te{};
+        pair_outputs o{tf.data(), tti.data(), ttj.data(), th.data(), te.data()};
+        const pair_outputs dst = outputs_at(k0);
+        for (std::size_t t = 0; t < rest; ++t) {
+            ti[t] = fi[k0 + t];
+            tj[t] = se[k0 + t];
+            if constexpr (stores_history_v<pp_friction>) th[t] = dst.history[t];
+        }
+        pair_block_kernel<Track>(ti.data(), tj.data(), rest, o, dt);
+        for (std::size_t t = 0; t < rest; ++t) {
+            dst.force[t] = tf[t];
+            if constexpr (pair_torques) {
+                dst.torque_i[t] = tti[t];
+                dst.torque_j[t] = ttj[t];
+            }
+            if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
+            if constexpr (Track) dst.energy[t] = te[t];
+        }
+    }
+
+    // One block of pair_block list entries; lanes >= valid are padding.
+    // Written without data-dependent branches (selects instead) and with the
+    // plain v3 vector so that the loop vectorises (gathers for the particle
+    // data); the law and friction policies are inlined into it. Not inlined
+    // itself, so that full blocks and the padded tail run the same code.
+    template <bool Track>
+    [[gnu::noinline]] void pair_block_kernel(const index_t* __restrict fi, const index_t* __restrict se,
+                                             std::size_t valid, pair_outputs out, real dt) const {
+        using state = kernel_state_t<pair_history_type>;
+        const auto& P = particles;
+        const vec3* __restrict x = P.x.data();
+        const real* __restrict rad = P.radius.data();
+        const real* __restrict mass = P.mass.data();
+        const vec3* __restrict v = force_v_;
+        [[maybe_unused]] const vec3* __restrict w = force_w_;
+        #pragma omp simd
+        for (std::size_t t = 0; t < pair_block; ++t) {
+            const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
+            const v3 d = load_v3(x, i) - load_v3(x, j);
+            const real ri = rad[i], rj = rad[j];
+            const real rsum = ri + rj;
+            const real dist2 = d.squaredNorm();
+            const bool touch = (t < valid) & (dist2 < rsum * rsum);
+            const real dist = touch ? std::sqrt(dist2) : rsum;  // padding lanes have i = j, dist2 = 0
+            const real xi = rsum - dist;  // 0 where not touching
+            const real r_eff = ri * rj / rsum;
+            const real m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+            // built in place: copying a v3 into it stops the vectoriser
+            const basic_contact_frame<v3> frame{d * (1 / dist), xi, r_eff, m_eff};
+            const v3& n = frame.n;
+            v3 v_rel = load_v3(v, i) - load_v3(v, j);
+            [[maybe_unused]] const real ai = ri - real(0.5) * xi;
+            [[maybe_unused]] const real aj = rj - real(0.5) * xi;
+            if constexpr (pair_torques) v_rel -= (ai * load_v3(w, i) + aj * load_v3(w, j)).cross(n);
             const real vn = v_rel.dot(n);
             const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
-            vec3 force = fn.total * n;
-            // energy terms use the velocity at the time of the forces (see energy_velocity)
-            [[maybe_unused]] vec3 v_e = vec3::Zero();
-            if (track) {
-                v_e = energy_velocity(i) - energy_velocity(j);
-                if constexpr (has_rotation) v_e -= (ai * energy_spin(i) + aj * energy_spin(j)).cross(n);
-                pair_energy_[k][0] = (fn.total - fn.elastic) * (-v_e.dot(n)) * dt;
+            v3 force = fn.total * n;
+            [[maybe_unused]] v3 v_e{};
+            if constexpr (Track) {
+                v_e = to_v3(energy_velocity(i) - energy_velocity(j));
+                if constexpr (pair_torques) v_e -= (ai * to_v3(energy_spin(i)) + aj * to_v3(energy_spin(j))).cross(n);
+                out.energy[t][0] = touch ? (fn.total - fn.elastic) * (-v_e.dot(n)) * dt : real(0);
             }
             if constexpr (pp_friction::has_friction) {
-                const vec3 vt = v_rel - vn * n;
-                const vec3 ft = friction_pp.tangential(fn, contact_frame{n, xi, r_eff, m_eff}, vt, dt, pair_history_[k]);
+                const v3 vt = v_rel - vn * n;
+                state h = load_v3(out.history, t);
+                const v3 ft = friction_pp.tangential(fn, frame, vt, dt, h);
                 force += ft;
-                if (track) {
-                    pair_energy_[k][1] = -ft.dot(v_e) * dt;
-                    pair_energy_[k][2] = tangential_energy(fn, pair_history_[k]);
+                store_v3(out.history, t, tellin::select(touch, h, state{}));
+                if constexpr (Track) {
+                    out.energy[t][1] = touch ? -ft.dot(v_e) * dt : real(0);
+                    out.energy[t][2] = touch ? tangential_energy(fn, h) : real(0);
                 }
-                const vec3 c = n.cross(ft);
-                pair_torque_i_[k] = -ai * c;
-                pair_torque_j_[k] = -aj * c;
-            } else if constexpr (has_rotation) {
-                pair_torque_i_[k].setZero();
-                pair_torque_j_[k].setZero();
+                const v3 c = n.cross(ft);
+                store_v3(out.torque_i, t, masked(touch, -ai * c));
+                store_v3(out.torque_j, t, masked(touch, -aj * c));
             }
-            pair_force_[k] = force;
+            store_v3(out.force, t, masked(touch, force));
         }
     }
 
@@ -753,11 +829,13 @@ private:
             for (index_t q = trow[i]; q < trow[i + 1]; ++q) f -= pair_force_[tent[q]];
             if constexpr (Field::active) f += P.mass[i] * g;
             P.f[i] = f;
-            if constexpr (has_rotation) {
+            if constexpr (pair_torques) {
                 vec3 t = vec3::Zero();
                 for (index_t k = row[i]; k < row[i + 1]; ++k) t += pair_torque_i_[k];
                 for (index_t q = trow[i]; q < trow[i + 1]; ++q) t += pair_torque_j_[tent[q]];
                 P.rot.t[i] = t;
+            } else if constexpr (has_rotation) {
+                P.rot.t[i].setZero();  // frictional walls or bodies only: they add theirs later
             }
         }
     }

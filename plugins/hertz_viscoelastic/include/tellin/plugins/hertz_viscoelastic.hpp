@@ -39,7 +39,7 @@ struct hertz_viscoelastic {
         require_non_negative("dissipation (A_gamma)", params.dissipation);
     }
 
-    [[nodiscard]] real reduced_modulus() const {
+    [[nodiscard]] TELLIN_INLINE real reduced_modulus() const {
         return params.youngs_modulus / (1 - params.poisson_ratio * params.poisson_ratio);
     }
     /// k in F_el = k xi^{3/2}.
@@ -47,7 +47,7 @@ struct hertz_viscoelastic {
         return real(2.0 / 3.0) * reduced_modulus() * std::sqrt(r_eff);
     }
 
-    [[nodiscard]] normal_force normal(real xi, real xi_dot, real r_eff, real /*m_eff*/) const {
+    [[nodiscard]] TELLIN_INLINE normal_force normal(real xi, real xi_dot, real r_eff, real /*m_eff*/) const {
         const real es_sqrt_r = reduced_modulus() * std::sqrt(r_eff);
         const real sqrt_xi = std::sqrt(xi);
         normal_force out;

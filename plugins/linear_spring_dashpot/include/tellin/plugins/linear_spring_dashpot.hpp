@@ -37,7 +37,7 @@ struct linear_spring_dashpot {
         return 2 * std::sqrt(m_eff * params.stiffness) * (-l) / std::sqrt(pi * pi + l * l);
     }
 
-    [[nodiscard]] normal_force normal(real xi, real xi_dot, real /*r_eff*/, real m_eff) const {
+    [[nodiscard]] TELLIN_INLINE normal_force normal(real xi, real xi_dot, real /*r_eff*/, real m_eff) const {
         normal_force out;
         out.elastic = params.stiffness * xi;
         out.damping = damping(m_eff);

@@ -17,6 +17,7 @@
 #include <tellin/core/error.hpp>
 
 #include <cmath>
+#include <type_traits>
 
 namespace tellin::plugins {
 
@@ -33,24 +34,30 @@ struct mindlin_coulomb {
     explicit mindlin_coulomb(const parameters& p) : params(p) { validate(); }
     void validate() const { require_non_negative("friction_coefficient (mu)", params.friction_coefficient); }
 
-    vec3 tangential(const normal_force& fn, const contact_frame& c, const vec3& v_t, real dt,
-                    vec3& delta) const {
+    // A template over the vector type (Eigen's vec3 or the kernels' v3) and
+    // branch-free (selects only): the scene evaluates it inside a vectorised
+    // loop over contacts.
+    template <class V>
+    TELLIN_INLINE V tangential(const normal_force& fn, const basic_contact_frame<V>& c, const std::type_identity_t<V>& v_t,
+                               real dt, std::type_identity_t<V>& delta) const {
+        // rotate the spring into the current tangent plane, keeping its length
         const real len2 = delta.squaredNorm();
-        if (len2 > 0) {
-            delta -= delta.dot(c.n) * c.n;
-            const real proj2 = delta.squaredNorm();
-            if (proj2 > 0) delta *= std::sqrt(len2 / proj2);
-        }
-        delta += v_t * dt;
+        const V p = delta - delta.dot(c.n) * c.n;
+        const real proj2 = p.squaredNorm();
+        const real keep = proj2 > 0 ? std::sqrt(len2 / (proj2 > 0 ? proj2 : real(1))) : real(0);
+        delta = p * keep + v_t * dt;
         const real kt = fn.tangential_stiffness;
         const real gt = fn.damping;
-        vec3 ft = -kt * delta - gt * v_t;
+        const V trial = -kt * delta - gt * v_t;
         const real cap = params.friction_coefficient * fn.total;
-        const real ft2 = ft.squaredNorm();
-        if (ft2 > cap * cap) {
-            ft *= (ft2 > 0 ? cap / std::sqrt(ft2) : real(0));
-            delta = kt > 0 ? vec3(-(ft + gt * v_t) / kt) : vec3::Zero();
-        }
+        const real ft2 = trial.squaredNorm();
+        const bool slip = ft2 > cap * cap;  // implies ft2 > 0
+        const real scale = slip ? cap / std::sqrt(slip ? ft2 : real(1)) : real(1);
+        const V ft = trial * scale;
+        // truncate the spring so that spring + damping equals the capped force
+        const real inv_kt = kt > 0 ? 1 / (kt > 0 ? kt : real(1)) : real(0);
+        const V truncated = -(ft + gt * v_t) * inv_kt;
+        delta = select(slip, truncated, delta);
         return ft;
     }
 };
