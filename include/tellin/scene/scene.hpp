@@ -28,12 +28,14 @@
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
+#include <tellin/neighbor/morton.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
 #include <tellin/scene/fields.hpp>
 
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -82,7 +84,7 @@ public:
         real dt = 1e-5;                   // s
         real skin = 0.1e-3;               // m, Verlet skin
         aabb domain{vec3::Constant(-1), vec3::Constant(1)};  // particles leaving it are removed and counted
-        bool sort_on_rebuild = true;      // spatial (cell-order) sort at each rebuild
+        bool sort_on_rebuild = true;      // spatial (Morton-order) sort at each rebuild
         real safe_fraction = 0.1;         // of the collision time, see contact/time_step.hpp
         bool allow_unsafe_dt = false;
         real characteristic_speed = 0;    // m/s, impact/boundary speed for the time-step check
@@ -329,6 +331,7 @@ public:
         ar.array("list/reference_positions", xref);
         if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
         // last evaluated pair loads, so that a snapshot right after a restart is complete
+        unpad_pair_loads();
         ar.array("list/force", pair_force_);
         if constexpr (pair_torques) {
             ar.array("list/torque_i", pair_torque_i_);
@@ -385,8 +388,11 @@ public:
             if constexpr (pair_torques)
                 if (pair_torque_i_.size() != list_.size() || pair_torque_j_.size() != list_.size())
                     throw io_error("checkpoint pair torque size mismatch");
+            pad_pair_loads();
             place_boundaries();
             ready_ = true;
+        } else {
+            pad_pair_loads();
         }
     }
 
@@ -530,10 +536,7 @@ private:
         for (auto r : P.radius) r_max = std::max(r_max, r);
         list_.skin = config.skin;
         if (config.sort_on_rebuild && P.local_count() > 1) {
-            neighbor::cell_list cells;
-            cells.build(P.x, P.local_count(), config.domain, 2 * r_max + config.skin);
-            std::vector<std::size_t> perm(cells.particles().begin(), cells.particles().end());
-            P.permute(perm);
+            P.permute(neighbor::morton_order(P.x, P.local_count(), config.domain, 2 * r_max + config.skin));
         }
         list_.build(P.x, P.radius, P.local_count(), config.domain, r_max);
         const auto& id = P.id;
@@ -583,12 +586,31 @@ private:
             if (flags_[i]) bc.particle.push_back(index_t(i));
     }
 
+    // One entry more than the list: index m is the zero entry that pads the
+    // gather table. Checkpoints hold the m list entries only.
     void resize_pair_loads() {
-        pair_force_.assign(list_.size(), vec3::Zero());
+        pair_force_.assign(list_.size() + 1, vec3::Zero());
         if constexpr (pair_torques) {
-            pair_torque_i_.assign(list_.size(), vec3::Zero());
-            pair_torque_j_.assign(list_.size(), vec3::Zero());
+            pair_torque_i_.assign(list_.size() + 1, vec3::Zero());
+            pair_torque_j_.assign(list_.size() + 1, vec3::Zero());
         }
+        build_gather_slots();
+    }
+    void unpad_pair_loads() {
+        if (pair_force_.size() != list_.size() + 1) return;
+        pair_force_.pop_back();
+        if constexpr (pair_torques) {
+            pair_torque_i_.pop_back();
+            pair_torque_j_.pop_back();
+        }
+    }
+    void pad_pair_loads() {
+        pair_force_.push_back(vec3::Zero());
+        if constexpr (pair_torques) {
+            pair_torque_i_.push_back(vec3::Zero());
+            pair_torque_j_.push_back(vec3::Zero());
+        }
+        build_gather_slots();
     }
 
     void compute_forces(real dt) {
@@ -598,8 +620,7 @@ private:
             previous_force_ = particles.f;
             if constexpr (has_rotation) previous_torque_ = particles.rot.t;
         }
-        pair_pass(dt);
-        gather_pass();
+        pair_pass(dt);  // per-pair loads and their per-particle sums
         double t1 = omp_get_wtime();
         timers.pairs += t1 - t0;
         for (std::size_t w = 0; w < walls.size(); ++w) wall_pass(walls[w], wall_contacts_[w], dt);
@@ -707,36 +728,74 @@ private:
         }
     }
 
+    // Kernel and gather fused: each thread runs the kernel over its share of
+    // the blocks, a chunk at a time, and right after each chunk sums the
+    // forces of the particles it completed while their entries are still in
+    // cache. Particle i is complete when its row and its transposed entries
+    // (all at k < row[i], since first < second) are computed; a particle
+    // whose transposes or row start in another thread's share waits for the
+    // barrier. The sum per particle is the same fixed-order sum either way.
+    static constexpr std::size_t gather_chunk_blocks = 16;
+
     template <bool Track>
     void pair_pass_blocks(real dt) {
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
-        const std::size_t m = list_.size();
-        const std::size_t full = m / pair_block;
-        auto outputs_at = [&](std::size_t k0) {
-            pair_outputs o{pair_force_.data() + k0, nullptr, nullptr, nullptr, nullptr};
-            if constexpr (pair_torques) {
-                o.torque_i = pair_torque_i_.data() + k0;
-                o.torque_j = pair_torque_j_.data() + k0;
+        const auto* row = list_.row().data();
+        const auto* trow = list_.transpose_row().data();
+        const auto* tent = list_.transpose_entries().data();
+        const std::size_t m = list_.size(), n = particles.local_count();
+        const std::size_t blocks = (m + pair_block - 1) / pair_block;
+        gathered_.assign(n, 0);
+        const int threads = parallel_worth(m) ? omp_get_max_threads() : 1;
+        #pragma omp parallel num_threads(threads)
+        {
+            const std::size_t tid = std::size_t(omp_get_thread_num()), nth = std::size_t(omp_get_num_threads());
+            const std::size_t b_begin = blocks * tid / nth, b_end = blocks * (tid + 1) / nth;
+            const std::size_t k_begin = b_begin * pair_block;
+            // my particles: rows ending after k_begin (earlier ones belong to the previous share)
+            std::size_t i = std::size_t(std::upper_bound(row + 1, row + n + 1, index_t(k_begin)) - (row + 1));
+            for (std::size_t b = b_begin; b < b_end; b += gather_chunk_blocks) {
+                const std::size_t b_stop = std::min(b + gather_chunk_blocks, b_end);
+                for (std::size_t c = b; c < b_stop; ++c) pair_block_at<Track>(fi, se, c * pair_block, m, dt);
+                const std::size_t done = std::min(b_stop * pair_block, m);
+                for (; i < n && std::size_t(row[i + 1]) <= done; ++i) {
+                    const bool mine = std::size_t(row[i]) >= k_begin &&
+                                      (trow[i] == trow[i + 1] || std::size_t(tent[trow[i]]) >= k_begin);
+                    if (mine) {
+                        gather_particle(i, row, trow, tent);
+                        gathered_[i] = 1;
+                    }
+                }
             }
-            if constexpr (stores_history_v<pp_friction>) o.history = pair_history_.values.data() + k0;
-            if constexpr (Track) o.energy = pair_energy_.data() + k0;
-            return o;
-        };
-        #pragma omp parallel for schedule(static) if (parallel_worth(m))
-        for (std::size_t b = 0; b < full; ++b) {
-            const std::size_t k0 = b * pair_block;
-            pair_block_kernel<Track>(fi + k0, se + k0, pair_block, outputs_at(k0), dt);
+            #pragma omp barrier
+            #pragma omp for schedule(static)
+            for (std::size_t p = 0; p < n; ++p)
+                if (!gathered_[p]) gather_particle(p, row, trow, tent);
         }
-        const std::size_t k0 = full * pair_block, rest = m - k0;
-        if (rest == 0) return;
-        // padded copy of the tail: lanes >= rest are masked inside the kernel
+    }
+
+    // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
+    // the same kernel on a padded copy (lanes >= the valid count are masked).
+    template <bool Track>
+    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt) {
+        pair_outputs dst{pair_force_.data() + k0, nullptr, nullptr, nullptr, nullptr};
+        if constexpr (pair_torques) {
+            dst.torque_i = pair_torque_i_.data() + k0;
+            dst.torque_j = pair_torque_j_.data() + k0;
+        }
+        if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
+        if constexpr (Track) dst.energy = pair_energy_.data() + k0;
+        if (k0 + pair_block <= m) {
+            pair_block_kernel<Track>(fi + k0, se + k0, pair_block, dst, dt);
+            return;
+        }
+        const std::size_t rest = m - k0;
         std::array<index_t, pair_block> ti{}, tj{};
         std::array<vec3, pair_block> tf, tti, ttj;
         std::array<pair_history_type, pair_block> th;
         std::array<std::array<real, 3>, pair_block> te{};
         pair_outputs o{tf.data(), tti.data(), ttj.data(), th.data(), te.data()};
-        const pair_outputs dst = outputs_at(k0);
         for (std::size_t t = 0; t < rest; ++t) {
             ti[t] = fi[k0 + t];
             tj[t] = se[k0 + t];
@@ -751,6 +810,76 @@ private:
             }
             if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
             if constexpr (Track) dst.energy[t] = te[t];
+        }
+    }
+
+    // Force (and torque) on particle i: its row entries, then its transposed
+    // entries, in list order; plus the body force. The entries come from the
+    // fixed-size slot table (build_gather_slots), padded with the zero entry
+    // at index m: fixed trip counts, so the loops do not mispredict on exit
+    // (variable-length loops of ~4 entries cost more than the adds).
+    void gather_particle(std::size_t i, const index_t* row, const index_t* trow, const index_t* tent) {
+        auto& P = particles;
+        const vec3* force = pair_force_.data();
+        const index_t* slot = gather_slots_.data() + i * 2 * gather_side;
+        const bool fixed = !gather_overflow_[i];
+        const std::size_t r0 = fixed ? 0 : std::size_t(row[i]), r1 = fixed ? gather_side : std::size_t(row[i + 1]);
+        const std::size_t q0 = fixed ? 0 : std::size_t(trow[i]), q1 = fixed ? gather_side : std::size_t(trow[i + 1]);
+        auto row_entry = [&](std::size_t s) { return fixed ? std::size_t(slot[s]) : s; };
+        auto transposed_entry = [&](std::size_t s) { return std::size_t(fixed ? slot[gather_side + s] : tent[s]); };
+        v3 f = v3::Zero();
+        if constexpr (pair_torques) {
+            const vec3* ti = pair_torque_i_.data();
+            const vec3* tj = pair_torque_j_.data();
+            v3 t = v3::Zero();
+            for (std::size_t s = r0; s < r1; ++s) {
+                const std::size_t k = row_entry(s);
+                f += load_v3(force, k);
+                t += load_v3(ti, k);
+            }
+            for (std::size_t s = q0; s < q1; ++s) {
+                const std::size_t k = transposed_entry(s);
+                f -= load_v3(force, k);
+                t += load_v3(tj, k);
+            }
+            store_v3(P.rot.t.data(), i, t);
+        } else {
+            for (std::size_t s = r0; s < r1; ++s) f += load_v3(force, row_entry(s));
+            for (std::size_t s = q0; s < q1; ++s) f -= load_v3(force, transposed_entry(s));
+            if constexpr (has_rotation) P.rot.t[i].setZero();  // frictional walls or bodies only: they add theirs later
+        }
+        if constexpr (Field::active) f += to_v3(P.mass[i] * field.acceleration());
+        store_v3(P.f.data(), i, f);
+    }
+
+    // Slots per side (row, transposed) of the gather table; a particle with
+    // more entries on a side (rare: a big sphere among small ones) is summed
+    // from the list directly, in the same order.
+    static constexpr std::size_t gather_side = 8;
+
+    void build_gather_slots() {
+        const std::size_t n = particles.local_count();
+        const index_t zero_entry = index_t(list_.size());
+        const auto* row = list_.row().data();
+        const auto* trow = list_.transpose_row().data();
+        const auto* tent = list_.transpose_entries().data();
+        if (list_.row().size() < n + 1) {  // no list yet (a checkpoint before the first step)
+            gather_slots_.clear();
+            gather_overflow_.clear();
+            return;
+        }
+        gather_slots_.assign(n * 2 * gather_side, zero_entry);
+        gather_overflow_.assign(n, 0);
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+        for (std::size_t i = 0; i < n; ++i) {
+            const std::size_t rows = std::size_t(row[i + 1] - row[i]), transposed = std::size_t(trow[i + 1] - trow[i]);
+            if (rows > gather_side || transposed > gather_side) {
+                gather_overflow_[i] = 1;
+                continue;
+            }
+            index_t* slot = gather_slots_.data() + i * 2 * gather_side;
+            for (std::size_t s = 0; s < rows; ++s) slot[s] = row[i] + index_t(s);
+            for (std::size_t s = 0; s < transposed; ++s) slot[gather_side + s] = tent[std::size_t(trow[i]) + s];
         }
     }
 
@@ -812,31 +941,6 @@ private:
                 store_v3(out.torque_j, t, masked(touch, -aj * c));
             }
             store_v3(out.force, t, masked(touch, force));
-        }
-    }
-
-    void gather_pass() {
-        auto& P = particles;
-        const std::size_t n = P.local_count();
-        const auto* row = list_.row().data();
-        const auto* trow = list_.transpose_row().data();
-        const auto* tent = list_.transpose_entries().data();
-        const vec3 g = field.acceleration();
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) {
-            vec3 f = vec3::Zero();
-            for (index_t k = row[i]; k < row[i + 1]; ++k) f += pair_force_[k];
-            for (index_t q = trow[i]; q < trow[i + 1]; ++q) f -= pair_force_[tent[q]];
-            if constexpr (Field::active) f += P.mass[i] * g;
-            P.f[i] = f;
-            if constexpr (pair_torques) {
-                vec3 t = vec3::Zero();
-                for (index_t k = row[i]; k < row[i + 1]; ++k) t += pair_torque_i_[k];
-                for (index_t q = trow[i]; q < trow[i + 1]; ++q) t += pair_torque_j_[tent[q]];
-                P.rot.t[i] = t;
-            } else if constexpr (has_rotation) {
-                P.rot.t[i].setZero();  // frictional walls or bodies only: they add theirs later
-            }
         }
     }
 
@@ -954,6 +1058,9 @@ private:
     std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
     std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
     std::vector<char> flags_;
+    std::vector<char> gathered_;  // per particle, within one pair pass
+    std::vector<index_t> gather_slots_;  // n x 2 x gather_side list entries, padded with the zero entry m
+    std::vector<char> gather_overflow_;
     bool ready_ = false;
     inline static const std::vector<typename contact_history<wall_history_type>::saved> no_saved_walls_{};
     inline static const std::vector<typename contact_history<body_history_type>::saved> no_saved_parts_{};
