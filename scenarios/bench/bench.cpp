@@ -26,6 +26,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -44,6 +45,7 @@ struct config {
     std::int64_t seed = 12345;
     std::string lammps_data;
     std::string table;  // append a row to this CSV
+    std::string write_data;  // write the settled bed here (LAMMPS data format)
 };
 
 /// Read positions, radii (diameter / 2) and velocities of an `atom_style sphere`
@@ -100,6 +102,28 @@ lammps_bed read_lammps_data(const std::string& path) {
     return bed;
 }
 
+/// The settled bed as a LAMMPS `atom_style sphere` data file (the format
+/// read_lammps_data reads), written to a temporary file and renamed.
+template <class Scene>
+void write_lammps_data(const Scene& s, double box, double top, const std::string& path) {
+    const std::string tmp = path + ".tmp";
+    {
+        std::ofstream out(tmp);
+        if (!out) throw io_error(fmt::format("cannot write '{}'", tmp));
+        const auto& P = s.particles;
+        out << fmt::format("tellin-bench settled bed\n\n{} atoms\n1 atom types\n\n", P.local_count());
+        out << fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", box, box, top);
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            out << fmt::format("{} 1 {:.17g} 1050 {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, 2 * P.radius[i], P.x[i].x(),
+                               P.x[i].y(), P.x[i].z());
+        out << "\nVelocities\n\n";
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            out << fmt::format("{} {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, P.v[i].x(), P.v[i].y(), P.v[i].z());
+        if (!out) throw io_error(fmt::format("writing '{}' failed", tmp));
+    }
+    std::filesystem::rename(tmp, path);
+}
+
 template <class Scene>
 int run(const config& c) {
     Scene s;
@@ -136,6 +160,7 @@ int run(const config& c) {
             s.run(500);
             bar.update(std::uint64_t(k + 500), s.time, n);
         }
+        if (!c.write_data.empty()) write_lammps_data(s, box, top, c.write_data);
     }
     s.run(std::uint64_t(c.warmup));
     s.timers = {};
@@ -178,6 +203,7 @@ int main(int argc, char** argv) {
     opt.add("seed", c.seed, "random seed", 0, 1e15);
     opt.add("lammps-data", c.lammps_data, "read the bed from this LAMMPS data file instead");
     opt.add("table", c.table, "append a CSV row to this file");
+    opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);
