@@ -158,6 +158,7 @@ int run_case(const run_config& c, const preset& p) {
         }
     };
 
+    s.timers = {};
     tellin::app::progress bar(c.variant + "/" + p.name, steps);
     double last_ckpt = bar.elapsed();
     for (std::uint64_t k = done0; k < steps; ++k) {
@@ -172,6 +173,8 @@ int run_case(const run_config& c, const preset& p) {
             last_ckpt = bar.elapsed();
         }
     }
+    const double stroke_wall = bar.elapsed();  // this session's stroke loop (after a resume: the remaining part)
+    const double simulated = double(steps - done0) * dt;
     ts.flush();
     tellin::io::write_checkpoint(s, run_ckpt, tag);
     tellin::io::write_snapshot(s, out + "/final.h5");
@@ -189,11 +192,16 @@ int run_case(const run_config& c, const preset& p) {
         "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\nmass = {}\n"
         "mu = {}\nTc_over_T = {:.4g}\nL_over_d = {:.4g}\nS_over_d = {:.4g}\nphi0 = {:.4f}\ncoordination = {:.4f}\n"
         "dy_over_L_per_cycle = [{}]\ndy_over_L_mean = {:.6g}\ndy_over_L_spread = {:.6g}\nfinal_y_over_L = {:.6g}\n"
-        "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n",
+        "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
+        "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
+        "split_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\nsplit_neighbor = {:.4f}\n",
         c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.mass,
         Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, bed.phi,
         bed.coordination, dy_list, mean, spread, body.s / g.wing_length, wall.elapsed(), prep_wall, s.removed_outside,
-        omp_get_max_threads());
+        omp_get_max_threads(), stroke_wall, simulated > 0 ? stroke_wall / simulated : 0.0,
+        steps > done0 ? 1e9 * stroke_wall / (double(steps - done0) * double(s.particles.size())) : 0.0,
+        s.timers.pairs / stroke_wall, (s.timers.boundaries - s.timers.bodies) / stroke_wall, s.timers.bodies / stroke_wall,
+        s.timers.integrate / stroke_wall, s.timers.neighbor / stroke_wall);
     std::ofstream(out + "/summary.toml") << summary;
     fmt::print("\n{}", summary);
     fmt::print("time series: {}/series.h5, snapshot: {}/final.h5 (+ .xdmf for ParaView)\n", out, out);

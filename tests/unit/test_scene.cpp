@@ -40,7 +40,7 @@ void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
 }
 
 template <class Scene>
-std::vector<vec3> run_with_threads(int threads, std::uint64_t steps) {
+std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_step_at_a_time = false) {
     const int before = omp_get_max_threads();
     const std::size_t min_items = parallel_min_items;
     parallel_min_items = 0;  // thread every loop, however small
@@ -55,7 +55,11 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps) {
     w.motion.offset = vec3(0, 1.5e-3, 0);
     w.motion.angle = [](real t) { return 20.0 * t; };
     w.motion.rate = [](real) { return 20.0; };
-    s.run(steps);
+    if (one_step_at_a_time) {
+        for (std::uint64_t k = 0; k < steps; ++k) s.step();
+    } else {
+        s.run(steps);
+    }
     omp_set_num_threads(before);
     parallel_min_items = min_items;
     std::vector<vec3> out(s.particles.size());
@@ -90,6 +94,15 @@ TEST_CASE("results are bit-identical for 1 and 2 threads") {
     REQUIRE(one.size() == two.size());
     bool same = true;
     for (std::size_t i = 0; i < one.size(); ++i) same = same && one[i] == two[i];
+    CHECK(same);
+}
+
+TEST_CASE("run(n) (fused kick passes) is bit-identical to n calls of step()") {
+    const auto fused = run_with_threads<base>(2, 600);
+    const auto stepped = run_with_threads<base>(2, 600, true);
+    REQUIRE(fused.size() == stepped.size());
+    bool same = true;
+    for (std::size_t i = 0; i < fused.size(); ++i) same = same && fused[i] == stepped[i];
     CHECK(same);
 }
 

@@ -42,6 +42,8 @@ inline constexpr bool is_empty_state_v = std::is_same_v<T, empty>;
 /// machine is oversubscribed). Set to 0 to force threading (tests do).
 inline std::size_t parallel_min_items = 4096;
 inline bool parallel_worth(std::size_t n) { return n >= parallel_min_items; }
+/// The same for loops over contacts, each worth about eight simple items.
+inline bool parallel_worth_contacts(std::size_t m) { return parallel_worth(8 * m); }
 
 /// Axis-aligned box, used for domains, insertion regions and cell grids.
 struct aabb {

@@ -65,13 +65,13 @@ public:
     }
 
     /// True when some particle moved more than skin/2 since the build, or
-    /// the particle count changed.
-    [[nodiscard]] bool needs_rebuild(const std::vector<vec3>& x) const {
+    /// the particle count changed. `from` skips particles the caller checked.
+    [[nodiscard]] bool needs_rebuild(const std::vector<vec3>& x, std::size_t from = 0) const {
         if (x.size() != x_ref_.size()) return true;
         const real lim2 = real(0.25) * skin * skin;
         bool any = false;
-        #pragma omp parallel for schedule(static) if (parallel_worth(x.size())) reduction(|| : any)
-        for (std::size_t i = 0; i < x.size(); ++i) any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
+        #pragma omp parallel for schedule(static) if (parallel_worth(x.size() - std::min(from, x.size()))) reduction(|| : any)
+        for (std::size_t i = from; i < x.size(); ++i) any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
         return any;
     }
 

@@ -54,7 +54,8 @@ struct contact_model {
 
 /// Wall-clock time spent per phase of the step (seconds, accumulated).
 struct step_timers {
-    double integrate = 0, neighbor = 0, pairs = 0, boundaries = 0;
+    double integrate = 0, neighbor = 0, pairs = 0, boundaries = 0;  // boundaries: walls and bodies
+    double bodies = 0;  // the bodies' share of `boundaries` (contacts with body parts, body loads)
     [[nodiscard]] double total() const { return integrate + neighbor + pairs + boundaries; }
 };
 
@@ -151,25 +152,19 @@ public:
 
     void step() {
         if (!ready_) initialize();
-        const real dt = config.dt;
-        double t0 = omp_get_wtime();
-        integrate_begin(dt);
-        time += dt;
-        ++step_count;
-        for (auto& w : walls) w.advance(dt);
-        place_boundaries();
-        double t1 = omp_get_wtime();
-        timers.integrate += t1 - t0;
-        if (needs_rebuild()) rebuild();
-        timers.neighbor += omp_get_wtime() - t1;
-        compute_forces(dt);
-        t0 = omp_get_wtime();
-        integrate_end(dt);
-        timers.integrate += omp_get_wtime() - t0;
+        advance(false);
+        finish_step();
     }
 
+    /// `steps` steps. Between two steps of one run the closing half kick of
+    /// one and the opening kick-drift of the next share one pass over the
+    /// particles (the same arithmetic as step() after step(): bit-identical),
+    /// and that pass also checks the Verlet skin.
     void run(std::uint64_t steps) {
-        for (std::uint64_t s = 0; s < steps; ++s) step();
+        if (steps == 0) return;
+        if (!ready_) initialize();
+        for (std::uint64_t s = 0; s < steps; ++s) advance(s > 0);
+        finish_step();
     }
 
     /// Remove owned particles for which pred(index) holds; lists are rebuilt
@@ -456,21 +451,59 @@ private:
         std::apply([&](auto&... b) { (b.update_pose(time), ...); }, bodies);
     }
 
-    void integrate_begin(real dt) {
+    // Opening kick-drift of a step (with the previous step's closing kick
+    // first when fused), then the one step of time, boundaries and forces.
+    void advance(bool fuse_previous_end) {
+        const real dt = config.dt;
+        double t0 = omp_get_wtime();
+        const bool moved = integrate_begin(dt, fuse_previous_end);
+        time += dt;
+        ++step_count;
+        for (auto& w : walls) w.advance(dt);
+        place_boundaries();
+        double t1 = omp_get_wtime();
+        timers.integrate += t1 - t0;
+        if (moved || needs_rebuild()) rebuild();
+        timers.neighbor += omp_get_wtime() - t1;
+        compute_forces(dt);
+    }
+    void finish_step() {
+        const double t0 = omp_get_wtime();
+        integrate_end(config.dt);
+        timers.integrate += omp_get_wtime() - t0;
+    }
+
+    // Returns whether some owned particle moved more than skin/2 since the
+    // list was built (or is not finite), checked in the same pass.
+    bool integrate_begin(real dt, bool fuse_previous_end) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+        const auto& x_ref = list_.reference_positions();
+        if (x_ref.size() != P.size()) return true;
+        const vec3* xr = x_ref.data();
+        const real lim2 = real(0.25) * config.skin * config.skin;
+        bool moved = false;
+        #pragma omp parallel for schedule(static) if (parallel_worth(n)) reduction(|| : moved)
         for (std::size_t i = 0; i < n; ++i) {
             const vec3 a = P.f[i] * P.inv_mass[i];
+            if (fuse_previous_end) Int::end(P.v[i], a, dt);
             Int::begin(P.x[i], P.v[i], a, dt);
             if constexpr (has_rotation) {
                 const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
+                if (fuse_previous_end) Int::end_spin(P.rot.w[i], alpha, dt);
                 Int::begin_spin(P.rot.w[i], alpha, dt);
             }
+            moved = moved || !((P.x[i] - xr[i]).squaredNorm() <= lim2);  // NaN counts as moved
         }
         std::apply([&](auto&... b) {
-            ((b.free ? Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt) : void()), ...);
+            (([&] {
+                 if (!b.free) return;
+                 if (fuse_previous_end) Int::end(b.s_dot, b.axial_force / b.mass, dt);
+                 Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt);
+             }()),
+             ...);
         }, bodies);
+        return moved;
     }
     void integrate_end(real dt) {
         auto& P = particles;
@@ -488,8 +521,9 @@ private:
                    bodies);
     }
 
+    // Walls, body parts and ghosts; owned particles are checked by integrate_begin.
     [[nodiscard]] bool needs_rebuild() {
-        if (list_.needs_rebuild(particles.x)) return true;
+        if (list_.needs_rebuild(particles.x, particles.local_count())) return true;
         const real half = real(0.5) * config.skin;
         for (std::size_t w = 0; w < walls.size(); ++w)
             if ((walls[w].point - wall_ref_[w]).norm() > half) return true;
@@ -624,8 +658,10 @@ private:
         double t1 = omp_get_wtime();
         timers.pairs += t1 - t0;
         for (std::size_t w = 0; w < walls.size(); ++w) wall_pass(walls[w], wall_contacts_[w], dt);
+        const double t2 = omp_get_wtime();
         for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
         std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
+        timers.bodies += omp_get_wtime() - t2;
         if (config.track_energy) accumulate_energy();
         timers.boundaries += omp_get_wtime() - t1;
     }
@@ -986,7 +1022,7 @@ private:
         const std::size_t m = bc.size();
         const bool track = config.track_energy;
         if (track) bc.energy.assign(m, {0, 0, 0, 0});
-        #pragma omp parallel for schedule(static) if (parallel_worth(m))
+        #pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const real dist = wall.distance(P.x[i]);
@@ -1007,7 +1043,7 @@ private:
         const mat3 rt = part.rotation.transpose();
         const bool track = config.track_energy;
         if (track) bc.energy.assign(m, {0, 0, 0, 0});
-        #pragma omp parallel for schedule(static) if (parallel_worth(m))
+        #pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const body::surface_query s = part.shape.closest(rt * (P.x[i] - part.origin));
