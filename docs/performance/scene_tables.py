@@ -11,7 +11,7 @@ root = sys.argv[1] if len(sys.argv) > 1 else "runs/perf"
 here = os.path.dirname(os.path.abspath(__file__))
 rows = []
 for d in sorted(glob.glob(os.path.join(root, "*_dt*"))):
-    m = re.match(r"(\w+)_dt([0-9.]+)$", os.path.basename(d))
+    m = re.match(r"(tiny|small|medium)_dt([0-9.]+)$", os.path.basename(d))
     if not m:
         continue
     preset, factor = m.group(1), float(m.group(2))

@@ -8,7 +8,7 @@
 // then, from the sampled y(t), ydot(t): dy/L per cycle, dt_R and dy_R after
 // each stroke, dN_c (eq. 3.1) and T_c/T (eq. 3.2).
 //
-//   OMP_NUM_THREADS=1 build-an/examples/analysis/swimmer_analysis            # base, tiny
+//   OMP_NUM_THREADS=1 build/examples/analysis/swimmer_analysis            # base, tiny
 //   swimmer_analysis --preset ci --stroke.cycles 1 --analysis.angles 20,50,80
 #include <tellin/analysis/contact_snapshot.hpp>
 #include <tellin/analysis/face_forces.hpp>

@@ -173,6 +173,7 @@ int run_case(const run_config& c, const preset& p) {
             last_ckpt = bar.elapsed();
         }
     }
+    if (steps % out_every != 0 && done0 < steps) record();  // the last state, so that the last cycle is complete
     const double stroke_wall = bar.elapsed();  // this session's stroke loop (after a resume: the remaining part)
     const double simulated = double(steps - done0) * dt;
     ts.flush();

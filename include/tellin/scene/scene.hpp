@@ -286,6 +286,8 @@ public:
     }
 
     [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
+    /// Re-selections of body-part candidates without a pair-list rebuild.
+    [[nodiscard]] std::size_t part_selections() const { return part_selections_; }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
     [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const { return wall_contacts_; }
 
@@ -464,6 +466,7 @@ private:
         double t1 = omp_get_wtime();
         timers.integrate += t1 - t0;
         if (moved || needs_rebuild()) rebuild();
+        else if (parts_moved()) reselect_parts();
         timers.neighbor += omp_get_wtime() - t1;
         compute_forces(dt);
     }
@@ -521,19 +524,14 @@ private:
                    bodies);
     }
 
-    // Walls, body parts and ghosts; owned particles are checked by integrate_begin.
+    // Walls and ghosts; owned particles are checked by integrate_begin, body
+    // parts by parts_moved().
     [[nodiscard]] bool needs_rebuild() {
         if (list_.needs_rebuild(particles.x, particles.local_count())) return true;
         const real half = real(0.5) * config.skin;
         for (std::size_t w = 0; w < walls.size(); ++w)
             if ((walls[w].point - wall_ref_[w]).norm() > half) return true;
-        bool moved = false;
-        for_each_part([&](auto& part, auto&, auto& ref) {
-            const real d = (part.origin - ref.origin).norm() +
-                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
-            moved = moved || d > half;
-        });
-        return moved;
+        return false;
     }
 
     struct saved_histories {
@@ -591,22 +589,58 @@ private:
             bc.resize_loads(bc.size(), false);
             wall_ref_[w] = wall.point;
         }
+        select_part_contacts(saved.parts);
+    }
+
+    // Candidate contacts of the body parts. A part that moved more than
+    // skin/2 gets its candidates re-selected alone (the pair list stays):
+    // particles may then have moved up to one skin since that selection
+    // (skin/2 either side of the list's reference), the part up to skin/2,
+    // so parts select with a margin of 1.5 skins.
+    [[nodiscard]] real part_margin() const { return real(1.5) * config.skin; }
+
+    template <class Saved>
+    void select_part_contacts(const Saved& saved_parts) {
+        auto& P = particles;
+        const auto& id = P.id;
+        const real margin = part_margin();
         std::size_t pi = 0;
         for_each_part([&](auto& part, auto& bc, auto& ref) {
-            const real reach = part.shape.bounding_radius() + skin;
+            const real reach = part.shape.bounding_radius() + margin;
             select(bc, [&](std::size_t i) {
                 const vec3 d = P.x[i] - part.origin;
                 const real rr = reach + P.radius[i];
                 if (d.squaredNorm() > rr * rr) return false;
-                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + skin;
+                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
             });
-            bc.history.restore(pi < saved.parts.size() ? saved.parts[pi] : no_saved_parts_, bc.size(),
+            bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : no_saved_parts_, bc.size(),
                                [&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; });
             bc.resize_loads(bc.size(), true);
             ref.origin = part.origin;
             ref.rotation = part.rotation;
             ++pi;
         });
+    }
+
+    [[nodiscard]] bool parts_moved() {
+        const real half = real(0.5) * config.skin;
+        bool moved = false;
+        for_each_part([&](auto& part, auto&, auto& ref) {
+            const real d = (part.origin - ref.origin).norm() +
+                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
+            moved = moved || d > half;
+        });
+        return moved;
+    }
+
+    void reselect_parts() {
+        const auto& id = particles.id;
+        std::vector<std::vector<typename contact_history<body_history_type>::saved>> saved;
+        for_each_part([&](auto&, auto& bc, auto&) {
+            saved.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+        });
+        select_part_contacts(saved);
+        ++part_selections_;
     }
 
     template <class BC, class Pred>
@@ -1095,6 +1129,7 @@ private:
     std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
     std::vector<char> flags_;
     std::vector<char> gathered_;  // per particle, within one pair pass
+    std::size_t part_selections_ = 0;
     std::vector<index_t> gather_slots_;  // n x 2 x gather_side list entries, padded with the zero entry m
     std::vector<char> gather_overflow_;
     bool ready_ = false;
