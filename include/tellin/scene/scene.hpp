@@ -548,10 +548,17 @@ private:
         s.pairs = pair_history_.save([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
         for (auto& bc : wall_contacts_)
             s.walls.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
-        for_each_part([&](auto&, auto& bc, auto&) {
-            s.parts.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
-        });
+        s.parts = save_part_histories();
         return s;
+    }
+
+    [[nodiscard]] std::vector<std::vector<typename contact_history<body_history_type>::saved>> save_part_histories() {
+        const auto& id = particles.id;
+        std::vector<std::vector<typename contact_history<body_history_type>::saved>> saved;
+        for_each_part([&](auto&, auto& bc, auto&) {
+            saved.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+        });
+        return saved;
     }
 
     void rebuild() { rebuild_from(save_histories()); }
@@ -634,12 +641,7 @@ private:
     }
 
     void reselect_parts() {
-        const auto& id = particles.id;
-        std::vector<std::vector<typename contact_history<body_history_type>::saved>> saved;
-        for_each_part([&](auto&, auto& bc, auto&) {
-            saved.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
-        });
-        select_part_contacts(saved);
+        select_part_contacts(save_part_histories());
         ++part_selections_;
     }
 
