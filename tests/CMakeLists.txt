@@ -13,7 +13,7 @@ function(tellin_test name)
 endfunction()
 
 tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.cpp unit/test_shapes.cpp
-            unit/test_time_step.cpp)
+            unit/test_time_step.cpp unit/test_parallel.cpp)
 tellin_test(test_contact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
 tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp unit/test_pair_kernel.cpp)

@@ -42,27 +42,48 @@ public:
         particle_id a, b;
         H h;
     };
+    /// The active entries of a list by particle ids, grouped by the smaller
+    /// id (a counting sort: no comparison sort, linear in the entries), so
+    /// that restore finds an entry by scanning the few of its first id.
+    struct saved_set {
+        std::vector<saved> entries;     // grouped by a, in list order within a group
+        std::vector<std::size_t> start;  // entries of id a: [start[a], start[a + 1])
+        [[nodiscard]] bool empty() const { return entries.empty(); }
+        [[nodiscard]] std::size_t size() const { return entries.size(); }
+        [[nodiscard]] const saved* find(particle_id a, particle_id b) const {
+            if (a + 1 >= start.size()) return nullptr;
+            for (std::size_t s = start[a]; s < start[a + 1]; ++s)
+                if (entries[s].b == b) return &entries[s];
+            return nullptr;
+        }
+    };
 
     /// Collect active entries by id before a rebuild. `pair_ids(k)` gives
     /// the ids (of first, of second) of entry k.
     template <class PairIds>
-    [[nodiscard]] std::vector<saved> save(PairIds&& pair_ids) const {
-        std::vector<saved> out;
+    [[nodiscard]] saved_set save(PairIds&& pair_ids) const {
+        saved_set out;
+        std::vector<saved> active;
+        particle_id max_a = 0;
         for (std::size_t k = 0; k < values.size(); ++k) {
             if (detail::is_fresh(values[k])) continue;
             auto [a, b] = pair_ids(k);
-            if (a <= b) out.push_back({a, b, values[k]});
-            else out.push_back({b, a, H(-values[k])});
+            if (a <= b) active.push_back({a, b, values[k]});
+            else active.push_back({b, a, H(-values[k])});
+            max_a = std::max(max_a, active.back().a);
         }
-        std::sort(out.begin(), out.end(), [](const saved& l, const saved& r) {
-            return l.a != r.a ? l.a < r.a : l.b < r.b;
-        });
+        if (active.empty()) return out;
+        out.start.assign(std::size_t(max_a) + 2, 0);
+        for (const auto& e : active) ++out.start[std::size_t(e.a) + 1];
+        for (std::size_t a = 0; a + 1 < out.start.size(); ++a) out.start[a + 1] += out.start[a];
+        out.entries.resize(active.size());
+        std::vector<std::size_t> fill(out.start.begin(), out.start.end() - 1);
+        for (const auto& e : active) out.entries[fill[std::size_t(e.a)]++] = e;
         return out;
     }
-
     /// Re-attach saved entries to a rebuilt list of m entries.
     template <class PairIds>
-    void restore(const std::vector<saved>& old, std::size_t m, PairIds&& pair_ids) {
+    void restore(const saved_set& old, std::size_t m, PairIds&& pair_ids) {
         resize(m);
         if (old.empty()) return;
         #pragma omp parallel for schedule(static) if (parallel_worth(m))
@@ -70,11 +91,7 @@ public:
             auto [a, b] = pair_ids(k);
             const bool flip = a > b;
             if (flip) std::swap(a, b);
-            auto it = std::lower_bound(old.begin(), old.end(), std::pair{a, b},
-                                       [](const saved& s, const std::pair<particle_id, particle_id>& key) {
-                                           return s.a != key.first ? s.a < key.first : s.b < key.second;
-                                       });
-            if (it != old.end() && it->a == a && it->b == b) values[k] = flip ? H(-it->h) : it->h;
+            if (const saved* s = old.find(a, b)) values[k] = flip ? H(-s->h) : s->h;
         }
     }
 };
@@ -83,14 +100,17 @@ public:
 template <>
 class contact_history<empty> {
 public:
-    struct saved {};
+    struct saved_set {
+        [[nodiscard]] bool empty() const { return true; }
+        [[nodiscard]] std::size_t size() const { return 0; }
+    };
     empty& operator[](std::size_t) { return e_; }
     void resize(std::size_t) {}
     [[nodiscard]] std::size_t bytes() const { return 0; }
     template <class P>
-    [[nodiscard]] std::vector<saved> save(P&&) const { return {}; }
+    [[nodiscard]] saved_set save(P&&) const { return {}; }
     template <class P>
-    void restore(const std::vector<saved>&, std::size_t, P&&) {}
+    void restore(const saved_set&, std::size_t, P&&) {}
 
 private:
     [[no_unique_address]] empty e_;

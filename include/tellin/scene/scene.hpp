@@ -15,9 +15,9 @@
 // One step (velocity Verlet shown; other integrators fill the same hooks):
 //   begin:  v += a dt/2, x += v dt (particles and free body coordinates)
 //   t += dt, place walls and body parts, rebuild lists if needed
-//   forces: per-pair pass (parallel over list entries, writes per-pair
-//           force/torque), gather pass (parallel over particles, fixed order
-//           -> bit-identical for any thread count), walls, bodies, field
+//   forces: pair pass over tiles of particles (kernel per block of list
+//           entries, loads summed in a fixed order -> bit-identical for any
+//           thread count), walls, bodies, field
 //   end:    v += a dt/2
 #include <tellin/body/compound.hpp>
 #include <tellin/boundary/plane.hpp>
@@ -25,6 +25,8 @@
 #include <tellin/contact/concepts.hpp>
 #include <tellin/contact/history.hpp>
 #include <tellin/contact/time_step.hpp>
+#include <tellin/core/packed.hpp>
+#include <tellin/core/parallel.hpp>
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
@@ -37,6 +39,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -295,7 +298,8 @@ public:
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
-                        (pair_force_.size() + pair_torque_i_.size() + pair_torque_j_.size()) * sizeof(vec3);
+                        (pair_force_.size() + pair_torque_j_.size()) * sizeof(vec3) +
+                        (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t);
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
     }
@@ -328,12 +332,8 @@ public:
         ar.array("list/reference_positions", xref);
         if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
         // last evaluated pair loads, so that a snapshot right after a restart is complete
-        unpad_pair_loads();
         ar.array("list/force", pair_force_);
-        if constexpr (pair_torques) {
-            ar.array("list/torque_i", pair_torque_i_);
-            ar.array("list/torque_j", pair_torque_j_);
-        }
+        if constexpr (pair_torques) ar.array("list/torque_j", pair_torque_j_);
         std::uint64_t nw = walls.size();
         ar.value("wall_count", nw);
         if (ar.loading() && nw != walls.size())
@@ -383,13 +383,10 @@ public:
                 if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
             if (pair_force_.size() != list_.size()) throw io_error("checkpoint pair force size mismatch");
             if constexpr (pair_torques)
-                if (pair_torque_i_.size() != list_.size() || pair_torque_j_.size() != list_.size())
-                    throw io_error("checkpoint pair torque size mismatch");
-            pad_pair_loads();
+                if (pair_torque_j_.size() != list_.size()) throw io_error("checkpoint pair torque size mismatch");
+            build_cross_entries();
             place_boundaries();
             ready_ = true;
-        } else {
-            pad_pair_loads();
         }
     }
 
@@ -485,19 +482,28 @@ private:
         if (x_ref.size() != P.size()) return true;
         const vec3* xr = x_ref.data();
         const real lim2 = real(0.25) * config.skin * config.skin;
-        bool moved = false;
-        #pragma omp parallel for schedule(static) if (parallel_worth(n)) reduction(|| : moved)
-        for (std::size_t i = 0; i < n; ++i) {
-            const vec3 a = P.f[i] * P.inv_mass[i];
-            if (fuse_previous_end) Int::end(P.v[i], a, dt);
-            Int::begin(P.x[i], P.v[i], a, dt);
-            if constexpr (has_rotation) {
-                const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
-                if (fuse_previous_end) Int::end_spin(P.rot.w[i], alpha, dt);
-                Int::begin_spin(P.rot.w[i], alpha, dt);
+        // the pair kernel's packed copy, written here while x, v and w are in
+        // registers, when the contact laws see exactly these values
+        const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
+        if (pack) kernel_particles_.resize(n * kernel_groups);
+        quad* packed = kernel_particles_.data();
+        std::atomic<bool> moved{false};
+        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+            bool mv = false;
+            for (std::size_t i = b; i < e; ++i) {
+                const vec3 a = P.f[i] * P.inv_mass[i];
+                if (fuse_previous_end) Int::end(P.v[i], a, dt);
+                Int::begin(P.x[i], P.v[i], a, dt);
+                if constexpr (has_rotation) {
+                    const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
+                    if (fuse_previous_end) Int::end_spin(P.rot.w[i], alpha, dt);
+                    Int::begin_spin(P.rot.w[i], alpha, dt);
+                }
+                mv = mv || !((P.x[i] - xr[i]).squaredNorm() <= lim2);  // NaN counts as moved
+                if (pack) pack_particle(packed, i, P.v.data(), spin_data());
             }
-            moved = moved || !((P.x[i] - xr[i]).squaredNorm() <= lim2);  // NaN counts as moved
-        }
+            if (mv) moved.store(true, std::memory_order_relaxed);
+        });
         std::apply([&](auto&... b) {
             (([&] {
                  if (!b.free) return;
@@ -506,20 +512,24 @@ private:
              }()),
              ...);
         }, bodies);
-        return moved;
+        packed_current_ = pack;
+        return moved.load();
     }
+    static constexpr std::size_t particle_chunk = 1024;
+
     void integrate_end(real dt) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) {
-            const vec3 a = P.f[i] * P.inv_mass[i];
-            Int::end(P.v[i], a, dt);
-            if constexpr (has_rotation) {
-                const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
-                Int::end_spin(P.rot.w[i], alpha, dt);
+        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const vec3 a = P.f[i] * P.inv_mass[i];
+                Int::end(P.v[i], a, dt);
+                if constexpr (has_rotation) {
+                    const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
+                    Int::end_spin(P.rot.w[i], alpha, dt);
+                }
             }
-        }
+        });
         std::apply([&](auto&... b) { ((b.free ? Int::end(b.s_dot, b.axial_force / b.mass, dt) : void()), ...); },
                    bodies);
     }
@@ -535,9 +545,9 @@ private:
     }
 
     struct saved_histories {
-        typename std::vector<typename contact_history<pair_history_type>::saved> pairs;
-        std::vector<std::vector<typename contact_history<wall_history_type>::saved>> walls;
-        std::vector<std::vector<typename contact_history<body_history_type>::saved>> parts;
+        typename contact_history<pair_history_type>::saved_set pairs;
+        std::vector<typename contact_history<wall_history_type>::saved_set> walls;
+        std::vector<typename contact_history<body_history_type>::saved_set> parts;
     };
 
     saved_histories save_histories() {
@@ -552,9 +562,9 @@ private:
         return s;
     }
 
-    [[nodiscard]] std::vector<std::vector<typename contact_history<body_history_type>::saved>> save_part_histories() {
+    [[nodiscard]] std::vector<typename contact_history<body_history_type>::saved_set> save_part_histories() {
         const auto& id = particles.id;
-        std::vector<std::vector<typename contact_history<body_history_type>::saved>> saved;
+        std::vector<typename contact_history<body_history_type>::saved_set> saved;
         for_each_part([&](auto&, auto& bc, auto&) {
             saved.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
         });
@@ -564,6 +574,7 @@ private:
     void rebuild() { rebuild_from(save_histories()); }
 
     void rebuild_from(const saved_histories& saved) {
+        packed_current_ = false;  // particles are reordered and removed below
         auto& P = particles;
         for (std::size_t i = 0; i < P.local_count(); ++i)
             if (!P.x[i].allFinite() || !P.v[i].allFinite())
@@ -656,31 +667,13 @@ private:
             if (flags_[i]) bc.particle.push_back(index_t(i));
     }
 
-    // One entry more than the list: index m is the zero entry that pads the
-    // gather table. Checkpoints hold the m list entries only.
+    // Per-pair force (and torque on the second particle) of the last
+    // evaluation: kept for contact output and checkpoints, and read back for
+    // the entries that cross a tile (build_cross_entries).
     void resize_pair_loads() {
-        pair_force_.assign(list_.size() + 1, vec3::Zero());
-        if constexpr (pair_torques) {
-            pair_torque_i_.assign(list_.size() + 1, vec3::Zero());
-            pair_torque_j_.assign(list_.size() + 1, vec3::Zero());
-        }
-        build_gather_slots();
-    }
-    void unpad_pair_loads() {
-        if (pair_force_.size() != list_.size() + 1) return;
-        pair_force_.pop_back();
-        if constexpr (pair_torques) {
-            pair_torque_i_.pop_back();
-            pair_torque_j_.pop_back();
-        }
-    }
-    void pad_pair_loads() {
-        pair_force_.push_back(vec3::Zero());
-        if constexpr (pair_torques) {
-            pair_torque_i_.push_back(vec3::Zero());
-            pair_torque_j_.push_back(vec3::Zero());
-        }
-        build_gather_slots();
+        pair_force_.assign(list_.size(), vec3::Zero());
+        if constexpr (pair_torques) pair_torque_j_.assign(list_.size(), vec3::Zero());
+        build_cross_entries();
     }
 
     void compute_forces(real dt) {
@@ -792,6 +785,8 @@ private:
 
     void pair_pass(real dt) {
         const std::size_t m = list_.size();
+        pack_kernel_particles();
+        packed_current_ = false;  // valid for this evaluation only
         if (config.track_energy) {
             pair_energy_.assign(m, {0, 0, 0});
             pair_pass_blocks<true>(dt);
@@ -800,66 +795,181 @@ private:
         }
     }
 
-    // Kernel and gather fused: each thread runs the kernel over its share of
-    // the blocks, a chunk at a time, and right after each chunk sums the
-    // forces of the particles it completed while their entries are still in
-    // cache. Particle i is complete when its row and its transposed entries
-    // (all at k < row[i], since first < second) are computed; a particle
-    // whose transposes or row start in another thread's share waits for the
-    // barrier. The sum per particle is the same fixed-order sum either way.
-    static constexpr std::size_t gather_chunk_blocks = 16;
+    // Position, radius, velocity, mass (and spin) of every particle, owned
+    // and ghost, as the kernel reads them (core/packed.hpp): one pass before
+    // the pair pass, with the velocities the contact laws see.
+    static constexpr std::size_t kernel_groups = pair_torques ? 3 : 2;
+    using staged = staged_block<kernel_groups, pair_block>;
+
+    // Written by integrate_begin when it can (packed_current_), else here.
+    void pack_kernel_particles() {
+        if (packed_current_ && kernel_particles_.size() == particles.size() * kernel_groups) return;
+        const std::size_t n = particles.size();
+        kernel_particles_.resize(n * kernel_groups);
+        quad* q = kernel_particles_.data();
+        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) pack_particle(q, i, force_v_, force_w_);
+        });
+    }
+    TELLIN_INLINE void pack_particle(quad* q, std::size_t i, const vec3* v, [[maybe_unused]] const vec3* w) const {
+        const auto& P = particles;
+        quad* p = q + i * kernel_groups;
+        p[0] = {P.x[i].x(), P.x[i].y(), P.x[i].z(), P.radius[i]};
+        p[1] = {v[i].x(), v[i].y(), v[i].z(), P.mass[i]};
+        if constexpr (pair_torques) p[2] = {w[i].x(), w[i].y(), w[i].z(), 0};
+    }
+    [[nodiscard]] const vec3* spin_data() const {
+        if constexpr (has_rotation) return particles.rot.w.data();
+        else return nullptr;
+    }
+
+    // The pair pass works on tiles: fixed ranges of tile_particles
+    // particles (the list is sorted by first particle, so a tile's entries
+    // are contiguous too). A thread runs the kernel over a tile's entries a
+    // block at a time and adds each block's loads at once into per-tile
+    // accumulators that stay in its cache: first particle always, second
+    // particle when it is in the same tile. An entry whose second particle
+    // lies in a later tile (a fifth or so) leaves its load in the per-pair
+    // arrays, and those particles add them after all tiles are done, in list
+    // order (add_cross_loads). Every particle's sum thus has one fixed order,
+    // set by the list and the tile size, not by the threads: results are
+    // bit-identical for any thread count. Tiles go to threads through
+    // parallel::chunk_queue (own share first, then stealing).
+    //
+    // This replaced per-pair buffers for all loads plus a gather pass,
+    // which moved 72 bytes per entry through memory three times.
+    static constexpr std::size_t tile_particles = 2048;
+
+    struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
+        std::vector<v3> force, torque;                 // tile_particles + 1: the last is the sink for other tiles
+        std::array<vec3, pair_block> block_torque_i{};  // the torque on the first particle, per block entry
+    };
 
     template <bool Track>
     void pair_pass_blocks(real dt) {
+        const std::size_t n = particles.local_count();
+        const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
+        const int threads = parallel_worth(list_.size()) ? omp_get_max_threads() : 1;
+        if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
+        auto run_tiles = [&](std::size_t b, std::size_t e) {
+            auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
+            for (std::size_t t = b; t < e; ++t) pair_tile<Track>(t, scratch, dt);
+        };
+        auto run_cross = [&](std::size_t b, std::size_t e) {
+            for (std::size_t c = b; c < e; ++c) add_cross_loads(std::size_t(cross_particles_[c]));
+        };
+        const std::size_t nc = cross_particles_.size();
+        if (threads <= 1 || tiles <= 1) {
+            run_tiles(0, tiles);
+            run_cross(0, nc);
+            return;
+        }
+        tile_queue_.reset(tiles, threads);
+        cross_queue_.reset((nc + cross_chunk - 1) / cross_chunk, threads);
+        #pragma omp parallel num_threads(threads)
+        {
+            parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
+            #pragma omp barrier
+            parallel::for_chunks_in_region(cross_queue_, nc, cross_chunk, run_cross);
+        }
+    }
+    static constexpr std::size_t cross_chunk = 512;
+
+    template <bool Track>
+    void pair_tile(std::size_t tile, tile_scratch& scratch, real dt) {
+        auto& P = particles;
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const auto* row = list_.row().data();
-        const auto* trow = list_.transpose_row().data();
-        const auto* tent = list_.transpose_entries().data();
-        const std::size_t m = list_.size(), n = particles.local_count();
-        const std::size_t blocks = (m + pair_block - 1) / pair_block;
-        gathered_.assign(n, 0);
-        const int threads = parallel_worth(m) ? omp_get_max_threads() : 1;
-        #pragma omp parallel num_threads(threads)
-        {
-            const std::size_t tid = std::size_t(omp_get_thread_num()), nth = std::size_t(omp_get_num_threads());
-            const std::size_t b_begin = blocks * tid / nth, b_end = blocks * (tid + 1) / nth;
-            const std::size_t k_begin = b_begin * pair_block;
-            // my particles: rows ending after k_begin (earlier ones belong to the previous share)
-            std::size_t i = std::size_t(std::upper_bound(row + 1, row + n + 1, index_t(k_begin)) - (row + 1));
-            for (std::size_t b = b_begin; b < b_end; b += gather_chunk_blocks) {
-                const std::size_t b_stop = std::min(b + gather_chunk_blocks, b_end);
-                for (std::size_t c = b; c < b_stop; ++c) pair_block_at<Track>(fi, se, c * pair_block, m, dt);
-                const std::size_t done = std::min(b_stop * pair_block, m);
-                for (; i < n && std::size_t(row[i + 1]) <= done; ++i) {
-                    const bool mine = std::size_t(row[i]) >= k_begin &&
-                                      (trow[i] == trow[i + 1] || std::size_t(tent[trow[i]]) >= k_begin);
-                    if (mine) {
-                        gather_particle(i, row, trow, tent);
-                        gathered_[i] = 1;
-                    }
+        const std::size_t p0 = tile * tile_particles, p1 = std::min(P.local_count(), p0 + tile_particles);
+        const std::size_t sink = p1 - p0;
+        scratch.force.assign(tile_particles + 1, v3::Zero());
+        if constexpr (pair_torques) scratch.torque.assign(tile_particles + 1, v3::Zero());
+        v3* acc_f = scratch.force.data();
+        [[maybe_unused]] v3* acc_t = scratch.torque.data();
+        const std::size_t k_end = std::size_t(row[p1]);
+        for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
+            pair_block_at<Track>(fi, se, k0, k_end, dt, scratch.block_torque_i.data());
+            const std::size_t count = std::min(pair_block, k_end - k0);
+            for (std::size_t t = 0; t < count; ++t) {
+                const std::size_t k = k0 + t;
+                const std::size_t li = std::size_t(fi[k]) - p0;
+                const std::size_t j = std::size_t(se[k]);
+                const std::size_t lj = j < p1 ? j - p0 : sink;  // j > i >= p0 always
+                const v3 f = load_v3(pair_force_.data(), k);
+                acc_f[li] += f;
+                acc_f[lj] -= f;
+                if constexpr (pair_torques) {
+                    acc_t[li] += load_v3(scratch.block_torque_i.data(), t);
+                    acc_t[lj] += load_v3(pair_torque_j_.data(), k);
                 }
             }
-            #pragma omp barrier
-            #pragma omp for schedule(static)
-            for (std::size_t p = 0; p < n; ++p)
-                if (!gathered_[p]) gather_particle(p, row, trow, tent);
+        }
+        for (std::size_t p = p0; p < p1; ++p) {
+            v3 f = acc_f[p - p0];
+            if constexpr (Field::active) f += to_v3(P.mass[p] * field.acceleration());
+            store_v3(P.f.data(), p, f);
+            if constexpr (pair_torques) store_v3(P.rot.t.data(), p, acc_t[p - p0]);
+            else if constexpr (has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+        }
+    }
+
+    // Loads of the entries whose second particle p lies in a later tile than
+    // the first, in list order.
+    void add_cross_loads(std::size_t p) {
+        auto& P = particles;
+        v3 f = load_v3(P.f.data(), p);
+        for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) f -= load_v3(pair_force_.data(), std::size_t(cross_entries_[s]));
+        store_v3(P.f.data(), p, f);
+        if constexpr (pair_torques) {
+            v3 t = load_v3(P.rot.t.data(), p);
+            for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) t += load_v3(pair_torque_j_.data(), std::size_t(cross_entries_[s]));
+            store_v3(P.rot.t.data(), p, t);
+        }
+    }
+
+    // For each owned particle, the entries where it is second and the first
+    // particle is in another tile, in list order (the transpose is ordered).
+    void build_cross_entries() {
+        const std::size_t n = particles.local_count();
+        cross_row_.assign(n + 1, 0);
+        cross_entries_.clear();
+        cross_particles_.clear();
+        if (list_.row().size() < n + 1) return;  // no list yet (a checkpoint before the first step)
+        const auto* fi = list_.first().data();
+        const auto* trow = list_.transpose_row().data();
+        const auto* tent = list_.transpose_entries().data();
+        auto crosses = [&](std::size_t p, index_t s) { return std::size_t(fi[tent[s]]) / tile_particles != p / tile_particles; };
+        for (std::size_t p = 0; p < n; ++p) {
+            index_t c = 0;
+            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += crosses(p, s);
+            cross_row_[p + 1] = cross_row_[p] + c;
+            if (c > 0) cross_particles_.push_back(index_t(p));
+        }
+        cross_entries_.resize(std::size_t(cross_row_[n]));
+        for (std::size_t p = 0; p < n; ++p) {
+            index_t o = cross_row_[p];
+            for (index_t s = trow[p]; s < trow[p + 1]; ++s)
+                if (crosses(p, s)) cross_entries_[std::size_t(o++)] = tent[s];
         }
     }
 
     // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
     // the same kernel on a padded copy (lanes >= the valid count are masked).
     template <bool Track>
-    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt) {
+    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, vec3* torque_i) {
         pair_outputs dst{pair_force_.data() + k0, nullptr, nullptr, nullptr, nullptr};
         if constexpr (pair_torques) {
-            dst.torque_i = pair_torque_i_.data() + k0;
+            dst.torque_i = torque_i;  // per block: summed right away
             dst.torque_j = pair_torque_j_.data() + k0;
         }
         if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
         if constexpr (Track) dst.energy = pair_energy_.data() + k0;
+        staged si, sj;
         if (k0 + pair_block <= m) {
-            pair_block_kernel<Track>(fi + k0, se + k0, pair_block, dst, dt);
+            stage_block(kernel_particles_.data(), fi + k0, si);
+            stage_block(kernel_particles_.data(), se + k0, sj);
+            pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
             return;
         }
         const std::size_t rest = m - k0;
@@ -873,7 +983,9 @@ private:
             tj[t] = se[k0 + t];
             if constexpr (stores_history_v<pp_friction>) th[t] = dst.history[t];
         }
-        pair_block_kernel<Track>(ti.data(), tj.data(), rest, o, dt);
+        stage_block(kernel_particles_.data(), ti.data(), si);
+        stage_block(kernel_particles_.data(), tj.data(), sj);
+        pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
         for (std::size_t t = 0; t < rest; ++t) {
             dst.force[t] = tf[t];
             if constexpr (pair_torques) {
@@ -885,110 +997,43 @@ private:
         }
     }
 
-    // Force (and torque) on particle i: its row entries, then its transposed
-    // entries, in list order; plus the body force. The entries come from the
-    // fixed-size slot table (build_gather_slots), padded with the zero entry
-    // at index m: fixed trip counts, so the loops do not mispredict on exit
-    // (variable-length loops of ~4 entries cost more than the adds).
-    void gather_particle(std::size_t i, const index_t* row, const index_t* trow, const index_t* tent) {
-        auto& P = particles;
-        const vec3* force = pair_force_.data();
-        const index_t* slot = gather_slots_.data() + i * 2 * gather_side;
-        const bool fixed = !gather_overflow_[i];
-        const std::size_t r0 = fixed ? 0 : std::size_t(row[i]), r1 = fixed ? gather_side : std::size_t(row[i + 1]);
-        const std::size_t q0 = fixed ? 0 : std::size_t(trow[i]), q1 = fixed ? gather_side : std::size_t(trow[i + 1]);
-        auto row_entry = [&](std::size_t s) { return fixed ? std::size_t(slot[s]) : s; };
-        auto transposed_entry = [&](std::size_t s) { return std::size_t(fixed ? slot[gather_side + s] : tent[s]); };
-        v3 f = v3::Zero();
-        if constexpr (pair_torques) {
-            const vec3* ti = pair_torque_i_.data();
-            const vec3* tj = pair_torque_j_.data();
-            v3 t = v3::Zero();
-            for (std::size_t s = r0; s < r1; ++s) {
-                const std::size_t k = row_entry(s);
-                f += load_v3(force, k);
-                t += load_v3(ti, k);
-            }
-            for (std::size_t s = q0; s < q1; ++s) {
-                const std::size_t k = transposed_entry(s);
-                f -= load_v3(force, k);
-                t += load_v3(tj, k);
-            }
-            store_v3(P.rot.t.data(), i, t);
-        } else {
-            for (std::size_t s = r0; s < r1; ++s) f += load_v3(force, row_entry(s));
-            for (std::size_t s = q0; s < q1; ++s) f -= load_v3(force, transposed_entry(s));
-            if constexpr (has_rotation) P.rot.t[i].setZero();  // frictional walls or bodies only: they add theirs later
-        }
-        if constexpr (Field::active) f += to_v3(P.mass[i] * field.acceleration());
-        store_v3(P.f.data(), i, f);
-    }
-
-    // Slots per side (row, transposed) of the gather table; a particle with
-    // more entries on a side (rare: a big sphere among small ones) is summed
-    // from the list directly, in the same order.
-    static constexpr std::size_t gather_side = 8;
-
-    void build_gather_slots() {
-        const std::size_t n = particles.local_count();
-        const index_t zero_entry = index_t(list_.size());
-        const auto* row = list_.row().data();
-        const auto* trow = list_.transpose_row().data();
-        const auto* tent = list_.transpose_entries().data();
-        if (list_.row().size() < n + 1) {  // no list yet (a checkpoint before the first step)
-            gather_slots_.clear();
-            gather_overflow_.clear();
-            return;
-        }
-        gather_slots_.assign(n * 2 * gather_side, zero_entry);
-        gather_overflow_.assign(n, 0);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) {
-            const std::size_t rows = std::size_t(row[i + 1] - row[i]), transposed = std::size_t(trow[i + 1] - trow[i]);
-            if (rows > gather_side || transposed > gather_side) {
-                gather_overflow_[i] = 1;
-                continue;
-            }
-            index_t* slot = gather_slots_.data() + i * 2 * gather_side;
-            for (std::size_t s = 0; s < rows; ++s) slot[s] = row[i] + index_t(s);
-            for (std::size_t s = 0; s < transposed; ++s) slot[gather_side + s] = tent[std::size_t(trow[i]) + s];
-        }
-    }
-
     // One block of pair_block list entries; lanes >= valid are padding.
     // Written without data-dependent branches (selects instead) and with the
-    // plain v3 vector so that the loop vectorises (gathers for the particle
-    // data); the law and friction policies are inlined into it. Not inlined
+    // plain v3 vector so that the loop vectorises (the particle data come
+    // staged per lane, core/packed.hpp); the law and friction policies are
+    // inlined into it. Not inlined
     // itself, so that full blocks and the padded tail run the same code.
     template <bool Track>
     [[gnu::noinline]] void pair_block_kernel(const index_t* __restrict fi, const index_t* __restrict se,
+                                             const staged& __restrict si, const staged& __restrict sj,
                                              std::size_t valid, pair_outputs out, real dt) const {
         using state = kernel_state_t<pair_history_type>;
-        const auto& P = particles;
-        const vec3* __restrict x = P.x.data();
-        const real* __restrict rad = P.radius.data();
-        const real* __restrict mass = P.mass.data();
-        const vec3* __restrict v = force_v_;
-        [[maybe_unused]] const vec3* __restrict w = force_w_;
+        auto pos = [](const staged& s, std::size_t t) { return v3{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]}; };
+        auto vel = [](const staged& s, std::size_t t) { return v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]}; };
+        [[maybe_unused]] auto spin = [](const staged& s, std::size_t t) {
+            if constexpr (pair_torques) return v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
+            else return v3{};
+        };
         #pragma omp simd
         for (std::size_t t = 0; t < pair_block; ++t) {
-            const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
-            const v3 d = load_v3(x, i) - load_v3(x, j);
-            const real ri = rad[i], rj = rad[j];
+            [[maybe_unused]] const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
+            const v3 d = pos(si, t) - pos(sj, t);
+            const real ri = si.row[srow::r][t], rj = sj.row[srow::r][t];
             const real rsum = ri + rj;
             const real dist2 = d.squaredNorm();
             const bool touch = (t < valid) & (dist2 < rsum * rsum);
             const real dist = touch ? std::sqrt(dist2) : rsum;  // padding lanes have i = j, dist2 = 0
             const real xi = rsum - dist;  // 0 where not touching
-            const real r_eff = ri * rj / rsum;
-            const real m_eff = mass[i] * mass[j] / (mass[i] + mass[j]);
+            const real r_eff = ri * rj / rsum;  // its own division: off the sqrt chain
+            const real mi = si.row[srow::m][t], mj = sj.row[srow::m][t];
+            const real m_eff = mi * mj / (mi + mj);
             // built in place: copying a v3 into it stops the vectoriser
             const basic_contact_frame<v3> frame{d * (1 / dist), xi, r_eff, m_eff};
             const v3& n = frame.n;
-            v3 v_rel = load_v3(v, i) - load_v3(v, j);
+            v3 v_rel = vel(si, t) - vel(sj, t);
             [[maybe_unused]] const real ai = ri - real(0.5) * xi;
             [[maybe_unused]] const real aj = rj - real(0.5) * xi;
-            if constexpr (pair_torques) v_rel -= (ai * load_v3(w, i) + aj * load_v3(w, j)).cross(n);
+            if constexpr (pair_torques) v_rel -= (ai * spin(si, t) + aj * spin(sj, t)).cross(n);
             const real vn = v_rel.dot(n);
             const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
             v3 force = fn.total * n;
@@ -1052,24 +1097,27 @@ private:
         return force;
     }
 
+    static constexpr std::size_t contact_chunk = 256;
+
     template <class BC>
     void wall_pass(const boundary::plane& wall, BC& bc, real dt) {
         auto& P = particles;
         const std::size_t m = bc.size();
         const bool track = config.track_energy;
         if (track) bc.energy.assign(m, {0, 0, 0, 0});
-        #pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
-        for (std::size_t k = 0; k < m; ++k) {
-            const std::size_t i = std::size_t(bc.particle[k]);
-            const real dist = wall.distance(P.x[i]);
-            if (dist >= P.radius[i]) {
-                bc.force[k].setZero();
-                if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
-                continue;
+        parallel::for_chunks(contact_queue_, m, contact_chunk, parallel_worth_contacts(m), [&](std::size_t b, std::size_t e) {
+            for (std::size_t k = b; k < e; ++k) {
+                const std::size_t i = std::size_t(bc.particle[k]);
+                const real dist = wall.distance(P.x[i]);
+                if (dist >= P.radius[i]) {
+                    bc.force[k].setZero();
+                    if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
+                    continue;
+                }
+                bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
+                                               wall.velocity, track ? &bc.energy[k] : nullptr);
             }
-            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k], wall.velocity,
-                                           track ? &bc.energy[k] : nullptr);
-        }
+        });
     }
 
     template <class Part, class BC>
@@ -1119,7 +1167,7 @@ private:
 
     neighbor::verlet_list list_;
     contact_history<pair_history_type> pair_history_;
-    std::vector<vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+    std::vector<vec3> pair_force_, pair_torque_j_;
     std::vector<std::array<real, 3>> pair_energy_;
     std::vector<vec3> previous_force_, previous_torque_;  // energy budget only
     std::vector<vec3> predicted_v_, predicted_w_;         // predicting integrators only
@@ -1130,13 +1178,15 @@ private:
     std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
     std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
     std::vector<char> flags_;
-    std::vector<char> gathered_;  // per particle, within one pair pass
+    std::vector<quad> kernel_particles_;  // pack_kernel_particles
+    bool packed_current_ = false;         // kernel_particles_ holds this step's values
+    parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_, contact_queue_;
+    std::vector<tile_scratch> scratch_;  // per thread
+    std::vector<index_t> cross_row_, cross_entries_, cross_particles_;  // build_cross_entries
     std::size_t part_selections_ = 0;
-    std::vector<index_t> gather_slots_;  // n x 2 x gather_side list entries, padded with the zero entry m
-    std::vector<char> gather_overflow_;
     bool ready_ = false;
-    inline static const std::vector<typename contact_history<wall_history_type>::saved> no_saved_walls_{};
-    inline static const std::vector<typename contact_history<body_history_type>::saved> no_saved_parts_{};
+    inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
+    inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
 };
 
 /// The same scene with friction policy F for the medium (particle-particle

@@ -48,15 +48,16 @@ struct hertz_viscoelastic {
     }
 
     [[nodiscard]] TELLIN_INLINE normal_force normal(real xi, real xi_dot, real r_eff, real /*m_eff*/) const {
-        const real es_sqrt_r = reduced_modulus() * std::sqrt(r_eff);
-        const real sqrt_xi = std::sqrt(xi);
+        // every term carries E* sqrt(R xi): one square root (the kernel's
+        // square roots and divisions are its slowest instructions)
+        const real s = reduced_modulus() * std::sqrt(r_eff * xi);
         normal_force out;
-        out.elastic = real(2.0 / 3.0) * es_sqrt_r * xi * sqrt_xi;  // eq. (2.1)
-        out.damping = es_sqrt_r * params.dissipation * sqrt_xi;     // gamma_n of eq. (2.2)
+        out.elastic = real(2.0 / 3.0) * s * xi;  // eq. (2.1)
+        out.damping = s * params.dissipation;    // gamma_n of eq. (2.2)
         out.dissipative = out.damping * xi_dot;
         const real sum = out.elastic + out.dissipative;
         out.total = params.clamp_attractive ? std::max(sum, real(0)) : sum;
-        out.tangential_stiffness = real(4.0 / 3.0) * es_sqrt_r * sqrt_xi;  // eq. (2.4)
+        out.tangential_stiffness = real(4.0 / 3.0) * s;  // eq. (2.4)
         return out;
     }
 

@@ -1,0 +1,78 @@
+// Work-stealing chunk loops (core/parallel.hpp) and the kernel's packed
+// particle staging (core/packed.hpp).
+#include <tellin/core/packed.hpp>
+#include <tellin/core/parallel.hpp>
+
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <chrono>
+#include <random>
+#include <thread>
+#include <vector>
+
+using namespace tellin;
+
+TEST_CASE("chunk_queue hands out every chunk exactly once, own share first") {
+    parallel::chunk_queue q;
+    for (std::size_t chunks : {0u, 1u, 7u, 64u, 1000u}) {
+        for (int shares : {1, 2, 3, 5}) {
+            q.reset(chunks, shares);
+            std::vector<int> seen(chunks, 0);
+            // a single caller drains everything: its own share in order, then the others from their backs
+            std::vector<std::int64_t> order;
+            for (std::int64_t c; (c = q.next(0)) >= 0;) {
+                ++seen[std::size_t(c)];
+                order.push_back(c);
+            }
+            for (auto s : seen) CHECK(s == 1);
+            const std::size_t own = chunks / std::size_t(shares);
+            for (std::size_t k = 0; k < own && k < order.size(); ++k) CHECK(order[k] == std::int64_t(k));
+            if (shares > 1 && chunks > own + 1) {
+                // then share 1's last chunk
+                CHECK(order[own] == std::int64_t(chunks * 2 / std::size_t(shares)) - 1);
+            }
+        }
+    }
+}
+
+TEST_CASE("for_chunks covers [0, n) once with two threads, also when one thread is slow") {
+    parallel::chunk_queue q;
+    for (std::size_t n : {1u, 100u, 4097u, 20000u}) {
+        std::vector<std::atomic<int>> hits(n);
+        std::atomic<int> by_slow{0}, by_fast{0};
+        parallel::for_chunks(q, n, 64, true, [&](std::size_t b, std::size_t e) {
+            const bool slow = omp_get_thread_num() == 0;
+            if (slow) std::this_thread::sleep_for(std::chrono::microseconds(200));  // a busy vCPU
+            (slow ? by_slow : by_fast) += int(e - b);
+            for (std::size_t i = b; i < e; ++i) hits[i]++;
+        });
+        for (auto& h : hits) CHECK(h.load() == 1);
+        if (n >= 20000 && omp_get_max_threads() > 1) {
+            // the fast thread took more than its half: it stole from the slow one
+            CHECK(by_fast.load() > int(n / 2));
+        }
+    }
+}
+
+TEST_CASE("stage_block transposes packed particles into lanes exactly") {
+    constexpr std::size_t groups = 3, lanes = 64, n = 500;
+    std::vector<quad> packed(n * groups);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-1, 1);
+    for (auto& q : packed) q = {u(rng), u(rng), u(rng), u(rng)};
+    std::vector<index_t> idx(lanes);
+    std::uniform_int_distribution<int> pick(0, int(n) - 1);
+    for (auto& i : idx) i = index_t(pick(rng));
+    idx[3] = idx[4];  // repeated particles (rows of one particle)
+    staged_block<groups, lanes> out{};
+    stage_block(packed.data(), idx.data(), out);
+    for (std::size_t t = 0; t < lanes; ++t)
+        for (std::size_t g = 0; g < groups; ++g) {
+            const quad& q = packed[std::size_t(idx[t]) * groups + g];
+            CHECK(out.row[4 * g + 0][t] == q.a);
+            CHECK(out.row[4 * g + 1][t] == q.b);
+            CHECK(out.row[4 * g + 2][t] == q.c);
+            CHECK(out.row[4 * g + 3][t] == q.d);
+        }
+}
