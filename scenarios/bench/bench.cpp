@@ -176,8 +176,10 @@ int run(const config& c) {
     fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
                100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
                100 * t.pairs / wall, 100 * t.boundaries / wall, 100 * (wall - tot) / wall);
-    fmt::print("  contacts {}, list entries {} ({:.2f} per particle), {:.0f} bytes per particle\n", s.pair_contact_count(),
-               s.neighbor_list().size(), double(s.neighbor_list().size()) / n, s.bytes_per_particle());
+    fmt::print("  contacts {}, list entries {} ({:.2f} per particle, {:.1f} % across tiles), {:.0f} bytes per particle\n",
+               s.pair_contact_count(), s.neighbor_list().size(), double(s.neighbor_list().size()) / n,
+               100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
+               s.bytes_per_particle());
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
     if (!c.table.empty()) {
         const bool fresh = !std::ifstream(c.table).good();

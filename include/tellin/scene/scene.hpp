@@ -289,17 +289,23 @@ public:
     }
 
     [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
+    /// List entries whose second particle lies in a later tile of the pair
+    /// pass (their loads go through memory; see pair_pass_blocks).
+    [[nodiscard]] std::size_t cross_tile_entries() const { return cross_entries_.size(); }
     /// Re-selections of body-part candidates without a pair-list rebuild.
     [[nodiscard]] std::size_t part_selections() const { return part_selections_; }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
     [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const { return wall_contacts_; }
 
-    /// Bytes held per owned particle (store, lists, histories, per-pair loads).
+    /// Bytes held per owned particle (store, lists, histories, per-pair loads,
+    /// the kernel's packed copy and the per-thread tile accumulators).
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
                         (pair_force_.size() + pair_torque_j_.size()) * sizeof(vec3) +
-                        (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t);
+                        (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
+                        kernel_particles_.size() * sizeof(quad);
+        for (const auto& sc : scratch_) b += (sc.force.size() + sc.torque.size()) * sizeof(v3) + sizeof(sc.block_torque_i);
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
     }
@@ -829,7 +835,7 @@ private:
     // block at a time and adds each block's loads at once into per-tile
     // accumulators that stay in its cache: first particle always, second
     // particle when it is in the same tile. An entry whose second particle
-    // lies in a later tile (a fifth or so) leaves its load in the per-pair
+    // lies in a later tile (12-14 % in the dense beds) leaves its load in the per-pair
     // arrays, and those particles add them after all tiles are done, in list
     // order (add_cross_loads). Every particle's sum thus has one fixed order,
     // set by the list and the tile size, not by the threads: results are
