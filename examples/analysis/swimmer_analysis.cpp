@@ -60,6 +60,7 @@ int run(const run_config& c, const preset& p, const std::string& angle_list, dou
     st->start = t0;
     auto& body = std::get<0>(s.bodies);
     body.free = true;
+    s.config.record_pair_forces = true;  // contact forces at every event (take_contacts)
     s.initialize();
 
     const auto events = an::angle_schedule(st->theta_c, st->theta_o, T, 0, cycles, parse_angles(angle_list));

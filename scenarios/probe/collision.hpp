@@ -138,6 +138,7 @@ void place(Scene& s, const collision_setup& c) {
     const real half = 6 * (c.radius1 + std::max(r2, c.radius1));
     s.config.domain = aabb{vec3::Constant(-half), vec3::Constant(half)};
     s.config.sort_on_rebuild = false;  // keep indices 0 (sphere 1) and 1 (sphere 2)
+    s.config.record_pair_forces = true;  // the normal force of every step
     s.config.dt = c.dt;
     s.config.characteristic_speed = c.speed;
 

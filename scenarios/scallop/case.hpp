@@ -227,7 +227,7 @@ bed_stats measure_bed(const Scene& s, const geometry& g, double d) {
     const double bulk_volume = volume(region) - volume(both);
     const auto& P = s.particles;
     std::vector<int> contacts(P.size(), 0);
-    s.for_each_pair_contact([&](std::size_t i, std::size_t j, const vec3&, const vec3&, const vec3&) {
+    s.for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t, const vec3&, double) {
         ++contacts[i];
         ++contacts[j];
     });

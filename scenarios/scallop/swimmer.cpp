@@ -141,10 +141,13 @@ int run_case(const run_config& c, const preset& p) {
 
     std::vector<std::string> snapshot_files;
     std::vector<double> snapshot_times;
+    // Snapshots (and their contact forces) come from the last snapshot_cycles cycles.
+    auto snapshot_cycle = [&](double t) {
+        return !snapshot_angles.empty() && int(std::floor((t - t_start) / st->period)) >= cycles - c.snapshot_cycles;
+    };
     auto maybe_snapshot = [&](double t_prev) {
-        if (snapshot_angles.empty()) return;
+        if (!snapshot_cycle(s.time)) return;
         const int cycle = int(std::floor((s.time - t_start) / st->period));
-        if (cycle < cycles - c.snapshot_cycles) return;
         const double a = st->theta(t_prev), b = st->theta(s.time);
         for (double target : snapshot_angles) {
             const bool open_hit = st->opening(s.time) && a < target && target <= b;
@@ -163,6 +166,8 @@ int run_case(const run_config& c, const preset& p) {
     double last_ckpt = bar.elapsed();
     for (std::uint64_t k = done0; k < steps; ++k) {
         const double t_prev = s.time;
+        // pair forces only where a snapshot may follow the step (they cost ~5 %)
+        s.config.record_pair_forces = k + 1 == steps || snapshot_cycle(s.time + dt);
         s.step();
         if ((k + 1) % out_every == 0) record();
         maybe_snapshot(t_prev);
@@ -178,7 +183,8 @@ int run_case(const run_config& c, const preset& p) {
     const double simulated = double(steps - done0) * dt;
     ts.flush();
     tellin::io::write_checkpoint(s, run_ckpt, tag);
-    tellin::io::write_snapshot(s, out + "/final.h5");
+    if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, out + "/final.h5");
+    else fmt::print("final.h5 kept: the stroke was already complete when this run resumed\n");  // no step ran
     if (!snapshot_files.empty()) tellin::io::write_xdmf_series(snapshot_files, snapshot_times, out + "/snapshots.xdmf");
 
     const auto dy = per_cycle_displacement(ts.column("t"), ts.column("y"), st->period, g.wing_length);

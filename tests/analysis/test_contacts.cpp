@@ -230,6 +230,7 @@ TEST_CASE("test_in_situ_and_snapshot: contacts of a live scene and of its snapsh
     const double r = 0.5 * mm, xi = 10e-6;
     for (int k = 0; k < 3; ++k) s.particles.add(vec3(k * (2 * r - xi), 0, r - xi), vec3::Zero(), r, test::rho);
     s.config.dt = 1e-7;
+    s.config.record_pair_forces = true;
     s.initialize();
     const auto c = take_contacts(s);
     REQUIRE(c.pair_count() == 2);

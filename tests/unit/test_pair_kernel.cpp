@@ -65,6 +65,7 @@ TEST_CASE("vectorised pair kernel = independent per-pair evaluation (forces, cap
         bed s;
         jittered_lattice(s, 9, 17);
         s.config.sort_on_rebuild = false;  // keep indices: the reference below uses them
+        s.config.record_pair_forces = true;
         s.initialize();
         const std::size_t entries = s.neighbor_list().size();
         CHECK(entries % 64 != 0);  // the padded tail block is exercised

@@ -46,7 +46,9 @@ struct contact_snapshot {
     }
 };
 
-/// The contact network of a live scene now (owned particles only).
+/// The contact network of a live scene now (owned particles only), with the
+/// forces of its last step, which must have recorded them
+/// (config.record_pair_forces).
 template <class Scene>
 contact_snapshot take_contacts(const Scene& s) {
     contact_snapshot c;

@@ -205,7 +205,9 @@ inline void write_xdmf(const snapshot_layout& l, const std::string& h5_path, con
 }
 
 /// Write particles and contacts of `s` to `h5_path` (atomically) and the
-/// XDMF sidecar next to it.
+/// XDMF sidecar next to it. The contact forces are those of the last step,
+/// which must have recorded them (s.config.record_pair_forces): otherwise
+/// tellin::error, and no file is written.
 template <class Scene>
 void write_snapshot(const Scene& s, const std::string& h5_path) {
     const auto& P = s.particles;

@@ -93,6 +93,9 @@ public:
         bool allow_unsafe_dt = false;
         real characteristic_speed = 0;    // m/s, impact/boundary speed for the time-step check
         bool track_energy = false;        // accumulate the energy budget (a few % slower)
+        // keep each pair's force of the step, for for_each_pair_contact and
+        // snapshots (~5 % slower: 24 bytes per list entry written each step)
+        bool record_pair_forces = false;
     };
 
     /// Energy budget (J), accumulated each step when config.track_energy:
@@ -248,9 +251,23 @@ public:
     }
 
     /// Visit every touching particle pair: f(i, j, contact_point, normal_force, tangential_force).
-    /// normal_force is along n (from j to i); forces are those on i.
+    /// normal_force is along n (from j to i); forces are those on i, as the
+    /// last step applied them. That step must have recorded them
+    /// (config.record_pair_forces); throws tellin::error otherwise.
     template <class F>
     void for_each_pair_contact(F&& f) const {
+        if (!pair_forces_recorded_)
+            throw error("for_each_pair_contact: the last step did not record pair forces; set "
+                        "config.record_pair_forces = true before the step whose contacts you want");
+        for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t k, const vec3& n, real xi) {
+            const vec3 fn = pair_force_[k].dot(n) * n;
+            f(i, j, vec3(particles.x[i] - (particles.radius[i] - xi / 2) * n), fn, vec3(pair_force_[k] - fn));
+        });
+    }
+    /// Visit every touching particle pair by geometry alone (no forces needed):
+    /// f(i, j, list_entry, n from j to i, overlap).
+    template <class F>
+    void for_each_touching_pair(F&& f) const {
         const auto& x = particles.x;
         const auto& r = particles.radius;
         for (std::size_t k = 0; k < list_.size(); ++k) {
@@ -259,11 +276,11 @@ public:
             const real dist = d.norm();
             const real xi = r[i] + r[j] - dist;
             if (xi <= 0) continue;
-            const vec3 n = d / dist;
-            const vec3 fn = pair_force_[k].dot(n) * n;
-            f(std::size_t(i), std::size_t(j), vec3(x[i] - (r[i] - xi / 2) * n), fn, vec3(pair_force_[k] - fn));
+            f(std::size_t(i), std::size_t(j), k, vec3(d / dist), xi);
         }
     }
+    /// Whether the last step kept its pair forces (config.record_pair_forces).
+    [[nodiscard]] bool pair_forces_recorded() const { return pair_forces_recorded_; }
     /// Visit every particle-boundary contact: f(i, boundary_index, force_on_particle).
     /// Walls are numbered 0..walls.size()-1, then body parts in order.
     template <class F>
@@ -302,10 +319,11 @@ public:
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
-                        (pair_force_.size() + pair_torque_j_.size()) * sizeof(vec3) +
+                        (pair_force_.size() + cross_force_.size() + cross_torque_.size()) * sizeof(vec3) +
+                        (cross_slot_.size() + cross_tile_start_.size() + cross_entries_.size() + cross_entry_.size()) * sizeof(index_t) +
                         (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
                         kernel_particles_.size() * sizeof(quad);
-        for (const auto& sc : scratch_) b += (sc.force.size() + sc.torque.size()) * sizeof(v3) + sizeof(sc.block_torque_i);
+        for (const auto& sc : scratch_) b += (sc.force.size() + sc.torque.size()) * sizeof(v3) + sizeof(tile_scratch);
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
     }
@@ -337,9 +355,6 @@ public:
         ar.array("list/second", second);
         ar.array("list/reference_positions", xref);
         if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
-        // last evaluated pair loads, so that a snapshot right after a restart is complete
-        ar.array("list/force", pair_force_);
-        if constexpr (pair_torques) ar.array("list/torque_j", pair_torque_j_);
         std::uint64_t nw = walls.size();
         ar.value("wall_count", nw);
         if (ar.loading() && nw != walls.size())
@@ -387,10 +402,7 @@ public:
             list_.restore(std::move(first), std::move(second), std::move(xref));
             if constexpr (!is_empty_state_v<pair_history_type>)
                 if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
-            if (pair_force_.size() != list_.size()) throw io_error("checkpoint pair force size mismatch");
-            if constexpr (pair_torques)
-                if (pair_torque_j_.size() != list_.size()) throw io_error("checkpoint pair torque size mismatch");
-            build_cross_entries();
+            resize_pair_loads();  // pair forces are not kept: the next step records them if asked
             place_boundaries();
             ready_ = true;
         }
@@ -673,12 +685,11 @@ private:
             if (flags_[i]) bc.particle.push_back(index_t(i));
     }
 
-    // Per-pair force (and torque on the second particle) of the last
-    // evaluation: kept for contact output and checkpoints, and read back for
-    // the entries that cross a tile (build_cross_entries).
+    // Per-pair forces are kept only when asked (config.record_pair_forces);
+    // the crossing entries' loads have their own slots (build_cross_entries).
     void resize_pair_loads() {
-        pair_force_.assign(list_.size(), vec3::Zero());
-        if constexpr (pair_torques) pair_torque_j_.assign(list_.size(), vec3::Zero());
+        pair_force_.clear();
+        pair_forces_recorded_ = false;
         build_cross_entries();
     }
 
@@ -793,12 +804,17 @@ private:
         const std::size_t m = list_.size();
         pack_kernel_particles();
         packed_current_ = false;  // valid for this evaluation only
+        const bool record = config.record_pair_forces;
+        if (record) pair_force_.resize(m);
         if (config.track_energy) {
             pair_energy_.assign(m, {0, 0, 0});
-            pair_pass_blocks<true>(dt);
+            if (record) pair_pass_blocks<true, true>(dt);
+            else pair_pass_blocks<true, false>(dt);
         } else {
-            pair_pass_blocks<false>(dt);
+            if (record) pair_pass_blocks<false, true>(dt);
+            else pair_pass_blocks<false, false>(dt);
         }
+        pair_forces_recorded_ = record;
     }
 
     // Position, radius, velocity, mass (and spin) of every particle, owned
@@ -835,23 +851,27 @@ private:
     // block at a time and adds each block's loads at once into per-tile
     // accumulators that stay in its cache: first particle always, second
     // particle when it is in the same tile. An entry whose second particle
-    // lies in a later tile (12-14 % in the dense beds) leaves its load in the per-pair
-    // arrays, and those particles add them after all tiles are done, in list
-    // order (add_cross_loads). Every particle's sum thus has one fixed order,
+    // lies in a later tile (12-14 % in the dense beds) leaves its load in a
+    // slot of its own, and those particles add them after all tiles are
+    // done, in list order (add_cross_loads). Every particle's sum thus has one fixed order,
     // set by the list and the tile size, not by the threads: results are
     // bit-identical for any thread count. Tiles go to threads through
     // parallel::chunk_queue (own share first, then stealing).
     //
     // This replaced per-pair buffers for all loads plus a gather pass,
-    // which moved 72 bytes per entry through memory three times.
+    // which moved 72 bytes per entry through memory three times. No load
+    // of an entry inside a tile goes through memory now, unless the step
+    // records pair forces for output (Record).
     static constexpr std::size_t tile_particles = 2048;
 
     struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
         std::vector<v3> force, torque;                 // tile_particles + 1: the last is the sink for other tiles
-        std::array<vec3, pair_block> block_torque_i{};  // the torque on the first particle, per block entry
+        // one block's loads per entry: force, torque on the first and on the second particle
+        std::array<vec3, pair_block> block_force{}, block_torque_i{}, block_torque_j{};
+        staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
     };
 
-    template <bool Track>
+    template <bool Track, bool Record>
     void pair_pass_blocks(real dt) {
         const std::size_t n = particles.local_count();
         const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
@@ -859,7 +879,7 @@ private:
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
         auto run_tiles = [&](std::size_t b, std::size_t e) {
             auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
-            for (std::size_t t = b; t < e; ++t) pair_tile<Track>(t, scratch, dt);
+            for (std::size_t t = b; t < e; ++t) pair_tile<Track, Record>(t, scratch, dt);
         };
         auto run_cross = [&](std::size_t b, std::size_t e) {
             for (std::size_t c = b; c < e; ++c) add_cross_loads(std::size_t(cross_particles_[c]));
@@ -881,7 +901,7 @@ private:
     }
     static constexpr std::size_t cross_chunk = 512;
 
-    template <bool Track>
+    template <bool Track, bool Record>
     void pair_tile(std::size_t tile, tile_scratch& scratch, real dt) {
         auto& P = particles;
         const auto* fi = list_.first().data();
@@ -894,21 +914,30 @@ private:
         v3* acc_f = scratch.force.data();
         [[maybe_unused]] v3* acc_t = scratch.torque.data();
         const std::size_t k_end = std::size_t(row[p1]);
+        std::size_t slot = std::size_t(cross_tile_start_[tile]);
+        const std::size_t slot_end = std::size_t(cross_tile_start_[tile + 1]);
         for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
-            pair_block_at<Track>(fi, se, k0, k_end, dt, scratch.block_torque_i.data());
+            pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
             const std::size_t count = std::min(pair_block, k_end - k0);
             for (std::size_t t = 0; t < count; ++t) {
                 const std::size_t k = k0 + t;
                 const std::size_t li = std::size_t(fi[k]) - p0;
                 const std::size_t j = std::size_t(se[k]);
                 const std::size_t lj = j < p1 ? j - p0 : sink;  // j > i >= p0 always
-                const v3 f = load_v3(pair_force_.data(), k);
+                const v3 f = load_v3(scratch.block_force.data(), t);
                 acc_f[li] += f;
                 acc_f[lj] -= f;
+                if constexpr (Record) store_v3(pair_force_.data(), k, f);
                 if constexpr (pair_torques) {
                     acc_t[li] += load_v3(scratch.block_torque_i.data(), t);
-                    acc_t[lj] += load_v3(pair_torque_j_.data(), k);
+                    acc_t[lj] += load_v3(scratch.block_torque_j.data(), t);
                 }
+            }
+            // the block's crossing entries keep their loads in their slots
+            for (; slot < slot_end && std::size_t(cross_entry_[slot]) < k0 + count; ++slot) {
+                const std::size_t t = std::size_t(cross_entry_[slot]) - k0;
+                cross_force_[slot] = scratch.block_force[t];
+                if constexpr (pair_torques) cross_torque_[slot] = scratch.block_torque_j[t];
             }
         }
         for (std::size_t p = p0; p < p1; ++p) {
@@ -925,17 +954,21 @@ private:
     void add_cross_loads(std::size_t p) {
         auto& P = particles;
         v3 f = load_v3(P.f.data(), p);
-        for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) f -= load_v3(pair_force_.data(), std::size_t(cross_entries_[s]));
+        for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) f -= load_v3(cross_force_.data(), std::size_t(cross_entries_[s]));
         store_v3(P.f.data(), p, f);
         if constexpr (pair_torques) {
             v3 t = load_v3(P.rot.t.data(), p);
-            for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) t += load_v3(pair_torque_j_.data(), std::size_t(cross_entries_[s]));
+            for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) t += load_v3(cross_torque_.data(), std::size_t(cross_entries_[s]));
             store_v3(P.rot.t.data(), p, t);
         }
     }
 
-    // For each owned particle, the entries where it is second and the first
-    // particle is in another tile, in list order (the transpose is ordered).
+    // The entries whose second particle lies in a later tile than the first
+    // ("crossing" entries) leave their loads in slots numbered in list
+    // order: tile t's from cross_tile_start_[t], entry cross_entry_[slot].
+    // For each owned particle, cross_entries_ lists the slots of the
+    // crossing entries where it is second, in list order (the transpose is
+    // ordered).
     void build_cross_entries() {
         const std::size_t n = particles.local_count();
         cross_row_.assign(n + 1, 0);
@@ -943,12 +976,31 @@ private:
         cross_particles_.clear();
         if (list_.row().size() < n + 1) return;  // no list yet (a checkpoint before the first step)
         const auto* fi = list_.first().data();
+        const auto* se = list_.second().data();
+        const auto* row = list_.row().data();
         const auto* trow = list_.transpose_row().data();
         const auto* tent = list_.transpose_entries().data();
-        auto crosses = [&](std::size_t p, index_t s) { return std::size_t(fi[tent[s]]) / tile_particles != p / tile_particles; };
+        const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
+        auto crosses = [&](std::size_t k) { return std::size_t(fi[k]) / tile_particles != std::size_t(se[k]) / tile_particles; };
+        cross_slot_.assign(list_.size(), 0);
+        cross_tile_start_.assign(tiles + 1, 0);
+        cross_entry_.clear();
+        for (std::size_t t = 0; t < tiles; ++t) {
+            cross_tile_start_[t] = index_t(cross_entry_.size());
+            const std::size_t k1 = std::size_t(row[std::min(n, (t + 1) * tile_particles)]);
+            for (std::size_t k = std::size_t(row[t * tile_particles]); k < k1; ++k)
+                if (crosses(k)) {
+                    cross_slot_[k] = index_t(cross_entry_.size());
+                    cross_entry_.push_back(index_t(k));
+                }
+        }
+        const auto slot = index_t(cross_entry_.size());
+        cross_tile_start_[tiles] = slot;
+        cross_force_.assign(std::size_t(slot), vec3::Zero());
+        if constexpr (pair_torques) cross_torque_.assign(std::size_t(slot), vec3::Zero());
         for (std::size_t p = 0; p < n; ++p) {
             index_t c = 0;
-            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += crosses(p, s);
+            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += crosses(std::size_t(tent[s]));
             cross_row_[p + 1] = cross_row_[p] + c;
             if (c > 0) cross_particles_.push_back(index_t(p));
         }
@@ -956,22 +1008,23 @@ private:
         for (std::size_t p = 0; p < n; ++p) {
             index_t o = cross_row_[p];
             for (index_t s = trow[p]; s < trow[p + 1]; ++s)
-                if (crosses(p, s)) cross_entries_[std::size_t(o++)] = tent[s];
+                if (crosses(std::size_t(tent[s]))) cross_entries_[std::size_t(o++)] = cross_slot_[std::size_t(tent[s])];
         }
     }
 
     // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
     // the same kernel on a padded copy (lanes >= the valid count are masked).
     template <bool Track>
-    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, vec3* torque_i) {
-        pair_outputs dst{pair_force_.data() + k0, nullptr, nullptr, nullptr, nullptr};
+    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc) {
+        pair_outputs dst{sc.block_force.data(), nullptr, nullptr, nullptr, nullptr};  // per block: summed right away
         if constexpr (pair_torques) {
-            dst.torque_i = torque_i;  // per block: summed right away
-            dst.torque_j = pair_torque_j_.data() + k0;
+            dst.torque_i = sc.block_torque_i.data();
+            dst.torque_j = sc.block_torque_j.data();
         }
         if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
         if constexpr (Track) dst.energy = pair_energy_.data() + k0;
-        staged si, sj;
+        staged& si = sc.stage_i;
+        staged& sj = sc.stage_j;
         if (k0 + pair_block <= m) {
             stage_block(kernel_particles_.data(), fi + k0, si);
             stage_block(kernel_particles_.data(), se + k0, sj);
@@ -1173,7 +1226,8 @@ private:
 
     neighbor::verlet_list list_;
     contact_history<pair_history_type> pair_history_;
-    std::vector<vec3> pair_force_, pair_torque_j_;
+    std::vector<vec3> pair_force_;  // config.record_pair_forces only
+    bool pair_forces_recorded_ = false;
     std::vector<std::array<real, 3>> pair_energy_;
     std::vector<vec3> previous_force_, previous_torque_;  // energy budget only
     std::vector<vec3> predicted_v_, predicted_w_;         // predicting integrators only
@@ -1188,7 +1242,8 @@ private:
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_, contact_queue_;
     std::vector<tile_scratch> scratch_;  // per thread
-    std::vector<index_t> cross_row_, cross_entries_, cross_particles_;  // build_cross_entries
+    std::vector<index_t> cross_row_, cross_entries_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_;  // build_cross_entries
+    std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, by slot
     std::size_t part_selections_ = 0;
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};

@@ -324,8 +324,21 @@ TEST_CASE("hdf5_file: round trip of every element type, strict types on read") {
 TEST_CASE("snapshot: HDF5 file with particles and contacts, XDMF sidecar by relative name") {
     temp_dir dir("snap");
     frictional_scene s = dropped_scene();
-    s.run(120);
+    s.run(119);
+    // pair forces are kept only when asked: without them, a clear error and no file
     const std::string h5 = dir.file("snap_000120.h5");
+    CHECK_FALSE(s.pair_forces_recorded());
+    std::string why;
+    try {
+        io::write_snapshot(s, h5);
+    } catch (const tellin::error& e) {
+        why = e.what();
+    }
+    CHECK(why.find("record_pair_forces") != std::string::npos);
+    CHECK_FALSE(fs::exists(h5));
+    s.config.record_pair_forces = true;
+    s.run(1);
+    CHECK(s.pair_forces_recorded());
     io::write_snapshot(s, h5);
     CHECK_FALSE(fs::exists(h5 + ".tmp"));
     const std::string xdmf = dir.file("snap_000120.xdmf");
