@@ -4,6 +4,7 @@
 // so every partner of a particle lies in its own or one of the 26 adjacent
 // cells. Particles outside the domain are clamped into the border cells:
 // still correct, only slower; scenes remove particles that leave the domain.
+#include <tellin/core/counting_sort.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 
@@ -27,16 +28,10 @@ public:
             inv_size_[d] = dims_[d] / len;
         }
         const std::size_t ncell = std::size_t(dims_[0]) * dims_[1] * dims_[2];
-        start_.assign(ncell + 1, 0);
         cell_of_.resize(n);
-        for (std::size_t i = 0; i < n; ++i) {
-            cell_of_[i] = cell_index(x[i]);
-            ++start_[cell_of_[i] + 1];
-        }
-        for (std::size_t c = 0; c < ncell; ++c) start_[c + 1] += start_[c];
-        particles_.resize(n);
-        std::vector<index_t> fill(start_.begin(), start_.end() - 1);
-        for (std::size_t i = 0; i < n; ++i) particles_[fill[cell_of_[i]]++] = index_t(i);
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+        for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(x[i]);
+        counting_sort(n, ncell, [&](std::size_t i) { return cell_of_[i]; }, start_, particles_, sort_ws_);
     }
 
     [[nodiscard]] std::array<int, 3> coords(const vec3& p) const {
@@ -54,6 +49,9 @@ public:
     [[nodiscard]] index_t start(std::size_t c) const { return start_[c]; }
     [[nodiscard]] const std::vector<index_t>& particles() const { return particles_; }
     [[nodiscard]] index_t cell_of(std::size_t i) const { return cell_of_[i]; }
+    [[nodiscard]] std::size_t bytes() const {
+        return (start_.size() + particles_.size() + cell_of_.size() + sort_ws_.counts.size()) * sizeof(index_t);
+    }
 
     /// Call f(j) for every particle in the 27 cells around cell coordinates c.
     template <class F>
@@ -81,6 +79,7 @@ private:
     std::vector<index_t> start_;
     std::vector<index_t> particles_;
     std::vector<index_t> cell_of_;
+    counting_sort_workspace sort_ws_;
 };
 
 }  // namespace tellin::neighbor

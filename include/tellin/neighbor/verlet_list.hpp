@@ -28,24 +28,32 @@ public:
         const std::size_t n = x.size();
         cells_.build(x, n, domain, 2 * r_max + skin);
         row_.assign(n + 1, 0);
-        // pass 1: count, pass 2: fill; both parallel and deterministic.
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) {
-            index_t c = 0;
-            scan(x, r, n_local, i, [&](index_t) { ++c; });
-            row_[i + 1] = c;
-        }
-        for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
-        const std::size_t m = std::size_t(row_[n]);
-        first_.resize(m);
-        second_.resize(m);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) {
-            index_t k = row_[i];
-            scan(x, r, n_local, i, [&](index_t j) {
-                first_[k] = index_t(i);
-                second_[k++] = j;
-            });
+        // One scan: each thread lists the partners of its contiguous share
+        // of particles in a buffer of its own, then copies it to its place
+        // (the same list, in the same order, for any thread count).
+        const int max_threads = parallel_worth(n) ? omp_get_max_threads() : 1;
+        if (partners_.size() < std::size_t(max_threads)) partners_.resize(std::size_t(max_threads));
+        #pragma omp parallel num_threads(max_threads)
+        {
+            const auto threads = std::size_t(omp_get_num_threads());
+            const auto t = std::size_t(omp_get_thread_num());
+            const std::size_t b = n * t / threads, e = n * (t + 1) / threads;
+            auto& mine = partners_[t];
+            mine.clear();
+            for (std::size_t i = b; i < e; ++i) {
+                const std::size_t before = mine.size();
+                scan(x, r, n_local, i, [&](index_t j) { mine.push_back(j); });
+                row_[i + 1] = index_t(mine.size() - before);
+            }
+            #pragma omp barrier
+            #pragma omp single
+            {
+                for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+                first_.resize(std::size_t(row_[n]));
+                second_.resize(std::size_t(row_[n]));
+            }
+            for (std::size_t i = b; i < e; ++i) std::fill(first_.begin() + row_[i], first_.begin() + row_[i + 1], index_t(i));
+            std::copy(mine.begin(), mine.end(), second_.begin() + row_[b]);
         }
         build_transpose(n);
         x_ref_.assign(x.begin(), x.end());
@@ -85,8 +93,9 @@ public:
     [[nodiscard]] const cell_list& cells() const { return cells_; }
     [[nodiscard]] std::size_t builds() const { return builds_; }
     [[nodiscard]] std::size_t bytes() const {
-        return (first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size()) * sizeof(index_t) +
-               x_ref_.size() * sizeof(vec3);
+        std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
+        for (const auto& p : partners_) ints += p.capacity();
+        return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes();
     }
 
 private:
@@ -104,17 +113,14 @@ private:
         });
     }
     void build_transpose(std::size_t n) {
-        trow_.assign(n + 1, 0);
-        for (auto j : second_) ++trow_[std::size_t(j) + 1];
-        for (std::size_t i = 0; i < n; ++i) trow_[i + 1] += trow_[i];
-        tent_.resize(second_.size());
-        std::vector<index_t> fill(trow_.begin(), trow_.end() - 1);
-        for (std::size_t k = 0; k < second_.size(); ++k) tent_[fill[second_[k]]++] = index_t(k);
+        counting_sort(second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_);
     }
 
     cell_list cells_;
     std::vector<index_t> row_, first_, second_, trow_, tent_;
     std::vector<vec3> x_ref_;
+    std::vector<std::vector<index_t>> partners_;  // per thread, during build
+    counting_sort_workspace sort_ws_;
     std::size_t builds_ = 0;
 };
 

@@ -575,7 +575,7 @@ private:
         const auto& se = list_.second();
         s.pairs = pair_history_.save([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
         for (auto& bc : wall_contacts_)
-            s.walls.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+            s.walls.push_back(bc.history.save([&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; }));
         s.parts = save_part_histories();
         return s;
     }
@@ -584,7 +584,7 @@ private:
         const auto& id = particles.id;
         std::vector<typename contact_history<body_history_type>::saved_set> saved;
         for_each_part([&](auto&, auto& bc, auto&) {
-            saved.push_back(bc.history.save([&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; }));
+            saved.push_back(bc.history.save([&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; }));
         });
         return saved;
     }
@@ -621,7 +621,7 @@ private:
             auto& bc = wall_contacts_[w];
             select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
             bc.history.restore(w < saved.walls.size() ? saved.walls[w] : no_saved_walls_, bc.size(),
-                               [&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; });
+                               [&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; });
             bc.resize_loads(bc.size(), false);
             wall_ref_[w] = wall.point;
         }
@@ -650,7 +650,7 @@ private:
                 return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
             });
             bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : no_saved_parts_, bc.size(),
-                               [&](std::size_t k) { return std::pair{id[bc.particle[k]], particle_id(0)}; });
+                               [&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; });
             bc.resize_loads(bc.size(), true);
             ref.origin = part.origin;
             ref.rotation = part.rotation;
