@@ -9,6 +9,7 @@ cd "$(dirname "$0")/../.."
 OUT=docs/performance
 BENCH=build/scenarios/tellin-bench
 export TELLIN_TABLE=$OUT/bench.csv
+rm -f "$TELLIN_TABLE"  # this run's rows only (tellin-bench writes the header)
 : > "$OUT/vs_lammps.log"
 echo "N,threads,lammps_median,tellin_median,ratio" > "$OUT/vs_lammps.csv"
 for n in 8000 32000 128000; do
