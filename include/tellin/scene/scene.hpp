@@ -320,7 +320,7 @@ public:
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
                         (pair_force_.size() + cross_force_.size() + cross_torque_.size()) * sizeof(vec3) +
-                        (cross_slot_.size() + cross_tile_start_.size() + cross_entries_.size() + cross_entry_.size()) * sizeof(index_t) +
+                        (cross_slot_.size() + cross_tile_start_.size() + cross_entry_.size()) * sizeof(index_t) +
                         (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
                         kernel_particles_.size() * sizeof(quad);
         for (const auto& sc : scratch_) b += (sc.force.size() + sc.torque.size()) * sizeof(v3) + sizeof(tile_scratch);
@@ -575,16 +575,24 @@ private:
         const auto& se = list_.second();
         s.pairs = pair_history_.save([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
         for (auto& bc : wall_contacts_)
-            s.walls.push_back(bc.history.save([&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; }));
+            s.walls.push_back(bc.history.save(boundary_keys(bc)));
         s.parts = save_part_histories();
         return s;
     }
 
+    // A particle-boundary contact's history is keyed by the particle's id.
+    template <class BC>
+    [[nodiscard]] auto boundary_keys(const BC& bc) const {
+        return [&id = particles.id, &bc](std::size_t k) {
+            const particle_id p = id[bc.particle[k]];
+            return std::pair{p, p};
+        };
+    }
+
     [[nodiscard]] std::vector<typename contact_history<body_history_type>::saved_set> save_part_histories() {
-        const auto& id = particles.id;
         std::vector<typename contact_history<body_history_type>::saved_set> saved;
         for_each_part([&](auto&, auto& bc, auto&) {
-            saved.push_back(bc.history.save([&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; }));
+            saved.push_back(bc.history.save(boundary_keys(bc)));
         });
         return saved;
     }
@@ -621,7 +629,7 @@ private:
             auto& bc = wall_contacts_[w];
             select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
             bc.history.restore(w < saved.walls.size() ? saved.walls[w] : no_saved_walls_, bc.size(),
-                               [&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; });
+                               boundary_keys(bc));
             bc.resize_loads(bc.size(), false);
             wall_ref_[w] = wall.point;
         }
@@ -638,7 +646,6 @@ private:
     template <class Saved>
     void select_part_contacts(const Saved& saved_parts) {
         auto& P = particles;
-        const auto& id = P.id;
         const real margin = part_margin();
         std::size_t pi = 0;
         for_each_part([&](auto& part, auto& bc, auto& ref) {
@@ -650,7 +657,7 @@ private:
                 return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
             });
             bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : no_saved_parts_, bc.size(),
-                               [&](std::size_t k) { const particle_id p = id[bc.particle[k]]; return std::pair{p, p}; });
+                               boundary_keys(bc));
             bc.resize_loads(bc.size(), true);
             ref.origin = part.origin;
             ref.rotation = part.rotation;
