@@ -52,9 +52,9 @@ public:
     /// back of the next share that has any left; -1 when all are taken.
     [[nodiscard]] std::int64_t next(int tid) {
         const int own = tid % shares_;
-        if (const auto c = take_front(own); c >= 0) return c;
+        if (const auto c = take(own, false); c >= 0) return c;
         for (int d = 1; d < shares_; ++d)
-            if (const auto c = take_back((own + d) % shares_); c >= 0) return c;
+            if (const auto c = take((own + d) % shares_, true); c >= 0) return c;
         return -1;
     }
 
@@ -64,22 +64,15 @@ private:
     struct alignas(64) range {
         std::atomic<std::uint64_t> front_back{0};
     };
-    std::int64_t take_front(int s) {
+    // One chunk off the front (own work) or the back (stealing) of share s.
+    std::int64_t take(int s, bool from_back) {
         auto& a = ranges_[std::size_t(s)].front_back;
         std::uint64_t v = a.load(std::memory_order_acquire);
         for (;;) {
             const std::uint64_t f = v & 0xffffffffu, b = v >> 32;
             if (f >= b) return -1;
-            if (a.compare_exchange_weak(v, pack(f + 1, b), std::memory_order_acq_rel)) return std::int64_t(f);
-        }
-    }
-    std::int64_t take_back(int s) {
-        auto& a = ranges_[std::size_t(s)].front_back;
-        std::uint64_t v = a.load(std::memory_order_acquire);
-        for (;;) {
-            const std::uint64_t f = v & 0xffffffffu, b = v >> 32;
-            if (f >= b) return -1;
-            if (a.compare_exchange_weak(v, pack(f, b - 1), std::memory_order_acq_rel)) return std::int64_t(b - 1);
+            const std::uint64_t next = from_back ? pack(f, b - 1) : pack(f + 1, b);
+            if (a.compare_exchange_weak(v, next, std::memory_order_acq_rel)) return std::int64_t(from_back ? b - 1 : f);
         }
     }
     std::unique_ptr<range[]> ranges_;
