@@ -506,21 +506,65 @@ private:
         if (pack) kernel_particles_.resize(n * kernel_groups);
         quad* packed = kernel_particles_.data();
         std::atomic<bool> moved{false};
-        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+        // Raw pointers, hoisted: through the vectors the compiler must assume
+        // each store may move their data and reloads them every particle
+        // (it made this pass 16 % of a 32k-particle step).
+        real* __restrict x = P.x.data()->data();
+        real* __restrict v = P.v.data()->data();
+        const real* __restrict f = P.f.data()->data();
+        const real* __restrict inv_m = P.inv_mass.data();
+        const real* __restrict x0 = xr->data();
+        const real* __restrict r = P.radius.data();
+        const real* __restrict m = P.mass.data();
+        [[maybe_unused]] real* __restrict w = nullptr;
+        [[maybe_unused]] const real* __restrict tq = nullptr;
+        [[maybe_unused]] const real* __restrict inv_i = nullptr;
+        if constexpr (has_rotation) {
+            w = P.rot.w.data()->data();
+            tq = P.rot.t.data()->data();
+            inv_i = P.rot.inv_inertia.data();
+        }
+        auto load = [](const real* a, std::size_t i) { return v3{a[3 * i], a[3 * i + 1], a[3 * i + 2]}; };
+        auto store = [](real* a, std::size_t i, const v3& u) {
+            a[3 * i] = u.x_;
+            a[3 * i + 1] = u.y_;
+            a[3 * i + 2] = u.z_;
+        };
+        auto pass = [&]<bool Fuse, bool Pack>(std::size_t b, std::size_t e) {
             bool mv = false;
             for (std::size_t i = b; i < e; ++i) {
-                const vec3 a = P.f[i] * P.inv_mass[i];
-                if (fuse_previous_end) Int::end(P.v[i], a, dt);
-                Int::begin(P.x[i], P.v[i], a, dt);
+                const v3 a = load(f, i) * inv_m[i];
+                v3 vi = load(v, i), xi = load(x, i);
+                if constexpr (Fuse) Int::end(vi, a, dt);
+                Int::begin(xi, vi, a, dt);
+                store(v, i, vi);
+                store(x, i, xi);
+                mv |= !((xi - load(x0, i)).squaredNorm() <= lim2);  // NaN counts as moved
+                [[maybe_unused]] v3 wi{};
                 if constexpr (has_rotation) {
-                    const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
-                    if (fuse_previous_end) Int::end_spin(P.rot.w[i], alpha, dt);
-                    Int::begin_spin(P.rot.w[i], alpha, dt);
+                    const v3 alpha = load(tq, i) * inv_i[i];
+                    wi = load(w, i);
+                    if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
+                    Int::begin_spin(wi, alpha, dt);
+                    store(w, i, wi);
                 }
-                mv = mv || !((P.x[i] - xr[i]).squaredNorm() <= lim2);  // NaN counts as moved
-                if (pack) pack_particle(packed, i, P.v.data(), spin_data());
+                if constexpr (Pack) {
+                    quad* q = packed + i * kernel_groups;
+                    q[0] = {xi.x_, xi.y_, xi.z_, r[i]};
+                    q[1] = {vi.x_, vi.y_, vi.z_, m[i]};
+                    if constexpr (pair_torques) q[2] = {wi.x_, wi.y_, wi.z_, 0};
+                }
             }
             if (mv) moved.store(true, std::memory_order_relaxed);
+        };
+        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+            if (fuse_previous_end) {
+                if (pack) pass.template operator()<true, true>(b, e);
+                else pass.template operator()<true, false>(b, e);
+            } else {
+                if (pack) pass.template operator()<false, true>(b, e);
+                else pass.template operator()<false, false>(b, e);
+            }
         });
         std::apply([&](auto&... b) {
             (([&] {
