@@ -106,3 +106,42 @@ TEST_CASE("vectorised pair kernel = independent per-pair evaluation (forces, cap
     omp_set_num_threads(2);
     parallel_min_items = min_items;
 }
+
+TEST_CASE("unstage_loads: the kernel's per-lane rows become per-entry rows {f,0,t_i,0} and {-f,0,t_j,0}") {
+    constexpr std::size_t lanes = 16;
+    alignas(64) real rows9[9][lanes];
+    alignas(64) real rows3[3][lanes];
+    for (std::size_t c = 0; c < 9; ++c)
+        for (std::size_t t = 0; t < lanes; ++t) rows9[c][t] = real(100 * c + t + 1) * (t % 3 == 0 ? -1 : 1);
+    for (std::size_t c = 0; c < 3; ++c)
+        for (std::size_t t = 0; t < lanes; ++t) rows3[c][t] = rows9[c][t];
+    std::array<load_row<8>, lanes> on_i8, on_j8;
+    std::array<load_row<4>, lanes> on_i4, on_j4;
+    unstage_loads<8, lanes>(rows9, on_i8.data(), on_j8.data());
+    unstage_loads<4, lanes>(rows3, on_i4.data(), on_j4.data());
+    for (std::size_t t = 0; t < lanes; ++t) {
+        for (std::size_t c = 0; c < 3; ++c) {
+            CHECK(on_i8[t].v[c] == rows9[c][t]);
+            CHECK(on_j8[t].v[c] == -rows9[c][t]);
+            CHECK(on_i8[t].v[4 + c] == rows9[3 + c][t]);
+            CHECK(on_j8[t].v[4 + c] == rows9[6 + c][t]);
+            CHECK(on_i4[t].v[c] == rows3[c][t]);
+            CHECK(on_j4[t].v[c] == -rows3[c][t]);
+        }
+        CHECK(on_i8[t].v[3] == 0);
+        CHECK(on_i8[t].v[7] == 0);
+        CHECK(on_j8[t].v[3] == 0);
+        CHECK(on_j8[t].v[7] == 0);
+        CHECK(on_i4[t].v[3] == 0);
+        CHECK(on_j4[t].v[3] == 0);
+    }
+    // the register sum writes its parts back as three-vectors, force completed
+    load_sum<8> sum(on_i8[1]);
+    sum.add_force(1, 2, 3);
+    real f[3], tq[3];
+    sum.store(f, tq);
+    for (std::size_t c = 0; c < 3; ++c) {
+        CHECK(f[c] == rows9[c][1] + real(c + 1));
+        CHECK(tq[c] == rows9[3 + c][1]);
+    }
+}

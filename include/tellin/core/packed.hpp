@@ -18,6 +18,7 @@
 #endif
 
 #include <cstddef>
+#include <type_traits>
 
 namespace tellin {
 
@@ -37,11 +38,12 @@ struct staged_block {
 };
 
 // GCC 12's AVX-512 headers start some intrinsics from an undefined
-// register (`__m512d __Y = __Y;`), which -Wmaybe-uninitialized reports
-// where they are inlined.
+// register (`__m512d __Y = __Y;`), which -Wmaybe-uninitialized and
+// -Wuninitialized report where they are inlined.
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
 /// out.row[4g + c][t] = packed[idx[t] * Groups + g] component c, for t < Lanes.
@@ -87,6 +89,148 @@ TELLIN_INLINE void stage_block(const quad* __restrict packed, const index_t* __r
     }
 #endif
 }
+
+/// The loads of one block of entries as the tile accumulation adds them:
+/// per entry, one row of Width doubles for its first particle,
+/// {fx fy fz 0 [tx ty tz 0]}, and one for its second, {-fx -fy -fz 0 [tx ty tz 0]}
+/// (the torques on i and on j differ). Width 8 (with torques) is one
+/// 512-bit register, width 4 one 256-bit register.
+template <std::size_t Width>
+struct alignas(8 * Width) load_row {
+    static_assert(Width == 4 || Width == 8);
+    real v[Width];
+};
+
+/// The kernel's per-lane output rows, rows[c][t] for component c of
+/// {fx fy fz [tix tiy tiz tjx tjy tjz]}, turned into load rows per entry:
+/// on_i[t] = {f, 0, t_i, 0}, on_j[t] = {-f, 0, t_j, 0} (Width 8), or
+/// {f, 0} and {-f, 0} (Width 4). Lanes must be a multiple of 8.
+template <std::size_t Width, std::size_t Lanes>
+TELLIN_INLINE void unstage_loads(const real (&rows)[Width == 8 ? 9 : 3][Lanes], load_row<Width>* __restrict on_i,
+                                 load_row<Width>* __restrict on_j) {
+    static_assert(Lanes % 8 == 0);
+#if defined(__AVX512F__)
+    // an 8 x 8 transposition: rows r0..r7 (one component, 8 lanes each) to
+    // columns (one lane, 8 components each), in three rounds of shuffles
+    auto transpose8 = [](const __m512d (&r)[8], load_row<Width>* out) {
+        __m512d t[8], u[8];
+        for (int a = 0; a < 8; a += 2) {
+            t[a] = _mm512_unpacklo_pd(r[a], r[a + 1]);      // r_a[0] r_a+1[0] r_a[2] r_a+1[2] ...
+            t[a + 1] = _mm512_unpackhi_pd(r[a], r[a + 1]);  // r_a[1] r_a+1[1] r_a[3] r_a+1[3] ...
+        }
+        for (int a = 0; a < 8; a += 4)
+            for (int b = 0; b < 2; ++b) {
+                u[a + b] = _mm512_shuffle_f64x2(t[a + b], t[a + b + 2], 0x88);      // 128-bit lanes 0, 2 of each
+                u[a + b + 2] = _mm512_shuffle_f64x2(t[a + b], t[a + b + 2], 0xdd);  // lanes 1, 3
+            }
+        for (int c = 0; c < 4; ++c) {
+            const __m512d lo = _mm512_shuffle_f64x2(u[c], u[c + 4], 0x88), hi = _mm512_shuffle_f64x2(u[c], u[c + 4], 0xdd);
+            if constexpr (Width == 8) {
+                _mm512_store_pd(out[c].v, lo);
+                _mm512_store_pd(out[c + 4].v, hi);
+            } else {
+                _mm256_store_pd(out[c].v, _mm512_castpd512_pd256(lo));
+                _mm256_store_pd(out[c + 4].v, _mm512_castpd512_pd256(hi));
+            }
+        }
+    };
+    const __m512d zero = _mm512_setzero_pd();
+    for (std::size_t t0 = 0; t0 < Lanes; t0 += 8) {
+        auto ld = [&](std::size_t c) { return _mm512_load_pd(&rows[c][t0]); };
+        const __m512d fx = ld(0), fy = ld(1), fz = ld(2);
+        const __m512d sign = _mm512_set1_pd(-0.0);  // -f exactly (a - f = a + (-f) in IEEE arithmetic)
+        const __m512d nfx = _mm512_xor_pd(fx, sign), nfy = _mm512_xor_pd(fy, sign), nfz = _mm512_xor_pd(fz, sign);
+        if constexpr (Width == 8) {
+            transpose8({fx, fy, fz, zero, ld(3), ld(4), ld(5), zero}, on_i + t0);
+            transpose8({nfx, nfy, nfz, zero, ld(6), ld(7), ld(8), zero}, on_j + t0);
+        } else {
+            transpose8({fx, fy, fz, zero, zero, zero, zero, zero}, on_i + t0);
+            transpose8({nfx, nfy, nfz, zero, zero, zero, zero, zero}, on_j + t0);
+        }
+    }
+#else
+    for (std::size_t t = 0; t < Lanes; ++t) {
+        on_i[t] = {};
+        on_j[t] = {};
+        for (std::size_t c = 0; c < 3; ++c) {
+            on_i[t].v[c] = rows[c][t];
+            on_j[t].v[c] = -rows[c][t];
+            if constexpr (Width == 8) {
+                on_i[t].v[4 + c] = rows[3 + c][t];
+                on_j[t].v[4 + c] = rows[6 + c][t];
+            }
+        }
+    }
+#endif
+}
+
+/// a += b, one register wide.
+template <std::size_t Width>
+TELLIN_INLINE void add_load(load_row<Width>& a, const load_row<Width>& b) {
+#if defined(__AVX512F__)
+    // two 256-bit halves even at width 8: a 512-bit load of a row stored
+    // shortly before (a neighbour shared by consecutive particles) waits for
+    // the store to retire instead of forwarding from it
+    _mm256_store_pd(a.v, _mm256_add_pd(_mm256_load_pd(a.v), _mm256_load_pd(b.v)));
+    if constexpr (Width == 8) _mm256_store_pd(a.v + 4, _mm256_add_pd(_mm256_load_pd(a.v + 4), _mm256_load_pd(b.v + 4)));
+#else
+    for (std::size_t c = 0; c < Width; ++c) a.v[c] += b.v[c];
+#endif
+}
+
+/// One particle's summed load row in a register, with the force part
+/// completed (gravity) and both parts written out as three-vectors.
+template <std::size_t Width>
+struct load_sum {
+#if defined(__AVX512F__)
+    // (std::conditional_t would drop the vector types' attributes)
+    struct wide {
+        __m512d r;
+    };
+    struct narrow {
+        __m256d r;
+    };
+    decltype(std::conditional_t<Width == 8, wide, narrow>::r) r;
+    TELLIN_INLINE explicit load_sum(const load_row<Width>& a) {
+        if constexpr (Width == 8) r = _mm512_load_pd(a.v);
+        else r = _mm256_load_pd(a.v);
+    }
+    /// Adds {x, y, z} to the force part.
+    TELLIN_INLINE void add_force(real x, real y, real z) {
+        const __m256d f = _mm256_set_pd(0, z, y, x);
+        if constexpr (Width == 8) r = _mm512_add_pd(r, _mm512_zextpd256_pd512(f));
+        else r = _mm256_add_pd(r, f);
+    }
+    /// force[0..2] = the first three components; torque[0..2] = components 4..6 (Width 8).
+    /// Plain 128- and 64-bit stores: a masked store would not forward to a later load.
+    TELLIN_INLINE void store(real* force, [[maybe_unused]] real* torque) const {
+        auto put3 = [](real* d, __m256d v) {
+            _mm_storeu_pd(d, _mm256_castpd256_pd128(v));
+            _mm_store_sd(d + 2, _mm256_extractf128_pd(v, 1));
+        };
+        if constexpr (Width == 8) {
+            put3(force, _mm512_castpd512_pd256(r));
+            put3(torque, _mm512_extractf64x4_pd(r, 1));
+        } else {
+            put3(force, r);
+        }
+    }
+#else
+    load_row<Width> r;
+    TELLIN_INLINE explicit load_sum(const load_row<Width>& a) : r(a) {}
+    TELLIN_INLINE void add_force(real x, real y, real z) {
+        r.v[0] += x;
+        r.v[1] += y;
+        r.v[2] += z;
+    }
+    TELLIN_INLINE void store(real* force, [[maybe_unused]] real* torque) const {
+        for (std::size_t c = 0; c < 3; ++c) {
+            force[c] = r.v[c];
+            if constexpr (Width == 8) torque[c] = r.v[4 + c];
+        }
+    }
+#endif
+};
 
 #if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop

@@ -323,7 +323,7 @@ public:
                         (cross_slot_.size() + cross_tile_start_.size() + cross_entry_.size()) * sizeof(index_t) +
                         (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
                         kernel_particles_.size() * sizeof(quad);
-        for (const auto& sc : scratch_) b += (sc.force.size() + sc.torque.size()) * sizeof(v3) + sizeof(tile_scratch);
+        for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
     }
@@ -843,10 +843,15 @@ private:
     static constexpr std::size_t pair_block = 64;
     static constexpr bool pair_torques = pp_friction::has_friction;
 
+    // The kernel's loads per lane: rows {fx fy fz} and, with torques,
+    // {tix tiy tiz tjx tjy tjz} (the torques on the first and the second particle).
+    static constexpr std::size_t load_rows = pair_torques ? 9 : 3;
+    static constexpr std::size_t load_width = pair_torques ? 8 : 4;  // load_row<load_width>: one register
+    using block_load_rows = real[load_rows][pair_block];
+    using particle_load = load_row<load_width>;
+
     struct pair_outputs {
-        vec3* force;
-        vec3* torque_i;  // pair_torques only
-        vec3* torque_j;
+        block_load_rows* rows;
         pair_history_type* history;  // stores_history_v<pp_friction> only
         std::array<real, 3>* energy;  // Track only
     };
@@ -913,12 +918,24 @@ private:
     // which moved 72 bytes per entry through memory three times. No load
     // of an entry inside a tile goes through memory now, unless the step
     // records pair forces for output (Record).
+    //
+    // A particle's accumulator is one row {f, 0, t, 0} (core/packed.hpp:
+    // load_row): an entry adds one row to each of its particles, where
+    // three-vectors took four read-modify-writes of 24 bytes. Within a block
+    // the entries are added in the order t = 0, 8, 16, ..., 1, 9, ...: the
+    // entries of one particle are consecutive in the list, and added one
+    // after the other each waited for the previous add to its accumulator
+    // to reach memory. Measured at 32k particles on 1 thread (session 5):
+    // the rows alone +2 %, the order alone 0 %, both +12 %; a stride of 16
+    // is as good as 8, 4 is worse.
     static constexpr std::size_t tile_particles = 2048;
+    static constexpr std::size_t accumulation_stride = 8;
 
     struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
-        std::vector<v3> force, torque;                 // tile_particles + 1: the last is the sink for other tiles
-        // one block's loads per entry: force, torque on the first and on the second particle
-        std::array<vec3, pair_block> block_force{}, block_torque_i{}, block_torque_j{};
+        std::vector<particle_load> acc;  // tile_particles + 1: the last is the sink for other tiles
+        alignas(64) block_load_rows rows{};  // one block's loads per lane, as the kernel writes them
+        // the same per entry, as added to its first and its second particle (core/packed.hpp)
+        std::array<particle_load, pair_block> on_i{}, on_j{};
         staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
     };
 
@@ -960,43 +977,45 @@ private:
         const auto* row = list_.row().data();
         const std::size_t p0 = tile * tile_particles, p1 = std::min(P.local_count(), p0 + tile_particles);
         const std::size_t sink = p1 - p0;
-        scratch.force.assign(tile_particles + 1, v3::Zero());
-        if constexpr (pair_torques) scratch.torque.assign(tile_particles + 1, v3::Zero());
-        v3* acc_f = scratch.force.data();
-        [[maybe_unused]] v3* acc_t = scratch.torque.data();
+        scratch.acc.assign(tile_particles + 1, particle_load{});
+        particle_load* __restrict acc = scratch.acc.data();
+        const particle_load* __restrict on_i = scratch.on_i.data();
+        const particle_load* __restrict on_j = scratch.on_j.data();
+        const auto& rows = scratch.rows;
+        auto load_at = [&rows](std::size_t c, std::size_t t) { return vec3(rows[c][t], rows[c + 1][t], rows[c + 2][t]); };
         const std::size_t k_end = std::size_t(row[p1]);
         std::size_t slot = std::size_t(cross_tile_start_[tile]);
         const std::size_t slot_end = std::size_t(cross_tile_start_[tile + 1]);
         for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
             pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
             const std::size_t count = std::min(pair_block, k_end - k0);
-            for (std::size_t t = 0; t < count; ++t) {
-                const std::size_t k = k0 + t;
-                const std::size_t li = std::size_t(fi[k]) - p0;
-                const std::size_t j = std::size_t(se[k]);
-                const std::size_t lj = j < p1 ? j - p0 : sink;  // j > i >= p0 always
-                const v3 f = load_v3(scratch.block_force.data(), t);
-                acc_f[li] += f;
-                acc_f[lj] -= f;
-                if constexpr (Record) store_v3(pair_force_.data(), k, f);
-                if constexpr (pair_torques) {
-                    acc_t[li] += load_v3(scratch.block_torque_i.data(), t);
-                    acc_t[lj] += load_v3(scratch.block_torque_j.data(), t);
-                }
-            }
+            if constexpr (Record)
+                for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(0, t);
             // the block's crossing entries keep their loads in their slots
             for (; slot < slot_end && std::size_t(cross_entry_[slot]) < k0 + count; ++slot) {
                 const std::size_t t = std::size_t(cross_entry_[slot]) - k0;
-                cross_force_[slot] = scratch.block_force[t];
-                if constexpr (pair_torques) cross_torque_[slot] = scratch.block_torque_j[t];
+                cross_force_[slot] = load_at(0, t);
+                if constexpr (pair_torques) cross_torque_[slot] = load_at(6, t);
             }
+            unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
+            for (std::size_t r = 0; r < accumulation_stride; ++r)
+                for (std::size_t t = r; t < count; t += accumulation_stride) {
+                    const std::size_t k = k0 + t;
+                    const std::size_t j = std::size_t(se[k]);
+                    add_load(acc[std::size_t(fi[k]) - p0], on_i[t]);
+                    add_load(acc[j < p1 ? j - p0 : sink], on_j[t]);  // j > i >= p0 always
+                }
         }
         for (std::size_t p = p0; p < p1; ++p) {
-            v3 f = acc_f[p - p0];
-            if constexpr (Field::active) f += to_v3(P.mass[p] * field.acceleration());
-            store_v3(P.f.data(), p, f);
-            if constexpr (pair_torques) store_v3(P.rot.t.data(), p, acc_t[p - p0]);
-            else if constexpr (has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+            load_sum<load_width> sum(acc[p - p0]);
+            if constexpr (Field::active) {
+                const vec3 g = P.mass[p] * field.acceleration();
+                sum.add_force(g.x(), g.y(), g.z());
+            }
+            [[maybe_unused]] real* torque = nullptr;
+            if constexpr (pair_torques) torque = P.rot.t[p].data();
+            sum.store(P.f[p].data(), torque);
+            if constexpr (!pair_torques && has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
         }
     }
 
@@ -1067,11 +1086,7 @@ private:
     // the same kernel on a padded copy (lanes >= the valid count are masked).
     template <bool Track>
     void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc) {
-        pair_outputs dst{sc.block_force.data(), nullptr, nullptr, nullptr, nullptr};  // per block: summed right away
-        if constexpr (pair_torques) {
-            dst.torque_i = sc.block_torque_i.data();
-            dst.torque_j = sc.block_torque_j.data();
-        }
+        pair_outputs dst{&sc.rows, nullptr, nullptr};  // per block: summed right away
         if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
         if constexpr (Track) dst.energy = pair_energy_.data() + k0;
         staged& si = sc.stage_i;
@@ -1084,10 +1099,9 @@ private:
         }
         const std::size_t rest = m - k0;
         std::array<index_t, pair_block> ti{}, tj{};
-        std::array<vec3, pair_block> tf, tti, ttj;
         std::array<pair_history_type, pair_block> th;
         std::array<std::array<real, 3>, pair_block> te{};
-        pair_outputs o{tf.data(), tti.data(), ttj.data(), th.data(), te.data()};
+        pair_outputs o{&sc.rows, th.data(), te.data()};  // the loads of padding lanes are zero
         for (std::size_t t = 0; t < rest; ++t) {
             ti[t] = fi[k0 + t];
             tj[t] = se[k0 + t];
@@ -1097,11 +1111,6 @@ private:
         stage_block(kernel_particles_.data(), tj.data(), sj);
         pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
         for (std::size_t t = 0; t < rest; ++t) {
-            dst.force[t] = tf[t];
-            if constexpr (pair_torques) {
-                dst.torque_i[t] = tti[t];
-                dst.torque_j[t] = ttj[t];
-            }
             if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
             if constexpr (Track) dst.energy[t] = te[t];
         }
@@ -1124,6 +1133,16 @@ private:
             if constexpr (pair_torques) return v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
             else return v3{};
         };
+        auto& rows = *out.rows;
+        auto put = [&rows](std::size_t c, std::size_t t, const v3& u) {
+            rows[c][t] = u.x_;
+            rows[c + 1][t] = u.y_;
+            rows[c + 2][t] = u.z_;
+        };
+        // local copies: the stores below cannot change them, so the laws'
+        // constants (E* = E / (1 - nu^2), a division) leave the loop
+        const auto law_k = law;
+        const auto friction_k = friction_pp;
         #pragma omp simd
         for (std::size_t t = 0; t < pair_block; ++t) {
             [[maybe_unused]] const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
@@ -1145,7 +1164,7 @@ private:
             [[maybe_unused]] const real aj = rj - real(0.5) * xi;
             if constexpr (pair_torques) v_rel -= (ai * spin(si, t) + aj * spin(sj, t)).cross(n);
             const real vn = v_rel.dot(n);
-            const normal_force fn = law.normal(xi, -vn, r_eff, m_eff);
+            const normal_force fn = law_k.normal(xi, -vn, r_eff, m_eff);
             v3 force = fn.total * n;
             [[maybe_unused]] v3 v_e{};
             if constexpr (Track) {
@@ -1156,7 +1175,7 @@ private:
             if constexpr (pp_friction::has_friction) {
                 const v3 vt = v_rel - vn * n;
                 state h = load_v3(out.history, t);
-                const v3 ft = friction_pp.tangential(fn, frame, vt, dt, h);
+                const v3 ft = friction_k.tangential(fn, frame, vt, dt, h);
                 force += ft;
                 store_v3(out.history, t, tellin::select(touch, h, state{}));
                 if constexpr (Track) {
@@ -1164,10 +1183,10 @@ private:
                     out.energy[t][2] = touch ? tangential_energy(fn, h) : real(0);
                 }
                 const v3 c = n.cross(ft);
-                store_v3(out.torque_i, t, masked(touch, -ai * c));
-                store_v3(out.torque_j, t, masked(touch, -aj * c));
+                put(3, t, masked(touch, -ai * c));
+                put(6, t, masked(touch, -aj * c));
             }
-            store_v3(out.force, t, masked(touch, force));
+            put(0, t, masked(touch, force));
         }
     }
 
