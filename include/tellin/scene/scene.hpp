@@ -1094,6 +1094,7 @@ private:
         if (k0 + pair_block <= m) {
             stage_block(kernel_particles_.data(), fi + k0, si);
             stage_block(kernel_particles_.data(), se + k0, sj);
+            if (k0 + 2 * pair_block <= m) prefetch_partners(se + k0 + pair_block);
             pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
             return;
         }
@@ -1113,6 +1114,19 @@ private:
         for (std::size_t t = 0; t < rest; ++t) {
             if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
             if constexpr (Track) dst.energy[t] = te[t];
+        }
+    }
+
+    // The second particles of the next block, fetched while this block
+    // computes: in beds larger than the cache their packed data are the
+    // pair pass's only scattered reads (a particle's kernel_groups quads
+    // span two cache lines).
+    TELLIN_INLINE void prefetch_partners(const index_t* se) const {
+        const char* base = reinterpret_cast<const char*>(kernel_particles_.data());
+        for (std::size_t t = 0; t < pair_block; ++t) {
+            const char* p = base + std::size_t(se[t]) * kernel_groups * sizeof(quad);
+            __builtin_prefetch(p);
+            __builtin_prefetch(p + kernel_groups * sizeof(quad) - 1);
         }
     }
 
