@@ -34,7 +34,7 @@ public:
         if constexpr (std::is_same_v<H, vec3>) return vec3::Zero();
         else return H{};
     }
-    void resize(std::size_t m) { values.assign(m, fresh()); }
+    void resize(std::size_t m) { assign_with_headroom(values, m, fresh()); }
     H& operator[](std::size_t k) { return values[k]; }
     [[nodiscard]] std::size_t bytes() const { return values.size() * sizeof(H); }
 
@@ -50,6 +50,9 @@ public:
         std::vector<std::size_t> start;  // entries of id a: [start[a], start[a + 1])
         [[nodiscard]] bool empty() const { return entries.empty(); }
         [[nodiscard]] std::size_t size() const { return entries.size(); }
+        [[nodiscard]] std::size_t bytes() const {
+            return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(std::size_t);
+        }
         [[nodiscard]] const saved* find(particle_id a, particle_id b) const {
             if (a + 1 >= start.size()) return nullptr;
             for (std::size_t s = start[a]; s < start[a + 1]; ++s)
@@ -63,23 +66,49 @@ public:
     template <class PairIds>
     [[nodiscard]] saved_set save(PairIds&& pair_ids) const {
         saved_set out;
-        std::vector<saved> active;
+        save_into(pair_ids, out);
+        return out;
+    }
+    /// The same into `out`, whose buffers are reused: a rebuild allocates
+    /// nothing once they have grown (fresh pages cost a fault each, 5 % of
+    /// a 128k-particle run when every rebuild allocated them anew).
+    template <class PairIds>
+    void save_into(PairIds&& pair_ids, saved_set& out) const {
+        out.entries.clear();
+        out.start.clear();
+        auto canonical = [&](std::size_t k) -> saved {
+            auto [a, b] = pair_ids(k);
+            if (a <= b) return {a, b, values[k]};
+            return {b, a, H(-values[k])};
+        };
+        // two passes over the active entries (count per smaller id, then
+        // place), so that no list of them is kept in between
         particle_id max_a = 0;
+        bool any = false;
         for (std::size_t k = 0; k < values.size(); ++k) {
             if (detail::is_fresh(values[k])) continue;
             auto [a, b] = pair_ids(k);
-            if (a <= b) active.push_back({a, b, values[k]});
-            else active.push_back({b, a, H(-values[k])});
-            max_a = std::max(max_a, active.back().a);
+            max_a = std::max(max_a, std::min(a, b));
+            any = true;
         }
-        if (active.empty()) return out;
-        out.start.assign(std::size_t(max_a) + 2, 0);
-        for (const auto& e : active) ++out.start[std::size_t(e.a) + 1];
+        if (!any) return;
+        assign_with_headroom(out.start, std::size_t(max_a) + 2, 0);
+        for (std::size_t k = 0; k < values.size(); ++k) {
+            if (detail::is_fresh(values[k])) continue;
+            auto [a, b] = pair_ids(k);
+            ++out.start[std::size_t(std::min(a, b)) + 1];
+        }
         for (std::size_t a = 0; a + 1 < out.start.size(); ++a) out.start[a + 1] += out.start[a];
-        out.entries.resize(active.size());
-        std::vector<std::size_t> fill(out.start.begin(), out.start.end() - 1);
-        for (const auto& e : active) out.entries[fill[std::size_t(e.a)]++] = e;
-        return out;
+        if (out.start.back() > out.entries.capacity()) out.entries.reserve(out.start.back() + out.start.back() / 8);
+        out.entries.resize(out.start.back());
+        // start[a] is used as the fill position of group a, then shifted back
+        for (std::size_t k = 0; k < values.size(); ++k) {
+            if (detail::is_fresh(values[k])) continue;
+            const saved e = canonical(k);
+            out.entries[out.start[std::size_t(e.a)]++] = e;
+        }
+        for (std::size_t a = out.start.size() - 1; a > 0; --a) out.start[a] = out.start[a - 1];
+        out.start[0] = 0;
     }
     /// Re-attach saved entries to a rebuilt list of m entries.
     template <class PairIds>
@@ -103,12 +132,15 @@ public:
     struct saved_set {
         [[nodiscard]] bool empty() const { return true; }
         [[nodiscard]] std::size_t size() const { return 0; }
+        [[nodiscard]] std::size_t bytes() const { return 0; }
     };
     empty& operator[](std::size_t) { return e_; }
     void resize(std::size_t) {}
     [[nodiscard]] std::size_t bytes() const { return 0; }
     template <class P>
     [[nodiscard]] saved_set save(P&&) const { return {}; }
+    template <class P>
+    void save_into(P&&, saved_set&) const {}
     template <class P>
     void restore(const saved_set&, std::size_t, P&&) {}
 

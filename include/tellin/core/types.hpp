@@ -45,6 +45,16 @@ inline bool parallel_worth(std::size_t n) { return n >= parallel_min_items; }
 /// The same for loops over contacts, each worth about eight simple items.
 inline bool parallel_worth_contacts(std::size_t m) { return parallel_worth(8 * m); }
 
+/// v.assign(n, value), growing the capacity with headroom when it must
+/// grow. Per-entry arrays are refilled at every list rebuild with a count
+/// that creeps up as a bed settles; a plain assign reallocates to the exact
+/// count each time, and every fresh page then costs a fault.
+template <class V>
+void assign_with_headroom(V& v, std::size_t n, const typename V::value_type& value) {
+    if (n > v.capacity()) v.reserve(n + n / 8);
+    v.assign(n, value);
+}
+
 /// Axis-aligned box, used for domains, insertion regions and cell grids.
 struct aabb {
     vec3 lo = vec3::Zero();

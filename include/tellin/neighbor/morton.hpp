@@ -33,11 +33,18 @@ inline std::uint64_t morton_key(std::uint64_t cx, std::uint64_t cy, std::uint64_
     return spread_bits_3d(cx) | spread_bits_3d(cy) << 1 | spread_bits_3d(cz) << 2;
 }
 
+/// Buffers of morton_order, kept by a caller that sorts at every rebuild.
+struct morton_workspace {
+    std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+    std::vector<std::size_t> perm;  // the result
+};
+
 /// Permutation of the first n positions along the Morton curve of cells of
 /// size `cell` over `domain` (positions outside are clamped to its border):
-/// new index k holds old particle perm[k].
-inline std::vector<std::size_t> morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell) {
-    std::vector<std::pair<std::uint64_t, std::size_t>> keyed(n);
+/// new index k holds old particle ws.perm[k].
+inline void morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell, morton_workspace& ws) {
+    auto& keyed = ws.keyed;
+    keyed.resize(n);
     const real inv = 1 / cell;
     #pragma omp parallel for schedule(static) if (parallel_worth(n))
     for (std::size_t i = 0; i < n; ++i) {
@@ -49,9 +56,13 @@ inline std::vector<std::size_t> morton_order(const std::vector<vec3>& x, std::si
         keyed[i] = {morton_key(c[0], c[1], c[2]), i};
     }
     std::sort(keyed.begin(), keyed.end());
-    std::vector<std::size_t> perm(n);
-    for (std::size_t k = 0; k < n; ++k) perm[k] = keyed[k].second;
-    return perm;
+    ws.perm.resize(n);
+    for (std::size_t k = 0; k < n; ++k) ws.perm[k] = keyed[k].second;
+}
+inline std::vector<std::size_t> morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell) {
+    morton_workspace ws;
+    morton_order(x, n, domain, cell, ws);
+    return std::move(ws.perm);
 }
 
 }  // namespace tellin::neighbor

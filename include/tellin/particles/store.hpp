@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <numeric>
+#include <type_traits>
 #include <vector>
 
 namespace tellin {
@@ -129,6 +130,12 @@ public:
         n_local_ = n;
     }
 
+    /// Bytes held by the spare arrays that permutations reuse.
+    [[nodiscard]] std::size_t spare_bytes() const {
+        return spare_vec3_.capacity() * sizeof(vec3) + spare_real_.capacity() * sizeof(real) +
+               spare_id_.capacity() * sizeof(particle_id);
+    }
+
     /// Bytes held per particle by the arrays of this store.
     [[nodiscard]] static constexpr std::size_t bytes_per_particle() {
         std::size_t b = 3 * sizeof(vec3) + 3 * sizeof(real) + sizeof(particle_id);
@@ -137,13 +144,26 @@ public:
     }
 
 private:
+    // Each field is gathered into a spare array of its type, which then
+    // takes the field's old buffer: after the first permutation no field
+    // allocates (a sort at every rebuild used to fault in fresh pages).
     void gather(const std::vector<std::size_t>& src) {
         for_each_field([&](const char*, auto& a) {
-            std::remove_reference_t<decltype(a)> out(src.size());
+            auto& out = spare_for(a);
+            out.resize(src.size());
             for (std::size_t k = 0; k < src.size(); ++k) out[k] = a[src[k]];
             a.swap(out);
         });
     }
+    template <class T>
+    std::vector<T>& spare_for(const std::vector<T>&) {
+        if constexpr (std::is_same_v<T, vec3>) return spare_vec3_;
+        else if constexpr (std::is_same_v<T, real>) return spare_real_;
+        else return spare_id_;
+    }
+    std::vector<vec3> spare_vec3_;
+    std::vector<real> spare_real_;
+    std::vector<particle_id> spare_id_;
     std::size_t n_local_ = 0;
     particle_id next_id_ = 0;
 };

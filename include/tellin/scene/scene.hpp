@@ -180,7 +180,7 @@ public:
         bool any = false;
         for (std::size_t i = 0; i < particles.local_count() && !any; ++i) any = pred(i);
         if (!any) return 0;
-        auto saved = save_histories();  // by id, before the indices change
+        const auto& saved = save_histories();  // by id, before the indices change
         const std::size_t n = particles.remove_if(pred);
         if (ready_) rebuild_from(saved);
         return n;
@@ -324,6 +324,10 @@ public:
                         (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
                         kernel_particles_.size() * sizeof(quad);
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
+        // the rebuild's buffers, kept so that a rebuild does not allocate
+        b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
+             morton_.perm.capacity() * sizeof(std::size_t);
+        for (const auto& w : saved_.walls) b += w.bytes();
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
     }
@@ -612,14 +616,16 @@ private:
         std::vector<typename contact_history<body_history_type>::saved_set> parts;
     };
 
-    saved_histories save_histories() {
-        saved_histories s;
+    // Into saved_, whose buffers every rebuild reuses.
+    const saved_histories& save_histories() {
+        saved_histories& s = saved_;
         const auto& id = particles.id;
         const auto& fi = list_.first();
         const auto& se = list_.second();
-        s.pairs = pair_history_.save([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
-        for (auto& bc : wall_contacts_)
-            s.walls.push_back(bc.history.save(boundary_keys(bc)));
+        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs);
+        s.walls.resize(wall_contacts_.size());
+        for (std::size_t w = 0; w < wall_contacts_.size(); ++w)
+            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w]);
         s.parts = save_part_histories();
         return s;
     }
@@ -656,7 +662,8 @@ private:
         for (auto r : P.radius) r_max = std::max(r_max, r);
         list_.skin = config.skin;
         if (config.sort_on_rebuild && P.local_count() > 1) {
-            P.permute(neighbor::morton_order(P.x, P.local_count(), config.domain, 2 * r_max + config.skin));
+            neighbor::morton_order(P.x, P.local_count(), config.domain, 2 * r_max + config.skin, morton_);
+            P.permute(morton_.perm);
         }
         list_.build(P.x, P.radius, P.local_count(), config.domain, r_max);
         const auto& id = P.id;
@@ -1052,7 +1059,7 @@ private:
         const auto* tent = list_.transpose_entries().data();
         const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
         auto crosses = [&](std::size_t k) { return std::size_t(fi[k]) / tile_particles != std::size_t(se[k]) / tile_particles; };
-        cross_slot_.assign(list_.size(), 0);
+        assign_with_headroom(cross_slot_, list_.size(), 0);
         cross_tile_start_.assign(tiles + 1, 0);
         cross_entry_.clear();
         for (std::size_t t = 0; t < tiles; ++t) {
@@ -1066,8 +1073,8 @@ private:
         }
         const auto slot = index_t(cross_entry_.size());
         cross_tile_start_[tiles] = slot;
-        cross_force_.assign(std::size_t(slot), vec3::Zero());
-        if constexpr (pair_torques) cross_torque_.assign(std::size_t(slot), vec3::Zero());
+        assign_with_headroom(cross_force_, std::size_t(slot), vec3::Zero());
+        if constexpr (pair_torques) assign_with_headroom(cross_torque_, std::size_t(slot), vec3::Zero());
         for (std::size_t p = 0; p < n; ++p) {
             index_t c = 0;
             for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += crosses(std::size_t(tent[s]));
@@ -1326,6 +1333,8 @@ private:
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_, contact_queue_;
     std::vector<tile_scratch> scratch_;  // per thread
+    saved_histories saved_;              // save_histories, reused by every rebuild
+    neighbor::morton_workspace morton_;  // the same for the spatial sort
     std::vector<index_t> cross_row_, cross_entries_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_;  // build_cross_entries
     std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, by slot
     std::size_t part_selections_ = 0;
