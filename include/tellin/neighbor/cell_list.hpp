@@ -72,6 +72,25 @@ public:
         }
     }
 
+    /// The same as ranges of particles(): f(begin, end) for each of the 9
+    /// rows of cells (dz, dy) around c, the row's three cells along x being
+    /// adjacent in the grid and so one contiguous range, in the order
+    /// for_each_near visits them.
+    template <class F>
+    void for_each_near_range(const std::array<int, 3>& c, F&& f) const {
+        const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
+        for (int dz = -1; dz <= 1; ++dz) {
+            const int z = c[2] + dz;
+            if (z < 0 || z >= dims_[2]) continue;
+            for (int dy = -1; dy <= 1; ++dy) {
+                const int y = c[1] + dy;
+                if (y < 0 || y >= dims_[1]) continue;
+                const std::size_t row = std::size_t(z * dims_[1] + y) * std::size_t(dims_[0]);
+                f(start_[row + std::size_t(x0)], start_[row + std::size_t(x1) + 1]);
+            }
+        }
+    }
+
 private:
     vec3 lo_ = vec3::Zero();
     std::array<real, 3> inv_size_{1, 1, 1};

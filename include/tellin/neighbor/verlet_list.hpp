@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <vector>
 
 namespace tellin::neighbor {
@@ -27,6 +28,7 @@ public:
                const aabb& domain, real r_max) {
         const std::size_t n = x.size();
         cells_.build(x, n, domain, 2 * r_max + skin);
+        bin_positions(x, r);
         row_.assign(n + 1, 0);
         // One scan: each thread lists the partners of its contiguous share
         // of particles in a buffer of its own, then copies it to its place
@@ -42,7 +44,7 @@ public:
             mine.clear();
             for (std::size_t i = b; i < e; ++i) {
                 const std::size_t before = mine.size();
-                scan(x, r, n_local, i, [&](index_t j) { mine.push_back(j); });
+                scan(x[i], r[i], n_local, i, mine);
                 row_[i + 1] = index_t(mine.size() - before);
             }
             #pragma omp barrier
@@ -95,21 +97,50 @@ public:
     [[nodiscard]] std::size_t bytes() const {
         std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
         for (const auto& p : partners_) ints += p.capacity();
-        return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes();
+        return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() + binned_.capacity() * sizeof(binned_[0]);
     }
 
 private:
-    template <class F>
-    void scan(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local, std::size_t i,
-              F&& emit) const {
+    // Positions and skin-extended radii in cell order, so that a scan reads
+    // its candidates contiguously.
+    void bin_positions(const std::vector<vec3>& x, const std::vector<real>& r) {
+        const auto& order = cells_.particles();
+        const std::size_t n = order.size();
+        binned_.resize(n);
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+        for (std::size_t k = 0; k < n; ++k) {
+            const auto j = std::size_t(order[k]);
+            binned_[k] = {x[j].x(), x[j].y(), x[j].z(), r[j]};
+        }
+    }
+
+    // Partners j > i of particle i within r_i + r_j + skin, appended to
+    // `out` in the order of the cells' rows (the order the list keeps).
+    // Branch-free over the candidates: a partner is written at the end and
+    // counted only when it qualifies (which is unpredictable: about half of
+    // the candidates have j < i, and a fifth of the others are in range).
+    void scan(const vec3& xi, real r_i, std::size_t n_local, std::size_t i, std::vector<index_t>& out) const {
         const bool i_ghost = i >= n_local;
-        const vec3 xi = x[i];
-        const real ri = r[i] + skin;
-        cells_.for_each_near(cells_.coords(xi), [&](index_t j) {
-            if (std::size_t(j) <= i) return;
-            if (i_ghost && std::size_t(j) >= n_local) return;
-            const real cut = ri + r[j];
-            if ((xi - x[j]).squaredNorm() < cut * cut) emit(j);
+        const real ri = r_i + skin;
+        const auto* order = cells_.particles().data();
+        const auto* bin = binned_.data();
+        cells_.for_each_near_range(cells_.coords(xi), [&](index_t kb, index_t ke) {
+            const std::size_t have = out.size(), room = std::size_t(ke - kb);
+            if (have + room > out.capacity()) out.reserve(2 * (have + room));
+            out.resize(have + room);  // only the room is touched; trimmed below
+            index_t* dst = out.data() + have;
+            std::size_t count = 0;
+            for (index_t k = kb; k < ke; ++k) {
+                const index_t j = order[k];
+                const auto& q = bin[k];
+                const real dx = xi.x() - q[0], dy = xi.y() - q[1], dz = xi.z() - q[2];
+                const real cut = ri + q[3];
+                const bool in = (std::size_t(j) > i) & !(i_ghost & (std::size_t(j) >= n_local)) &
+                                (dx * dx + dy * dy + dz * dz < cut * cut);
+                dst[count] = j;
+                count += in;
+            }
+            out.resize(have + count);
         });
     }
     void build_transpose(std::size_t n) {
@@ -120,6 +151,7 @@ private:
     std::vector<index_t> row_, first_, second_, trow_, tent_;
     std::vector<vec3> x_ref_;
     std::vector<std::vector<index_t>> partners_;  // per thread, during build
+    std::vector<std::array<real, 4>> binned_;      // x, y, z, r per particle in cell order, during build
     counting_sort_workspace sort_ws_;
     std::size_t builds_ = 0;
 };
