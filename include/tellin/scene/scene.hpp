@@ -758,10 +758,13 @@ private:
             previous_force_ = particles.f;
             if constexpr (has_rotation) previous_torque_ = particles.rot.t;
         }
-        pair_pass(dt);  // per-pair loads and their per-particle sums
+        if (config.track_energy)
+            for (auto& bc : wall_contacts_) bc.energy.assign(bc.size(), {0, 0, 0, 0});
+        // per-pair loads and their per-particle sums, and each tile's wall contacts
+        const double in_walls = pair_pass(dt);
         double t1 = omp_get_wtime();
-        timers.pairs += t1 - t0;
-        for (std::size_t w = 0; w < walls.size(); ++w) wall_pass(walls[w], wall_contacts_[w], dt);
+        timers.pairs += t1 - t0 - in_walls;
+        timers.boundaries += in_walls;
         const double t2 = omp_get_wtime();
         for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
         std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
@@ -863,21 +866,24 @@ private:
         std::array<real, 3>* energy;  // Track only
     };
 
-    void pair_pass(real dt) {
+    // Returns the seconds spent on wall contacts (a thread average).
+    double pair_pass(real dt) {
         const std::size_t m = list_.size();
         pack_kernel_particles();
         packed_current_ = false;  // valid for this evaluation only
         const bool record = config.record_pair_forces;
         if (record) pair_force_.resize(m);
+        double in_walls = 0;
         if (config.track_energy) {
             pair_energy_.assign(m, {0, 0, 0});
-            if (record) pair_pass_blocks<true, true>(dt);
-            else pair_pass_blocks<true, false>(dt);
+            if (record) in_walls = pair_pass_blocks<true, true>(dt);
+            else in_walls = pair_pass_blocks<true, false>(dt);
         } else {
-            if (record) pair_pass_blocks<false, true>(dt);
-            else pair_pass_blocks<false, false>(dt);
+            if (record) in_walls = pair_pass_blocks<false, true>(dt);
+            else in_walls = pair_pass_blocks<false, false>(dt);
         }
         pair_forces_recorded_ = record;
+        return in_walls;
     }
 
     // Position, radius, velocity, mass (and spin) of every particle, owned
@@ -944,14 +950,21 @@ private:
         // the same per entry, as added to its first and its second particle (core/packed.hpp)
         std::array<particle_load, pair_block> on_i{}, on_j{};
         staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
+        double wall_seconds = 0;  // this pass's time in tile_walls
     };
 
     template <bool Track, bool Record>
-    void pair_pass_blocks(real dt) {
+    double pair_pass_blocks(real dt) {
         const std::size_t n = particles.local_count();
         const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
         const int threads = parallel_worth(list_.size()) ? omp_get_max_threads() : 1;
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
+        for (auto& sc : scratch_) sc.wall_seconds = 0;
+        auto wall_seconds = [&] {
+            double w = 0;
+            for (const auto& sc : scratch_) w += sc.wall_seconds;
+            return w / threads;
+        };
         auto run_tiles = [&](std::size_t b, std::size_t e) {
             auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
             for (std::size_t t = b; t < e; ++t) pair_tile<Track, Record>(t, scratch, dt);
@@ -963,7 +976,7 @@ private:
         if (threads <= 1 || tiles <= 1) {
             run_tiles(0, tiles);
             run_cross(0, nc);
-            return;
+            return wall_seconds();
         }
         tile_queue_.reset(tiles, threads);
         cross_queue_.reset((nc + cross_chunk - 1) / cross_chunk, threads);
@@ -973,6 +986,7 @@ private:
             #pragma omp barrier
             parallel::for_chunks_in_region(cross_queue_, nc, cross_chunk, run_cross);
         }
+        return wall_seconds();
     }
     static constexpr std::size_t cross_chunk = 512;
 
@@ -1023,6 +1037,26 @@ private:
             if constexpr (pair_torques) torque = P.rot.t[p].data();
             sum.store(P.f[p].data(), torque);
             if constexpr (!pair_torques && has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+        }
+        if (!walls.empty()) {
+            const double w0 = omp_get_wtime();
+            tile_walls(p0, p1, dt);
+            scratch.wall_seconds += omp_get_wtime() - w0;
+        }
+    }
+
+    // The wall contacts of particles [p0, p1), done by the thread that just
+    // summed their pair loads: their data are still in its cache, and no
+    // other thread writes them until the crossing loads (after a barrier).
+    // A wall's candidates are sorted by particle (select), so a tile's are
+    // one range. A particle's load is thus: its tile's pair sum, the walls
+    // in order, then the crossing entries' loads.
+    void tile_walls(std::size_t p0, std::size_t p1, real dt) {
+        for (std::size_t w = 0; w < walls.size(); ++w) {
+            auto& bc = wall_contacts_[w];
+            const auto b = std::lower_bound(bc.particle.begin(), bc.particle.end(), index_t(p0));
+            const auto e = std::lower_bound(b, bc.particle.end(), index_t(p1));
+            wall_contacts_in(walls[w], bc, std::size_t(b - bc.particle.begin()), std::size_t(e - bc.particle.begin()), dt);
         }
     }
 
@@ -1247,27 +1281,22 @@ private:
         return force;
     }
 
-    static constexpr std::size_t contact_chunk = 256;
-
+    // Wall contacts [kb, ke) of bc (the candidates of one tile, tile_walls).
     template <class BC>
-    void wall_pass(const boundary::plane& wall, BC& bc, real dt) {
+    void wall_contacts_in(const boundary::plane& wall, BC& bc, std::size_t kb, std::size_t ke, real dt) {
         auto& P = particles;
-        const std::size_t m = bc.size();
         const bool track = config.track_energy;
-        if (track) bc.energy.assign(m, {0, 0, 0, 0});
-        parallel::for_chunks(contact_queue_, m, contact_chunk, parallel_worth_contacts(m), [&](std::size_t b, std::size_t e) {
-            for (std::size_t k = b; k < e; ++k) {
-                const std::size_t i = std::size_t(bc.particle[k]);
-                const real dist = wall.distance(P.x[i]);
-                if (dist >= P.radius[i]) {
-                    bc.force[k].setZero();
-                    if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
-                    continue;
-                }
-                bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
-                                               wall.velocity, track ? &bc.energy[k] : nullptr);
+        for (std::size_t k = kb; k < ke; ++k) {
+            const std::size_t i = std::size_t(bc.particle[k]);
+            const real dist = wall.distance(P.x[i]);
+            if (dist >= P.radius[i]) {
+                bc.force[k].setZero();
+                if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
+                continue;
             }
-        });
+            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
+                                           wall.velocity, track ? &bc.energy[k] : nullptr);
+        }
     }
 
     template <class Part, class BC>
@@ -1331,7 +1360,7 @@ private:
     std::vector<char> flags_;
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
-    parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_, contact_queue_;
+    parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
     std::vector<tile_scratch> scratch_;  // per thread
     saved_histories saved_;              // save_histories, reused by every rebuild
     neighbor::morton_workspace morton_;  // the same for the spatial sort
