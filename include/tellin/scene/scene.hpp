@@ -552,12 +552,7 @@ private:
                     Int::begin_spin(wi, alpha, dt);
                     store(w, i, wi);
                 }
-                if constexpr (Pack) {
-                    quad* q = packed + i * kernel_groups;
-                    q[0] = {xi.x_, xi.y_, xi.z_, r[i]};
-                    q[1] = {vi.x_, vi.y_, vi.z_, m[i]};
-                    if constexpr (pair_torques) q[2] = {wi.x_, wi.y_, wi.z_, 0};
-                }
+                if constexpr (Pack) pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
             }
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
@@ -899,19 +894,20 @@ private:
         kernel_particles_.resize(n * kernel_groups);
         quad* q = kernel_particles_.data();
         parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) pack_particle(q, i, force_v_, force_w_);
+            for (std::size_t i = b; i < e; ++i) {
+                v3 w{};
+                if constexpr (pair_torques) w = to_v3(force_w_[i]);
+                pack_particle(q, i, to_v3(particles.x[i]), to_v3(force_v_[i]), w, particles.radius[i], particles.mass[i]);
+            }
         });
     }
-    TELLIN_INLINE void pack_particle(quad* q, std::size_t i, const vec3* v, [[maybe_unused]] const vec3* w) const {
-        const auto& P = particles;
+    // The one place that knows the packed layout {x, r}, {v, m}, {w, 0}.
+    TELLIN_INLINE static void pack_particle(quad* q, std::size_t i, const v3& x, const v3& v, [[maybe_unused]] const v3& w,
+                                            real r, real m) {
         quad* p = q + i * kernel_groups;
-        p[0] = {P.x[i].x(), P.x[i].y(), P.x[i].z(), P.radius[i]};
-        p[1] = {v[i].x(), v[i].y(), v[i].z(), P.mass[i]};
-        if constexpr (pair_torques) p[2] = {w[i].x(), w[i].y(), w[i].z(), 0};
-    }
-    [[nodiscard]] const vec3* spin_data() const {
-        if constexpr (has_rotation) return particles.rot.w.data();
-        else return nullptr;
+        p[0] = {x.x_, x.y_, x.z_, r};
+        p[1] = {v.x_, v.y_, v.z_, m};
+        if constexpr (pair_torques) p[2] = {w.x_, w.y_, w.z_, 0};
     }
 
     // The pair pass works on tiles: fixed ranges of tile_particles
