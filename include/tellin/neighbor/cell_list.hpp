@@ -56,26 +56,14 @@ public:
     /// Call f(j) for every particle in the 27 cells around cell coordinates c.
     template <class F>
     void for_each_near(const std::array<int, 3>& c, F&& f) const {
-        for (int dz = -1; dz <= 1; ++dz) {
-            const int z = c[2] + dz;
-            if (z < 0 || z >= dims_[2]) continue;
-            for (int dy = -1; dy <= 1; ++dy) {
-                const int y = c[1] + dy;
-                if (y < 0 || y >= dims_[1]) continue;
-                for (int dx = -1; dx <= 1; ++dx) {
-                    const int xx = c[0] + dx;
-                    if (xx < 0 || xx >= dims_[0]) continue;
-                    const std::size_t cell = std::size_t((z * dims_[1] + y) * dims_[0] + xx);
-                    for (index_t k = start_[cell]; k < start_[cell + 1]; ++k) f(particles_[k]);
-                }
-            }
-        }
+        for_each_near_range(c, [&](index_t b, index_t e) {
+            for (index_t k = b; k < e; ++k) f(particles_[std::size_t(k)]);
+        });
     }
 
     /// The same as ranges of particles(): f(begin, end) for each of the 9
-    /// rows of cells (dz, dy) around c, the row's three cells along x being
-    /// adjacent in the grid and so one contiguous range, in the order
-    /// for_each_near visits them.
+    /// rows of cells (dz, dy) around c. A row's three cells along x are
+    /// adjacent in the grid, so their particles are one contiguous range.
     template <class F>
     void for_each_near_range(const std::array<int, 3>& c, F&& f) const {
         const int x0 = std::max(c[0] - 1, 0), x1 = std::min(c[0] + 1, dims_[0] - 1);
