@@ -83,21 +83,14 @@ public:
         };
         // two passes over the active entries (count per smaller id, then
         // place), so that no list of them is kept in between
-        particle_id max_a = 0;
-        bool any = false;
         for (std::size_t k = 0; k < values.size(); ++k) {
             if (detail::is_fresh(values[k])) continue;
             auto [a, b] = pair_ids(k);
-            max_a = std::max(max_a, std::min(a, b));
-            any = true;
+            const auto group = std::size_t(std::min(a, b));
+            if (group + 2 > out.start.size()) out.start.resize(group + 2, 0);
+            ++out.start[group + 1];
         }
-        if (!any) return;
-        assign_with_headroom(out.start, std::size_t(max_a) + 2, 0);
-        for (std::size_t k = 0; k < values.size(); ++k) {
-            if (detail::is_fresh(values[k])) continue;
-            auto [a, b] = pair_ids(k);
-            ++out.start[std::size_t(std::min(a, b)) + 1];
-        }
+        if (out.start.empty()) return;
         for (std::size_t a = 0; a + 1 < out.start.size(); ++a) out.start[a + 1] += out.start[a];
         if (out.start.back() > out.entries.capacity()) out.entries.reserve(out.start.back() + out.start.back() / 8);
         out.entries.resize(out.start.back());

@@ -159,7 +159,10 @@ private:
     std::vector<T>& spare_for(const std::vector<T>&) {
         if constexpr (std::is_same_v<T, vec3>) return spare_vec3_;
         else if constexpr (std::is_same_v<T, real>) return spare_real_;
-        else return spare_id_;
+        else {
+            static_assert(std::is_same_v<T, particle_id>, "particle_store: a field type without a spare array");
+            return spare_id_;
+        }
     }
     std::vector<vec3> spare_vec3_;
     std::vector<real> spare_real_;
