@@ -59,10 +59,5 @@ inline void morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& 
     ws.perm.resize(n);
     for (std::size_t k = 0; k < n; ++k) ws.perm[k] = keyed[k].second;
 }
-inline std::vector<std::size_t> morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell) {
-    morton_workspace ws;
-    morton_order(x, n, domain, cell, ws);
-    return std::move(ws.perm);
-}
 
 }  // namespace tellin::neighbor

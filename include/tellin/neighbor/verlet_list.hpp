@@ -101,8 +101,8 @@ public:
     }
 
 private:
-    // Positions and skin-extended radii in cell order, so that a scan reads
-    // its candidates contiguously.
+    // Positions and radii in cell order, so that a scan reads its
+    // candidates contiguously.
     void bin_positions(const std::vector<vec3>& x, const std::vector<real>& r) {
         const auto& order = cells_.particles();
         const std::size_t n = order.size();
@@ -126,8 +126,7 @@ private:
         const auto* bin = binned_.data();
         cells_.for_each_near_range(cells_.coords(xi), [&](index_t kb, index_t ke) {
             const std::size_t have = out.size(), room = std::size_t(ke - kb);
-            if (have + room > out.capacity()) out.reserve(2 * (have + room));
-            out.resize(have + room);  // only the room is touched; trimmed below
+            out.resize(have + room);  // room for every candidate; trimmed below
             index_t* dst = out.data() + have;
             std::size_t count = 0;
             for (index_t k = kb; k < ke; ++k) {
