@@ -17,9 +17,12 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace tellin::parallel {
 
@@ -35,16 +38,26 @@ public:
     /// `chunks` chunks split into `shares` contiguous shares.
     void reset(std::size_t chunks, int shares) {
         if (shares < 1) shares = 1;
-        if (std::size_t(shares) > capacity_) {
-            ranges_ = std::make_unique<range[]>(std::size_t(shares));
-            capacity_ = std::size_t(shares);
-        }
+        reserve(shares);
         shares_ = shares;
         for (int s = 0; s < shares; ++s) {
             const std::uint64_t b = chunks * std::size_t(s) / std::size_t(shares);
             const std::uint64_t e = chunks * std::size_t(s + 1) / std::size_t(shares);
             ranges_[std::size_t(s)].front_back.store(pack(b, e), std::memory_order_relaxed);
         }
+        std::atomic_thread_fence(std::memory_order_release);
+    }
+
+    /// `chunks` chunks in the `shares` contiguous shares [starts[s],
+    /// starts[s + 1]) when starts fits (shares + 1 bounds from 0 to chunks),
+    /// else in equal shares.
+    void reset(std::size_t chunks, int shares, const std::vector<std::size_t>& starts) {
+        if (shares < 1 || starts.size() != std::size_t(shares) + 1 || starts.front() != 0 || starts.back() != chunks)
+            return reset(chunks, shares);
+        reserve(shares);
+        shares_ = shares;
+        for (int s = 0; s < shares; ++s)
+            ranges_[std::size_t(s)].front_back.store(pack(starts[std::size_t(s)], starts[std::size_t(s) + 1]), std::memory_order_relaxed);
         std::atomic_thread_fence(std::memory_order_release);
     }
 
@@ -59,6 +72,12 @@ public:
     }
 
 private:
+    void reserve(int shares) {
+        if (std::size_t(shares) > capacity_) {
+            ranges_ = std::make_unique<range[]>(std::size_t(shares));
+            capacity_ = std::size_t(shares);
+        }
+    }
     // front in the low 32 bits, back (exclusive) in the high 32 bits
     static std::uint64_t pack(std::uint64_t f, std::uint64_t b) { return f | (b << 32); }
     struct alignas(64) range {
@@ -93,18 +112,64 @@ void for_chunks_in_region(chunk_queue& q, std::size_t n, std::size_t chunk, Body
 }
 
 /// The same as its own parallel region (or serially when the loop is too
-/// small to be worth threads).
+/// small to be worth threads). The threads begin with the shares `starts`
+/// (see chunk_queue::reset) when they fit this loop and its thread count,
+/// else with equal shares.
 template <class Body>
-void for_chunks(chunk_queue& q, std::size_t n, std::size_t chunk, bool threaded, Body&& body) {
+void for_chunks(chunk_queue& q, std::size_t n, std::size_t chunk, bool threaded, const std::vector<std::size_t>& starts,
+                Body&& body) {
     const std::size_t chunks = (n + chunk - 1) / chunk;
     const int threads = threaded ? omp_get_max_threads() : 1;
     if (threads <= 1 || chunks <= 1) {
         if (n > 0) body(std::size_t(0), n);
         return;
     }
-    q.reset(chunks, threads);
+    q.reset(chunks, threads, starts);
     #pragma omp parallel num_threads(threads)
     for_chunks_in_region(q, n, chunk, body);
+}
+
+/// Equal shares.
+template <class Body>
+void for_chunks(chunk_queue& q, std::size_t n, std::size_t chunk, bool threaded, Body&& body) {
+    for_chunks(q, n, chunk, threaded, std::vector<std::size_t>{}, std::forward<Body>(body));
+}
+
+/// Cuts chunks [0, cost.size()) into `shares` contiguous shares of about
+/// equal total cost, into `starts` (shares + 1 bounds). The cuts only move
+/// when that lowers the largest share's cost by more than a quarter of an
+/// average chunk: each move hands a chunk's data to another core, whose
+/// caches must then fetch them, so noise in the costs must not move them.
+/// `cut` is a workspace (kept by the caller: no allocation once it has grown).
+inline void balance_shares(const std::vector<double>& cost, int shares, std::vector<std::size_t>& starts,
+                           std::vector<std::size_t>& cut) {
+    const std::size_t chunks = cost.size();
+    if (shares < 1) shares = 1;
+    auto largest = [&](const std::vector<std::size_t>& st) {
+        double m = 0;
+        for (std::size_t s = 0; s + 1 < st.size(); ++s) {
+            double c = 0;
+            for (std::size_t k = st[s]; k < st[s + 1]; ++k) c += cost[k];
+            m = std::max(m, c);
+        }
+        return m;
+    };
+    double total = 0;
+    for (double c : cost) total += c;
+    cut.assign(std::size_t(shares) + 1, chunks);
+    cut[0] = 0;
+    double sum = 0;
+    std::size_t k = 0;
+    for (int s = 1; s < shares; ++s) {
+        const double target = total * s / shares;
+        // the chunk boundary whose cumulative cost is nearest the target
+        while (k < chunks && sum + cost[k] <= target) sum += cost[k++];
+        if (k < chunks && (sum + cost[k] - target) < (target - sum)) sum += cost[k++];
+        cut[std::size_t(s)] = std::max(k, cut[std::size_t(s) - 1]);
+    }
+    const bool valid = starts.size() == cut.size() && starts.front() == 0 && starts.back() == chunks;
+    const double average = chunks > 0 ? total / double(chunks) : 0;
+    if (!valid || largest(starts) - largest(cut) > 0.25 * average) starts.swap(cut);
 }
 
 }  // namespace tellin::parallel

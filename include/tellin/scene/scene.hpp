@@ -552,11 +552,20 @@ private:
                     Int::begin_spin(wi, alpha, dt);
                     store(w, i, wi);
                 }
-                if constexpr (Pack) pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
+                if constexpr (Pack) {
+                    // Claim the packed row ahead of its store: the pair pass of
+                    // the thread with the neighbouring particles has read it,
+                    // and a store to a line that another core holds waits for
+                    // that copy's invalidation (+3-5 % on 2 threads).
+                    const char* ahead = reinterpret_cast<const char*>(packed + (i + pack_claim_ahead) * kernel_groups);
+                    __builtin_prefetch(ahead, 1, 3);
+                    __builtin_prefetch(ahead + 64, 1, 3);
+                    pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
+                }
             }
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
-        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+        parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
             if (fuse_previous_end) {
                 if (pack) pass.template operator()<true, true>(b, e);
                 else pass.template operator()<true, false>(b, e);
@@ -576,12 +585,12 @@ private:
         packed_current_ = pack;
         return moved.load();
     }
-    static constexpr std::size_t particle_chunk = 1024;
+    static constexpr std::size_t pack_claim_ahead = 32;  // particles; 8 gained less, 64 the same
 
     void integrate_end(real dt) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+        parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const vec3 a = P.f[i] * P.inv_mass[i];
                 Int::end(P.v[i], a, dt);
@@ -893,7 +902,7 @@ private:
         const std::size_t n = particles.size();
         kernel_particles_.resize(n * kernel_groups);
         quad* q = kernel_particles_.data();
-        parallel::for_chunks(particle_queue_, n, particle_chunk, parallel_worth(n), [&](std::size_t b, std::size_t e) {
+        parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 v3 w{};
                 if constexpr (pair_torques) w = to_v3(force_w_[i]);
@@ -910,7 +919,7 @@ private:
         if constexpr (pair_torques) p[2] = {w.x_, w.y_, w.z_, 0};
     }
 
-    // The pair pass works on tiles: fixed ranges of tile_particles
+    // The pair pass works on tiles: fixed ranges of tile_size(n)
     // particles (the list is sorted by first particle, so a tile's entries
     // are contiguous too). A thread runs the kernel over a tile's entries a
     // block at a time and adds each block's loads at once into per-tile
@@ -937,11 +946,19 @@ private:
     // to reach memory. Measured at 32k particles on 1 thread (session 5):
     // the rows alone +2 %, the order alone 0 %, both +12 %; a stride of 16
     // is as good as 8, 4 is worse.
-    static constexpr std::size_t tile_particles = 2048;
+    static constexpr std::size_t max_tile_particles = 2048;
+    // The tiles split the owned particles into equal ranges of at most
+    // max_tile_particles: with a short last tile, the thread that has it
+    // waited for the other at 32k particles (5 % of a step). It depends on
+    // the particle count alone, so results do not depend on the threads.
+    static std::size_t tile_size(std::size_t n) {
+        const std::size_t tiles = std::max<std::size_t>(1, (n + max_tile_particles - 1) / max_tile_particles);
+        return std::max<std::size_t>(1, (n + tiles - 1) / tiles);
+    }
     static constexpr std::size_t accumulation_stride = 8;
 
     struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
-        std::vector<particle_load> acc;  // tile_particles + 1: the last is the sink for other tiles
+        std::vector<particle_load> acc;  // max_tile_particles + 1: the last is the sink for other tiles
         alignas(64) block_load_rows rows{};  // one block's loads per lane, as the kernel writes them
         // the same per entry, as added to its first and its second particle (core/packed.hpp)
         std::array<particle_load, pair_block> on_i{}, on_j{};
@@ -952,7 +969,7 @@ private:
     template <bool Track, bool Record>
     double pair_pass_blocks(real dt) {
         const std::size_t n = particles.local_count();
-        const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
+        const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
         const int threads = parallel_worth(list_.size()) ? omp_get_max_threads() : 1;
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
         for (auto& sc : scratch_) sc.wall_seconds = 0;
@@ -961,30 +978,46 @@ private:
             for (const auto& sc : scratch_) w += sc.wall_seconds;
             return w / threads;
         };
+        if (tile_cost_.size() != tiles) {
+            tile_cost_.assign(tiles, 1.0);
+            tile_seconds_.assign(tiles, 0.0);
+        }
         auto run_tiles = [&](std::size_t b, std::size_t e) {
             auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
-            for (std::size_t t = b; t < e; ++t) pair_tile<Track, Record>(t, scratch, dt);
+            for (std::size_t t = b; t < e; ++t) {
+                const double t0 = omp_get_wtime();
+                pair_tile<Track, Record>(t, scratch, dt);
+                tile_seconds_[t] = omp_get_wtime() - t0;
+            }
         };
+        // by tile, as the tiles and the integration are: a particle's
+        // crossing loads are added by the thread that summed the rest of its
+        // load (written by another core, its cache lines would move twice)
         auto run_cross = [&](std::size_t b, std::size_t e) {
-            for (std::size_t c = b; c < e; ++c) add_cross_loads(std::size_t(cross_particles_[c]));
+            const index_t* cp = cross_particles_.data();
+            for (std::size_t c = std::size_t(cross_tile_particles_[b]); c < std::size_t(cross_tile_particles_[e]); ++c) add_cross_loads(std::size_t(cp[c]));
         };
-        const std::size_t nc = cross_particles_.size();
         if (threads <= 1 || tiles <= 1) {
             run_tiles(0, tiles);
-            run_cross(0, nc);
+            run_cross(0, tiles);
             return wall_seconds();
         }
-        tile_queue_.reset(tiles, threads);
-        cross_queue_.reset((nc + cross_chunk - 1) / cross_chunk, threads);
+        tile_queue_.reset(tiles, threads, tile_shares_);
+        cross_queue_.reset(tiles, threads, tile_shares_);
         #pragma omp parallel num_threads(threads)
         {
             parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
             #pragma omp barrier
-            parallel::for_chunks_in_region(cross_queue_, nc, cross_chunk, run_cross);
+            parallel::for_chunks_in_region(cross_queue_, tiles, 1, run_cross);
         }
+        // Shares for the next passes, from the tiles' measured times. Which
+        // thread does a tile does not change any result.
+        for (std::size_t t = 0; t < tiles; ++t) tile_cost_[t] += tile_cost_smoothing * (tile_seconds_[t] - tile_cost_[t]);
+        parallel::balance_shares(tile_cost_, threads, tile_shares_, tile_cut_);
         return wall_seconds();
     }
-    static constexpr std::size_t cross_chunk = 512;
+
+    static constexpr double tile_cost_smoothing = 0.25;  // weight of the latest time in a tile's cost
 
     template <bool Track, bool Record>
     void pair_tile(std::size_t tile, tile_scratch& scratch, real dt) {
@@ -992,9 +1025,10 @@ private:
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const auto* row = list_.row().data();
-        const std::size_t p0 = tile * tile_particles, p1 = std::min(P.local_count(), p0 + tile_particles);
+        const std::size_t size = tile_size(P.local_count());
+        const std::size_t p0 = tile * size, p1 = std::min(P.local_count(), p0 + size);
         const std::size_t sink = p1 - p0;
-        scratch.acc.assign(tile_particles + 1, particle_load{});
+        scratch.acc.assign(size + 1, particle_load{});
         particle_load* __restrict acc = scratch.acc.data();
         const particle_load* __restrict on_i = scratch.on_i.data();
         const particle_load* __restrict on_j = scratch.on_j.data();
@@ -1081,21 +1115,22 @@ private:
         cross_row_.assign(n + 1, 0);
         cross_entries_.clear();
         cross_particles_.clear();
+        const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
+        cross_tile_particles_.assign(tiles + 1, 0);
         if (list_.row().size() < n + 1) return;  // no list yet (a checkpoint before the first step)
         const auto* fi = list_.first().data();
         const auto* se = list_.second().data();
         const auto* row = list_.row().data();
         const auto* trow = list_.transpose_row().data();
         const auto* tent = list_.transpose_entries().data();
-        const std::size_t tiles = (n + tile_particles - 1) / tile_particles;
-        auto crosses = [&](std::size_t k) { return std::size_t(fi[k]) / tile_particles != std::size_t(se[k]) / tile_particles; };
+        auto crosses = [&](std::size_t k) { return std::size_t(fi[k]) / tile != std::size_t(se[k]) / tile; };
         assign_with_headroom(cross_slot_, list_.size(), 0);
         cross_tile_start_.assign(tiles + 1, 0);
         cross_entry_.clear();
         for (std::size_t t = 0; t < tiles; ++t) {
             cross_tile_start_[t] = index_t(cross_entry_.size());
-            const std::size_t k1 = std::size_t(row[std::min(n, (t + 1) * tile_particles)]);
-            for (std::size_t k = std::size_t(row[t * tile_particles]); k < k1; ++k)
+            const std::size_t k1 = std::size_t(row[std::min(n, (t + 1) * tile)]);
+            for (std::size_t k = std::size_t(row[t * tile]); k < k1; ++k)
                 if (crosses(k)) {
                     cross_slot_[k] = index_t(cross_entry_.size());
                     cross_entry_.push_back(index_t(k));
@@ -1111,6 +1146,9 @@ private:
             cross_row_[p + 1] = cross_row_[p] + c;
             if (c > 0) cross_particles_.push_back(index_t(p));
         }
+        cross_tile_particles_[tiles] = index_t(cross_particles_.size());
+        for (std::size_t t = 0; t < tiles; ++t)
+            cross_tile_particles_[t] = index_t(std::lower_bound(cross_particles_.begin(), cross_particles_.end(), index_t(t * tile)) - cross_particles_.begin());
         cross_entries_.resize(std::size_t(cross_row_[n]));
         for (std::size_t p = 0; p < n; ++p) {
             index_t o = cross_row_[p];
@@ -1357,10 +1395,16 @@ private:
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
+    // Each thread's share of the tiles (pair pass) and of the same particles
+    // (integration), balanced by the tiles' smoothed times: a thread keeps
+    // its particles in its own caches from pass to pass.
+    std::vector<double> tile_cost_, tile_seconds_;
+    std::vector<std::size_t> tile_shares_, tile_cut_;
     std::vector<tile_scratch> scratch_;  // per thread
     saved_histories saved_;              // save_histories, reused by every rebuild
     neighbor::morton_workspace morton_;  // the same for the spatial sort
-    std::vector<index_t> cross_row_, cross_entries_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_;  // build_cross_entries
+    std::vector<index_t> cross_row_, cross_entries_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_,
+        cross_tile_particles_;  // build_cross_entries
     std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, by slot
     std::size_t part_selections_ = 0;
     bool ready_ = false;
