@@ -308,7 +308,7 @@ public:
     [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
     /// List entries whose second particle lies in a later tile of the pair
     /// pass (their loads go through memory; see pair_pass_blocks).
-    [[nodiscard]] std::size_t cross_tile_entries() const { return cross_entries_.size(); }
+    [[nodiscard]] std::size_t cross_tile_entries() const { return cross_dest_.size(); }
     /// Re-selections of body-part candidates without a pair-list rebuild.
     [[nodiscard]] std::size_t part_selections() const { return part_selections_; }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
@@ -321,7 +321,7 @@ public:
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
                         (pair_force_.size() + cross_force_.size() + cross_torque_.size()) * sizeof(vec3) +
                         (cross_slot_.size() + cross_tile_start_.size() + cross_entry_.size()) * sizeof(index_t) +
-                        (cross_row_.size() + cross_entries_.size() + cross_particles_.size()) * sizeof(index_t) +
+                        (cross_row_.size() + cross_dest_.size() + cross_particles_.size()) * sizeof(index_t) +
                         kernel_particles_.size() * sizeof(quad);
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         // the rebuild's buffers, kept so that a rebuild does not allocate
@@ -1045,8 +1045,9 @@ private:
             // the block's crossing entries keep their loads in their slots
             for (; slot < slot_end && std::size_t(cross_entry_[slot]) < k0 + count; ++slot) {
                 const std::size_t t = std::size_t(cross_entry_[slot]) - k0;
-                cross_force_[slot] = load_at(0, t);
-                if constexpr (pair_torques) cross_torque_[slot] = load_at(6, t);
+                const std::size_t d = std::size_t(cross_dest_[slot]);
+                cross_force_[d] = load_at(0, t);
+                if constexpr (pair_torques) cross_torque_[d] = load_at(6, t);
             }
             unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
             for (std::size_t r = 0; r < accumulation_stride; ++r)
@@ -1091,15 +1092,18 @@ private:
     }
 
     // Loads of the entries whose second particle p lies in a later tile than
-    // the first, in list order.
+    // the first, in list order: [cross_row_[p], cross_row_[p + 1]) of the
+    // crossing loads, which the tiles wrote in this order. (Kept in slot
+    // order, this pass read them scattered; 5 % of a 32k step on 2 threads.)
     void add_cross_loads(std::size_t p) {
         auto& P = particles;
+        const std::size_t s0 = std::size_t(cross_row_[p]), s1 = std::size_t(cross_row_[p + 1]);
         v3 f = load_v3(P.f.data(), p);
-        for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) f -= load_v3(cross_force_.data(), std::size_t(cross_entries_[s]));
+        for (std::size_t s = s0; s < s1; ++s) f -= load_v3(cross_force_.data(), s);
         store_v3(P.f.data(), p, f);
         if constexpr (pair_torques) {
             v3 t = load_v3(P.rot.t.data(), p);
-            for (index_t s = cross_row_[p]; s < cross_row_[p + 1]; ++s) t += load_v3(cross_torque_.data(), std::size_t(cross_entries_[s]));
+            for (std::size_t s = s0; s < s1; ++s) t += load_v3(cross_torque_.data(), s);
             store_v3(P.rot.t.data(), p, t);
         }
     }
@@ -1107,13 +1111,14 @@ private:
     // The entries whose second particle lies in a later tile than the first
     // ("crossing" entries) leave their loads in slots numbered in list
     // order: tile t's from cross_tile_start_[t], entry cross_entry_[slot].
-    // For each owned particle, cross_entries_ lists the slots of the
-    // crossing entries where it is second, in list order (the transpose is
-    // ordered).
+    // For each owned particle p, the crossing entries where it is second,
+    // in list order (the transpose is ordered), are the positions
+    // [cross_row_[p], cross_row_[p + 1]) of the crossing loads; slot s's
+    // load goes to position cross_dest_[s].
     void build_cross_entries() {
         const std::size_t n = particles.local_count();
         cross_row_.assign(n + 1, 0);
-        cross_entries_.clear();
+        cross_dest_.clear();
         cross_particles_.clear();
         const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
         cross_tile_particles_.assign(tiles + 1, 0);
@@ -1149,11 +1154,11 @@ private:
         cross_tile_particles_[tiles] = index_t(cross_particles_.size());
         for (std::size_t t = 0; t < tiles; ++t)
             cross_tile_particles_[t] = index_t(std::lower_bound(cross_particles_.begin(), cross_particles_.end(), index_t(t * tile)) - cross_particles_.begin());
-        cross_entries_.resize(std::size_t(cross_row_[n]));
+        cross_dest_.resize(std::size_t(slot));
         for (std::size_t p = 0; p < n; ++p) {
             index_t o = cross_row_[p];
             for (index_t s = trow[p]; s < trow[p + 1]; ++s)
-                if (crosses(std::size_t(tent[s]))) cross_entries_[std::size_t(o++)] = cross_slot_[std::size_t(tent[s])];
+                if (crosses(std::size_t(tent[s]))) cross_dest_[std::size_t(cross_slot_[std::size_t(tent[s])])] = o++;
         }
     }
 
@@ -1403,9 +1408,9 @@ private:
     std::vector<tile_scratch> scratch_;  // per thread
     saved_histories saved_;              // save_histories, reused by every rebuild
     neighbor::morton_workspace morton_;  // the same for the spatial sort
-    std::vector<index_t> cross_row_, cross_entries_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_,
+    std::vector<index_t> cross_row_, cross_dest_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_,
         cross_tile_particles_;  // build_cross_entries
-    std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, by slot
+    std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, in cross_row_ order
     std::size_t part_selections_ = 0;
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
