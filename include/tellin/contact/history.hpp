@@ -9,7 +9,10 @@
 // A history equal to its value-initialised state means "no contact": it is
 // dropped at the next rebuild, and the scene resets it as soon as a contact
 // opens. With an empty history type nothing is stored and nothing is done.
+#include <tellin/core/counting_sort.hpp>
 #include <tellin/core/types.hpp>
+
+#include <omp.h>
 
 #include <algorithm>
 #include <utility>
@@ -48,10 +51,14 @@ public:
     struct saved_set {
         std::vector<saved> entries;     // grouped by a, in list order within a group
         std::vector<std::size_t> start;  // entries of id a: [start[a], start[a + 1])
+        // save_into's workspace (the sort by group), kept so that rebuilds do not allocate
+        std::vector<index_t> sort_start, sort_order;
+        counting_sort_workspace sort_ws;
         [[nodiscard]] bool empty() const { return entries.empty(); }
         [[nodiscard]] std::size_t size() const { return entries.size(); }
         [[nodiscard]] std::size_t bytes() const {
-            return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(std::size_t);
+            return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(std::size_t) +
+                   (sort_start.capacity() + sort_order.capacity() + sort_ws.counts.capacity()) * sizeof(index_t);
         }
         [[nodiscard]] const saved* find(particle_id a, particle_id b) const {
             if (a + 1 >= start.size()) return nullptr;
@@ -72,36 +79,41 @@ public:
     /// The same into `out`, whose buffers are reused: a rebuild allocates
     /// nothing once they have grown (fresh pages cost a fault each, 5 % of
     /// a 128k-particle run when every rebuild allocated them anew).
+    ///
+    /// On all threads: the entries are counting-sorted by group (the smaller
+    /// id; inactive entries go to one group past the largest id and are
+    /// dropped), which is stable, so a group keeps list order as the serial
+    /// version did. Serial, this was 9 ms of a 66 ms rebuild at 128k
+    /// particles, with the other thread waiting.
+    /// `id_bound`, when not 0, bounds every id from above (it saves a pass).
     template <class PairIds>
-    void save_into(PairIds&& pair_ids, saved_set& out) const {
+    void save_into(PairIds&& pair_ids, saved_set& out, std::size_t id_bound = 0) const {
         out.entries.clear();
         out.start.clear();
-        auto canonical = [&](std::size_t k) -> saved {
+        const std::size_t m = values.size();
+        auto group_of = [&](std::size_t k) {
             auto [a, b] = pair_ids(k);
-            if (a <= b) return {a, b, values[k]};
-            return {b, a, H(-values[k])};
+            return std::size_t(std::min(a, b));
         };
-        // two passes over the active entries (count per smaller id, then
-        // place), so that no list of them is kept in between
-        for (std::size_t k = 0; k < values.size(); ++k) {
-            if (detail::is_fresh(values[k])) continue;
+        if (id_bound == 0) {
+            #pragma omp parallel for schedule(static) if (parallel_worth(m)) reduction(max : id_bound)
+            for (std::size_t k = 0; k < m; ++k)
+                if (!detail::is_fresh(values[k])) id_bound = std::max(id_bound, group_of(k) + 1);
+            if (id_bound == 0) return;  // no active entry
+        }
+        const std::size_t inactive = id_bound;
+        counting_sort(m, inactive + 1, [&](std::size_t k) { return detail::is_fresh(values[k]) ? inactive : group_of(k); },
+                      out.sort_start, out.sort_order, out.sort_ws);
+        const auto active = std::size_t(out.sort_start[inactive]);
+        if (active > out.entries.capacity()) out.entries.reserve(active + active / 8);
+        out.entries.resize(active);
+        out.start.assign(out.sort_start.begin(), out.sort_start.begin() + std::ptrdiff_t(inactive) + 1);
+        #pragma omp parallel for schedule(static) if (parallel_worth(active))
+        for (std::size_t s = 0; s < active; ++s) {
+            const auto k = std::size_t(out.sort_order[s]);
             auto [a, b] = pair_ids(k);
-            const auto group = std::size_t(std::min(a, b));
-            if (group + 2 > out.start.size()) out.start.resize(group + 2, 0);
-            ++out.start[group + 1];
+            out.entries[s] = a <= b ? saved{a, b, values[k]} : saved{b, a, H(-values[k])};
         }
-        if (out.start.empty()) return;
-        for (std::size_t a = 0; a + 1 < out.start.size(); ++a) out.start[a + 1] += out.start[a];
-        if (out.start.back() > out.entries.capacity()) out.entries.reserve(out.start.back() + out.start.back() / 8);
-        out.entries.resize(out.start.back());
-        // start[a] is used as the fill position of group a, then shifted back
-        for (std::size_t k = 0; k < values.size(); ++k) {
-            if (detail::is_fresh(values[k])) continue;
-            const saved e = canonical(k);
-            out.entries[out.start[std::size_t(e.a)]++] = e;
-        }
-        for (std::size_t a = out.start.size() - 1; a > 0; --a) out.start[a] = out.start[a - 1];
-        out.start[0] = 0;
     }
     /// Re-attach saved entries to a rebuilt list of m entries.
     template <class PairIds>
@@ -133,7 +145,7 @@ public:
     template <class P>
     [[nodiscard]] saved_set save(P&&) const { return {}; }
     template <class P>
-    void save_into(P&&, saved_set&) const {}
+    void save_into(P&&, saved_set&, std::size_t = 0) const {}
     template <class P>
     void restore(const saved_set&, std::size_t, P&&) {}
 

@@ -40,13 +40,14 @@ public:
             const auto threads = std::size_t(omp_get_num_threads());
             const auto t = std::size_t(omp_get_thread_num());
             const std::size_t b = n * t / threads, e = n * (t + 1) / threads;
-            auto& mine = partners_[t];
-            mine.clear();
+            auto& mine = partners_[t].list;
+            std::size_t used = 0;
             for (std::size_t i = b; i < e; ++i) {
-                const std::size_t before = mine.size();
-                scan(x[i], r[i], n_local, i, mine);
-                row_[i + 1] = index_t(mine.size() - before);
+                const std::size_t before = used;
+                scan(x[i], r[i], n_local, i, mine, used);
+                row_[i + 1] = index_t(used - before);
             }
+            mine.resize(used);
             #pragma omp barrier
             #pragma omp single
             {
@@ -96,7 +97,7 @@ public:
     [[nodiscard]] std::size_t builds() const { return builds_; }
     [[nodiscard]] std::size_t bytes() const {
         std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
-        for (const auto& p : partners_) ints += p.capacity();
+        for (const auto& p : partners_) ints += p.list.capacity();
         return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() + binned_.capacity() * sizeof(binned_[0]);
     }
 
@@ -114,20 +115,26 @@ private:
         }
     }
 
-    // Partners j > i of particle i within r_i + r_j + skin, appended to
-    // `out` in the order of the cells' rows (the order the list keeps).
-    // Branch-free over the candidates: a partner is written at the end and
-    // counted only when it qualifies (which is unpredictable: about half of
-    // the candidates have j < i, and a fifth of the others are in range).
-    void scan(const vec3& xi, real r_i, std::size_t n_local, std::size_t i, std::vector<index_t>& out) const {
+    // Partners j > i of particle i within r_i + r_j + skin, written to
+    // out[used...] in the order of the cells' rows (the order the list
+    // keeps); `out` grows only when a range might not fit. Branch-free over
+    // the candidates: a partner is written at the end and counted only when
+    // it qualifies (which is unpredictable: about half of the candidates
+    // have j < i, and a fifth of the others are in range).
+    //
+    // `used` is a local count, not out.size(): with a resize per range, the
+    // two threads' vectors, whose sizes sat in one cache line, made the scan
+    // slower on 2 threads than on 1 (128k particles: 33 against 26 ms).
+    void scan(const vec3& xi, real r_i, std::size_t n_local, std::size_t i, std::vector<index_t>& out,
+              std::size_t& used) const {
         const bool i_ghost = i >= n_local;
         const real ri = r_i + skin;
         const auto* order = cells_.particles().data();
         const auto* bin = binned_.data();
         cells_.for_each_near_range(cells_.coords(xi), [&](index_t kb, index_t ke) {
-            const std::size_t have = out.size(), room = std::size_t(ke - kb);
-            out.resize(have + room);  // room for every candidate; trimmed below
-            index_t* dst = out.data() + have;
+            const std::size_t room = std::size_t(ke - kb);
+            if (used + room > out.size()) out.resize(std::max(2 * out.size(), used + room));  // room for every candidate
+            index_t* dst = out.data() + used;
             std::size_t count = 0;
             for (index_t k = kb; k < ke; ++k) {
                 const index_t j = order[k];
@@ -139,7 +146,7 @@ private:
                 dst[count] = j;
                 count += in;
             }
-            out.resize(have + count);
+            used += count;
         });
     }
     void build_transpose(std::size_t n) {
@@ -149,7 +156,10 @@ private:
     cell_list cells_;
     std::vector<index_t> row_, first_, second_, trow_, tent_;
     std::vector<vec3> x_ref_;
-    std::vector<std::vector<index_t>> partners_;  // per thread, during build
+    struct alignas(64) thread_partners {  // aligned: one thread's vector per cache line
+        std::vector<index_t> list;
+    };
+    std::vector<thread_partners> partners_;  // per thread, during build
     std::vector<std::array<real, 4>> binned_;      // x, y, z, r per particle in cell order, during build
     counting_sort_workspace sort_ws_;
     std::size_t builds_ = 0;

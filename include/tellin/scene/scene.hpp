@@ -626,10 +626,12 @@ private:
         const auto& id = particles.id;
         const auto& fi = list_.first();
         const auto& se = list_.second();
-        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs);
+        // owned particles' ids lie below next_id (ghosts' come from elsewhere)
+        const auto id_bound = particles.ghost_count() == 0 ? std::size_t(particles.next_id()) : 0;
+        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, id_bound);
         s.walls.resize(wall_contacts_.size());
         for (std::size_t w = 0; w < wall_contacts_.size(); ++w)
-            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w]);
+            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], id_bound);
         s.parts = save_part_histories();
         return s;
     }
@@ -1128,15 +1130,19 @@ private:
         const auto* row = list_.row().data();
         const auto* trow = list_.transpose_row().data();
         const auto* tent = list_.transpose_entries().data();
-        auto crosses = [&](std::size_t k) { return std::size_t(fi[k]) / tile != std::size_t(se[k]) / tile; };
+        // An entry crosses when its second particle lies beyond its first's
+        // tile (second > first always): compared with the tile's bounds, not
+        // by dividing indices by the tile size (a 64-bit division per entry
+        // and pass was most of this function's 8 ms at 128k particles).
         assign_with_headroom(cross_slot_, list_.size(), 0);
         cross_tile_start_.assign(tiles + 1, 0);
         cross_entry_.clear();
         for (std::size_t t = 0; t < tiles; ++t) {
             cross_tile_start_[t] = index_t(cross_entry_.size());
-            const std::size_t k1 = std::size_t(row[std::min(n, (t + 1) * tile)]);
+            const std::size_t p_end = std::min(n, (t + 1) * tile);
+            const std::size_t k1 = std::size_t(row[p_end]);
             for (std::size_t k = std::size_t(row[t * tile]); k < k1; ++k)
-                if (crosses(k)) {
+                if (std::size_t(se[k]) >= p_end) {
                     cross_slot_[k] = index_t(cross_entry_.size());
                     cross_entry_.push_back(index_t(k));
                 }
@@ -1145,9 +1151,12 @@ private:
         cross_tile_start_[tiles] = slot;
         assign_with_headroom(cross_force_, std::size_t(slot), vec3::Zero());
         if constexpr (pair_torques) assign_with_headroom(cross_torque_, std::size_t(slot), vec3::Zero());
-        for (std::size_t p = 0; p < n; ++p) {
+        // as second particle p: the entry crosses when its first lies before p's tile
+        auto tile_begin = [tile](std::size_t p) { return p - p % tile; };
+        for (std::size_t p = 0, p_begin = 0; p < n; ++p) {
+            if (p - p_begin >= tile) p_begin += tile;
             index_t c = 0;
-            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += crosses(std::size_t(tent[s]));
+            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += std::size_t(fi[std::size_t(tent[s])]) < p_begin;
             cross_row_[p + 1] = cross_row_[p] + c;
             if (c > 0) cross_particles_.push_back(index_t(p));
         }
@@ -1155,10 +1164,12 @@ private:
         for (std::size_t t = 0; t < tiles; ++t)
             cross_tile_particles_[t] = index_t(std::lower_bound(cross_particles_.begin(), cross_particles_.end(), index_t(t * tile)) - cross_particles_.begin());
         cross_dest_.resize(std::size_t(slot));
-        for (std::size_t p = 0; p < n; ++p) {
+        for (std::size_t c = 0; c < cross_particles_.size(); ++c) {
+            const auto p = std::size_t(cross_particles_[c]);
+            const std::size_t p_begin = tile_begin(p);
             index_t o = cross_row_[p];
             for (index_t s = trow[p]; s < trow[p + 1]; ++s)
-                if (crosses(std::size_t(tent[s]))) cross_dest_[std::size_t(cross_slot_[std::size_t(tent[s])])] = o++;
+                if (const auto k = std::size_t(tent[s]); std::size_t(fi[k]) < p_begin) cross_dest_[std::size_t(cross_slot_[k])] = o++;
         }
     }
 
