@@ -164,14 +164,31 @@ int run_case(const run_config& c, const preset& p) {
     s.timers = {};
     tellin::app::progress bar(c.variant + "/" + p.name, steps);
     double last_ckpt = bar.elapsed();
-    for (std::uint64_t k = done0; k < steps; ++k) {
+    // Step by step where a snapshot may follow a step (the snapshot cycles)
+    // and for the last step: those record pair forces (they cost ~5 %).
+    // Between them the steps up to the next record run fused (scene::run:
+    // one pass over the particles per step where step() makes two, with the
+    // same arithmetic; the closing half kicks were 4 % of a small run).
+    auto stepwise = [&](std::uint64_t k) { return k + 1 == steps || snapshot_cycle(s.time + dt); };
+    for (std::uint64_t k = done0; k < steps;) {
         const double t_prev = s.time;
-        // pair forces only where a snapshot may follow the step (they cost ~5 %)
-        s.config.record_pair_forces = k + 1 == steps || snapshot_cycle(s.time + dt);
-        s.step();
-        if ((k + 1) % out_every == 0) record();
-        maybe_snapshot(t_prev);
-        bar.update(k + 1, s.time - t_start, s.particles.size());
+        std::uint64_t n = 1;
+        if (!stepwise(k)) {
+            n = std::min((k / out_every + 1) * out_every, steps - 1) - k;
+            // stop short of the snapshot cycles, with two steps' margin for the round-off of the time
+            while (n > 1 && snapshot_cycle(s.time + double(n + 2) * dt)) --n;
+        }
+        if (n == 1) {
+            s.config.record_pair_forces = stepwise(k);
+            s.step();
+        } else {
+            s.config.record_pair_forces = false;
+            s.run(n);
+        }
+        k += n;
+        if (k % out_every == 0) record();
+        if (n == 1) maybe_snapshot(t_prev);  // a fused run ends before any snapshot cycle
+        bar.update(k, s.time - t_start, s.particles.size());
         if (bar.elapsed() - last_ckpt > c.checkpoint_interval) {
             ts.flush();
             tellin::io::write_checkpoint(s, run_ckpt, tag);
