@@ -28,6 +28,16 @@ bool is_fresh(const H& h) {
 }
 }  // namespace detail
 
+/// The workspace of contact_history::save_into (the sort by id), kept by a
+/// caller that saves at every rebuild so that it allocates nothing.
+struct history_sort_workspace {
+    std::vector<index_t> start, order;
+    counting_sort_workspace counts;
+    [[nodiscard]] std::size_t bytes() const {
+        return (start.capacity() + order.capacity() + counts.counts.capacity()) * sizeof(index_t);
+    }
+};
+
 template <class H>
 class contact_history {
 public:
@@ -50,19 +60,15 @@ public:
     /// that restore finds an entry by scanning the few of its first id.
     struct saved_set {
         std::vector<saved> entries;     // grouped by a, in list order within a group
-        std::vector<std::size_t> start;  // entries of id a: [start[a], start[a + 1])
-        // save_into's workspace (the sort by group), kept so that rebuilds do not allocate
-        std::vector<index_t> sort_start, sort_order;
-        counting_sort_workspace sort_ws;
+        std::vector<index_t> start;  // entries of id a: [start[a], start[a + 1])
         [[nodiscard]] bool empty() const { return entries.empty(); }
         [[nodiscard]] std::size_t size() const { return entries.size(); }
         [[nodiscard]] std::size_t bytes() const {
-            return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(std::size_t) +
-                   (sort_start.capacity() + sort_order.capacity() + sort_ws.counts.capacity()) * sizeof(index_t);
+            return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(index_t);
         }
         [[nodiscard]] const saved* find(particle_id a, particle_id b) const {
             if (a + 1 >= start.size()) return nullptr;
-            for (std::size_t s = start[a]; s < start[a + 1]; ++s)
+            for (auto s = std::size_t(start[a]); s < std::size_t(start[a + 1]); ++s)
                 if (entries[s].b == b) return &entries[s];
             return nullptr;
         }
@@ -73,7 +79,8 @@ public:
     template <class PairIds>
     [[nodiscard]] saved_set save(PairIds&& pair_ids) const {
         saved_set out;
-        save_into(pair_ids, out);
+        history_sort_workspace ws;
+        save_into(pair_ids, out, ws);
         return out;
     }
     /// The same into `out`, whose buffers are reused: a rebuild allocates
@@ -85,9 +92,11 @@ public:
     /// dropped), which is stable, so a group keeps list order as the serial
     /// version did. Serial, this was 9 ms of a 66 ms rebuild at 128k
     /// particles, with the other thread waiting.
-    /// `id_bound`, when not 0, bounds every id from above (it saves a pass).
+    /// `ws` is the sort's workspace, which one caller can share between all
+    /// its saves. `id_bound`, when not 0, bounds every id from above (it
+    /// saves a pass).
     template <class PairIds>
-    void save_into(PairIds&& pair_ids, saved_set& out, std::size_t id_bound = 0) const {
+    void save_into(PairIds&& pair_ids, saved_set& out, history_sort_workspace& ws, std::size_t id_bound = 0) const {
         out.entries.clear();
         out.start.clear();
         const std::size_t m = values.size();
@@ -103,14 +112,14 @@ public:
         }
         const std::size_t inactive = id_bound;
         counting_sort(m, inactive + 1, [&](std::size_t k) { return detail::is_fresh(values[k]) ? inactive : group_of(k); },
-                      out.sort_start, out.sort_order, out.sort_ws);
-        const auto active = std::size_t(out.sort_start[inactive]);
+                      ws.start, ws.order, ws.counts);
+        const auto active = std::size_t(ws.start[inactive]);
         if (active > out.entries.capacity()) out.entries.reserve(active + active / 8);
         out.entries.resize(active);
-        out.start.assign(out.sort_start.begin(), out.sort_start.begin() + std::ptrdiff_t(inactive) + 1);
+        out.start.assign(ws.start.begin(), ws.start.begin() + std::ptrdiff_t(inactive) + 1);
         #pragma omp parallel for schedule(static) if (parallel_worth(active))
         for (std::size_t s = 0; s < active; ++s) {
-            const auto k = std::size_t(out.sort_order[s]);
+            const auto k = std::size_t(ws.order[s]);
             auto [a, b] = pair_ids(k);
             out.entries[s] = a <= b ? saved{a, b, values[k]} : saved{b, a, H(-values[k])};
         }
@@ -145,7 +154,7 @@ public:
     template <class P>
     [[nodiscard]] saved_set save(P&&) const { return {}; }
     template <class P>
-    void save_into(P&&, saved_set&, std::size_t = 0) const {}
+    void save_into(P&&, saved_set&, history_sort_workspace&, std::size_t = 0) const {}
     template <class P>
     void restore(const saved_set&, std::size_t, P&&) {}
 

@@ -15,6 +15,10 @@
 
 #include <omp.h>
 
+#if defined(__AVX512F__)
+#include <immintrin.h>
+#endif
+
 #include <array>
 #include <vector>
 
@@ -98,20 +102,26 @@ public:
     [[nodiscard]] std::size_t bytes() const {
         std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
         for (const auto& p : partners_) ints += p.list.capacity();
-        return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() + binned_.capacity() * sizeof(binned_[0]);
+        return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() +
+               (bin_x_.capacity() + bin_y_.capacity() + bin_z_.capacity() + bin_r_.capacity()) * sizeof(real);
     }
 
 private:
     // Positions and radii in cell order, so that a scan reads its
     // candidates contiguously.
+    // One array per coordinate (and the radius), so that the scan loads
+    // eight candidates at once.
     void bin_positions(const std::vector<vec3>& x, const std::vector<real>& r) {
         const auto& order = cells_.particles();
         const std::size_t n = order.size();
-        binned_.resize(n);
+        for (auto* a : {&bin_x_, &bin_y_, &bin_z_, &bin_r_}) a->resize(n);
         #pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t k = 0; k < n; ++k) {
             const auto j = std::size_t(order[k]);
-            binned_[k] = {x[j].x(), x[j].y(), x[j].z(), r[j]};
+            bin_x_[k] = x[j].x();
+            bin_y_[k] = x[j].y();
+            bin_z_[k] = x[j].z();
+            bin_r_[k] = r[j];
         }
     }
 
@@ -125,27 +135,53 @@ private:
     // `used` is a local count, not out.size(): with a resize per range, the
     // two threads' vectors, whose sizes sat in one cache line, made the scan
     // slower on 2 threads than on 1 (128k particles: 33 against 26 ms).
+    //
+    // With AVX-512, eight candidates at a time: the accepted ones are
+    // compressed into `out` in lane order, and the distances are computed
+    // with the same operations in the same order as the scalar loop (no
+    // FMA), so the list is the same.
     void scan(const vec3& xi, real r_i, std::size_t n_local, std::size_t i, std::vector<index_t>& out,
               std::size_t& used) const {
         const bool i_ghost = i >= n_local;
         const real ri = r_i + skin;
         const auto* order = cells_.particles().data();
-        const auto* bin = binned_.data();
+        const real *bx = bin_x_.data(), *by = bin_y_.data(), *bz = bin_z_.data(), *br = bin_r_.data();
         cells_.for_each_near_range(cells_.coords(xi), [&](index_t kb, index_t ke) {
             const std::size_t room = std::size_t(ke - kb);
             if (used + room > out.size()) out.resize(std::max(2 * out.size(), used + room));  // room for every candidate
             index_t* dst = out.data() + used;
             std::size_t count = 0;
-            for (index_t k = kb; k < ke; ++k) {
+            index_t k = kb;
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+            const __m512d px = _mm512_set1_pd(xi.x()), py = _mm512_set1_pd(xi.y()), pz = _mm512_set1_pd(xi.z());
+            const __m512d reach = _mm512_set1_pd(ri);
+            const __m256i self = _mm256_set1_epi32(index_t(i)), locals = _mm256_set1_epi32(index_t(n_local));
+            auto eight = [&](__mmask8 lanes) {
+                const __m256i j = _mm256_maskz_loadu_epi32(lanes, order + k);
+                const __m512d dx = _mm512_sub_pd(px, _mm512_maskz_loadu_pd(lanes, bx + k));
+                const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(lanes, by + k));
+                const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(lanes, bz + k));
+                const __m512d cut = _mm512_add_pd(reach, _mm512_maskz_loadu_pd(lanes, br + k));
+                const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+                __mmask8 in = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
+                in &= _mm256_cmpgt_epi32_mask(j, self);
+                if (i_ghost) in &= _mm256_cmpgt_epi32_mask(locals, j);
+                _mm256_mask_compressstoreu_epi32(dst + count, in, j);
+                count += std::size_t(__builtin_popcount(unsigned(in)));
+            };
+            for (; k + 8 <= ke; k += 8) eight(0xff);
+            if (k < ke) eight(__mmask8((1u << unsigned(ke - k)) - 1));
+#else
+            for (; k < ke; ++k) {
                 const index_t j = order[k];
-                const auto& q = bin[k];
-                const real dx = xi.x() - q[0], dy = xi.y() - q[1], dz = xi.z() - q[2];
-                const real cut = ri + q[3];
+                const real dx = xi.x() - bx[k], dy = xi.y() - by[k], dz = xi.z() - bz[k];
+                const real cut = ri + br[k];
                 const bool in = (std::size_t(j) > i) & !(i_ghost & (std::size_t(j) >= n_local)) &
                                 (dx * dx + dy * dy + dz * dz < cut * cut);
                 dst[count] = j;
                 count += in;
             }
+#endif
             used += count;
         });
     }
@@ -160,7 +196,7 @@ private:
         std::vector<index_t> list;
     };
     std::vector<thread_partners> partners_;  // per thread, during build
-    std::vector<std::array<real, 4>> binned_;      // x, y, z, r per particle in cell order, during build
+    std::vector<real> bin_x_, bin_y_, bin_z_, bin_r_;  // positions and radii in cell order, during build
     counting_sort_workspace sort_ws_;
     std::size_t builds_ = 0;
 };

@@ -326,7 +326,8 @@ public:
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         // the rebuild's buffers, kept so that a rebuild does not allocate
         b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
-             morton_.perm.capacity() * sizeof(std::size_t);
+             morton_.perm.capacity() * sizeof(std::size_t) + history_sort_.bytes() +
+             cross_tile_particles_.capacity() * sizeof(index_t) + flags_.capacity();
         for (const auto& w : saved_.walls) b += w.bytes();
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
@@ -628,10 +629,10 @@ private:
         const auto& se = list_.second();
         // owned particles' ids lie below next_id (ghosts' come from elsewhere)
         const auto id_bound = particles.ghost_count() == 0 ? std::size_t(particles.next_id()) : 0;
-        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, id_bound);
+        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, history_sort_, id_bound);
         s.walls.resize(wall_contacts_.size());
         for (std::size_t w = 0; w < wall_contacts_.size(); ++w)
-            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], id_bound);
+            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], history_sort_, id_bound);
         s.parts = save_part_histories();
         return s;
     }
@@ -950,12 +951,15 @@ private:
     // is as good as 8, 4 is worse.
     static constexpr std::size_t max_tile_particles = 2048;
     // The tiles split the owned particles into equal ranges of at most
-    // max_tile_particles: with a short last tile, the thread that has it
-    // waited for the other at 32k particles (5 % of a step). It depends on
-    // the particle count alone, so results do not depend on the threads.
+    // max_tile_particles, in a multiple of 4 tiles: with a short last tile,
+    // the thread that has it waited for the other at 32k particles (5 % of
+    // a step), and 3 tiles for 2 threads made the tiny preset 24 % slower.
+    // It depends on the particle count alone, so results do not depend on
+    // the threads.
     static std::size_t tile_size(std::size_t n) {
         const std::size_t tiles = std::max<std::size_t>(1, (n + max_tile_particles - 1) / max_tile_particles);
-        return std::max<std::size_t>(1, (n + tiles - 1) / tiles);
+        const std::size_t even = (tiles + 3) / 4 * 4;
+        return std::max<std::size_t>(1, (n + even - 1) / even);
     }
     static constexpr std::size_t accumulation_stride = 8;
 
@@ -1418,6 +1422,7 @@ private:
     std::vector<std::size_t> tile_shares_, tile_cut_;
     std::vector<tile_scratch> scratch_;  // per thread
     saved_histories saved_;              // save_histories, reused by every rebuild
+    history_sort_workspace history_sort_;  // the same for its sorts by id
     neighbor::morton_workspace morton_;  // the same for the spatial sort
     std::vector<index_t> cross_row_, cross_dest_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_,
         cross_tile_particles_;  // build_cross_entries
