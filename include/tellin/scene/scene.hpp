@@ -41,6 +41,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -558,9 +559,10 @@ private:
                     // the thread with the neighbouring particles has read it,
                     // and a store to a line that another core holds waits for
                     // that copy's invalidation (+3-5 % on 2 threads).
-                    const char* ahead = reinterpret_cast<const char*>(packed + (i + pack_claim_ahead) * kernel_groups);
-                    __builtin_prefetch(ahead, 1, 3);
-                    __builtin_prefetch(ahead + 64, 1, 3);
+                    // (an address, not a pointer into the array: near the end it lies past it)
+                    const auto ahead = reinterpret_cast<std::uintptr_t>(packed) + (i + pack_claim_ahead) * kernel_groups * sizeof(quad);
+                    __builtin_prefetch(reinterpret_cast<const void*>(ahead), 1, 3);
+                    __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64), 1, 3);
                     pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
                 }
             }
@@ -1157,8 +1159,8 @@ private:
         if constexpr (pair_torques) assign_with_headroom(cross_torque_, std::size_t(slot), vec3::Zero());
         // as second particle p: the entry crosses when its first lies before p's tile
         auto tile_begin = [tile](std::size_t p) { return p - p % tile; };
-        for (std::size_t p = 0, p_begin = 0; p < n; ++p) {
-            if (p - p_begin >= tile) p_begin += tile;
+        for (std::size_t p = 0; p < n; ++p) {
+            const std::size_t p_begin = tile_begin(p);
             index_t c = 0;
             for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += std::size_t(fi[std::size_t(tent[s])]) < p_begin;
             cross_row_[p + 1] = cross_row_[p] + c;
