@@ -51,7 +51,6 @@ public:
                 scan(x[i], r[i], n_local, i, mine, used);
                 row_[i + 1] = index_t(used - before);
             }
-            mine.resize(used);
             #pragma omp barrier
             #pragma omp single
             {
@@ -60,7 +59,7 @@ public:
                 second_.resize(std::size_t(row_[n]));
             }
             for (std::size_t i = b; i < e; ++i) std::fill(first_.begin() + row_[i], first_.begin() + row_[i + 1], index_t(i));
-            std::copy(mine.begin(), mine.end(), second_.begin() + row_[b]);
+            std::copy(mine.begin(), mine.begin() + std::ptrdiff_t(used), second_.begin() + row_[b]);  // mine keeps its size
         }
         build_transpose(n);
         x_ref_.assign(x.begin(), x.end());
@@ -108,9 +107,8 @@ public:
 
 private:
     // Positions and radii in cell order, so that a scan reads its
-    // candidates contiguously.
-    // One array per coordinate (and the radius), so that the scan loads
-    // eight candidates at once.
+    // candidates contiguously: one array per coordinate (and the radius),
+    // so that it loads eight candidates at once.
     void bin_positions(const std::vector<vec3>& x, const std::vector<real>& r) {
         const auto& order = cells_.particles();
         const std::size_t n = order.size();

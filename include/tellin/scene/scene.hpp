@@ -629,12 +629,11 @@ private:
         const auto& id = particles.id;
         const auto& fi = list_.first();
         const auto& se = list_.second();
-        // owned particles' ids lie below next_id (ghosts' come from elsewhere)
-        const auto id_bound = particles.ghost_count() == 0 ? std::size_t(particles.next_id()) : 0;
-        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, history_sort_, id_bound);
+        const std::size_t bound = id_bound();
+        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, history_sort_, bound);
         s.walls.resize(wall_contacts_.size());
         for (std::size_t w = 0; w < wall_contacts_.size(); ++w)
-            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], history_sort_, id_bound);
+            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], history_sort_, bound);
         s.parts = save_part_histories();
         return s;
     }
@@ -650,10 +649,18 @@ private:
 
     [[nodiscard]] std::vector<typename contact_history<body_history_type>::saved_set> save_part_histories() {
         std::vector<typename contact_history<body_history_type>::saved_set> saved;
+        const std::size_t bound = id_bound();
         for_each_part([&](auto&, auto& bc, auto&) {
-            saved.push_back(bc.history.save(boundary_keys(bc)));
+            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), history_sort_, bound);
         });
         return saved;
+    }
+
+    // An upper bound of the ids in the contact keys for save_into (0: none
+    // known): owned particles' ids lie below next_id, ghosts' come from
+    // other processes.
+    [[nodiscard]] std::size_t id_bound() const {
+        return particles.ghost_count() == 0 ? std::size_t(particles.next_id()) : 0;
     }
 
     void rebuild() { rebuild_from(save_histories()); }
