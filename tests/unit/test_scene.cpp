@@ -62,8 +62,16 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
     }
     omp_set_num_threads(before);
     parallel_min_items = min_items;
-    std::vector<vec3> out(s.particles.size());
-    for (std::size_t i = 0; i < out.size(); ++i) out[s.particles.id[i]] = s.particles.x[i];
+    // positions, velocities and spins: within run(n) the store's copy of
+    // them lags behind the packed rows and must be current again after it
+    const std::size_t n = s.particles.size();
+    std::vector<vec3> out(3 * n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t id = s.particles.id[i];
+        out[id] = s.particles.x[i];
+        out[n + id] = s.particles.v[i];
+        out[2 * n + id] = s.particles.rot.w[i];
+    }
     out.push_back(vec3(b.s, b.s_dot, b.axial_force));
     return out;
 }

@@ -486,14 +486,21 @@ private:
         place_boundaries();
         double t1 = omp_get_wtime();
         timers.integrate += t1 - t0;
-        if (moved || needs_rebuild()) rebuild();
-        else if (parts_moved()) reselect_parts();
+        if (moved || needs_rebuild()) {
+            sync_store();
+            rebuild();
+        } else if (parts_moved()) {
+            sync_store();
+            reselect_parts();
+        }
         timers.neighbor += omp_get_wtime() - t1;
         compute_forces(dt);
     }
     void finish_step() {
         const double t0 = omp_get_wtime();
+        sync_store();
         integrate_end(config.dt);
+        packed_state_ = false;  // the closing kick changed v in the store only
         timers.integrate += omp_get_wtime() - t0;
     }
 
@@ -510,6 +517,9 @@ private:
         // registers, when the contact laws see exactly these values
         const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
         if (pack) kernel_particles_.resize(n * kernel_groups);
+        // Steps after the first of a run read and write x, v and w in the
+        // packed rows alone (see packed_state_).
+        const bool from_packed = packed_state_ && pack;
         quad* packed = kernel_particles_.data();
         std::atomic<bool> moved{false};
         // Raw pointers, hoisted: through the vectors the compiler must assume
@@ -536,23 +546,34 @@ private:
             a[3 * i + 1] = u.y_;
             a[3 * i + 2] = u.z_;
         };
-        auto pass = [&]<bool Fuse, bool Pack>(std::size_t b, std::size_t e) {
+        auto pass = [&]<bool Fuse, bool Pack, bool FromPacked>(std::size_t b, std::size_t e) {
             bool mv = false;
             for (std::size_t i = b; i < e; ++i) {
                 const v3 a = load(f, i) * inv_m[i];
-                v3 vi = load(v, i), xi = load(x, i);
+                [[maybe_unused]] const quad* row = packed + i * kernel_groups;
+                v3 vi, xi;
+                if constexpr (FromPacked) {
+                    xi = {row[0].a, row[0].b, row[0].c};
+                    vi = {row[1].a, row[1].b, row[1].c};
+                } else {
+                    vi = load(v, i);
+                    xi = load(x, i);
+                }
                 if constexpr (Fuse) Int::end(vi, a, dt);
                 Int::begin(xi, vi, a, dt);
-                store(v, i, vi);
-                store(x, i, xi);
+                if constexpr (!FromPacked) {
+                    store(v, i, vi);
+                    store(x, i, xi);
+                }
                 mv |= !((xi - load(x0, i)).squaredNorm() <= lim2);  // NaN counts as moved
                 [[maybe_unused]] v3 wi{};
                 if constexpr (has_rotation) {
                     const v3 alpha = load(tq, i) * inv_i[i];
-                    wi = load(w, i);
+                    if constexpr (FromPacked) wi = {row[2].a, row[2].b, row[2].c};
+                    else wi = load(w, i);
                     if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
                     Int::begin_spin(wi, alpha, dt);
-                    store(w, i, wi);
+                    if constexpr (!FromPacked) store(w, i, wi);
                 }
                 if constexpr (Pack) {
                     // Claim the packed row ahead of its store: the pair pass of
@@ -569,12 +590,13 @@ private:
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
         parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
-            if (fuse_previous_end) {
-                if (pack) pass.template operator()<true, true>(b, e);
-                else pass.template operator()<true, false>(b, e);
+            if (from_packed) pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
+            else if (fuse_previous_end) {
+                if (pack) pass.template operator()<true, true, false>(b, e);
+                else pass.template operator()<true, false, false>(b, e);
             } else {
-                if (pack) pass.template operator()<false, true>(b, e);
-                else pass.template operator()<false, false>(b, e);
+                if (pack) pass.template operator()<false, true, false>(b, e);
+                else pass.template operator()<false, false, false>(b, e);
             }
         });
         std::apply([&](auto&... b) {
@@ -586,7 +608,39 @@ private:
              ...);
         }, bodies);
         packed_current_ = pack;
+        store_lags_ = store_lags_ || from_packed;
+        packed_state_ = pack && packed_can_hold_state();
         return moved.load();
+    }
+
+    // Whether the packed rows can stand for the store's x, v and w between
+    // the steps of a run: they hold w only with pair torques, and the energy
+    // budget reads the store's velocities.
+    [[nodiscard]] bool packed_can_hold_state() const {
+        return (!has_rotation || pair_torques) && !config.track_energy;
+    }
+
+    // Within a run, each step after the first reads and writes x, v and w
+    // of the owned particles in the packed rows alone, and the store's copy
+    // lags (store_lags_): the pass moves 72 bytes per particle less through
+    // memory. Everything that reads the store in a step (rebuild, part
+    // re-selection, the closing kick) copies the rows back first, and walls
+    // and body parts read the rows (packed_position, packed_velocity). Outside
+    // step() and run() the store is always current.
+    void sync_store() {
+        if (!store_lags_) return;
+        store_lags_ = false;
+        auto& P = particles;
+        const quad* q = kernel_particles_.data();
+        const std::size_t n = P.local_count();
+        parallel::for_chunks(particle_queue_, n, tile_size(n), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                const quad* row = q + i * kernel_groups;
+                P.x[i] = vec3(row[0].a, row[0].b, row[0].c);
+                P.v[i] = vec3(row[1].a, row[1].b, row[1].c);
+                if constexpr (pair_torques) P.rot.w[i] = vec3(row[2].a, row[2].b, row[2].c);
+            }
+        });
     }
     static constexpr std::size_t pack_claim_ahead = 32;  // particles; 8 gained less, 64 the same
 
@@ -666,7 +720,7 @@ private:
     void rebuild() { rebuild_from(save_histories()); }
 
     void rebuild_from(const saved_histories& saved) {
-        packed_current_ = false;  // particles are reordered and removed below
+        packed_current_ = packed_state_ = false;  // particles are reordered and removed below
         auto& P = particles;
         for (std::size_t i = 0; i < P.local_count(); ++i)
             if (!P.x[i].allFinite() || !P.v[i].allFinite())
@@ -1308,6 +1362,24 @@ private:
         }
     }
 
+    // Position and velocities of particle i that the contact laws see, in a
+    // force evaluation: the packed rows hold them then (pack_kernel_particles
+    // or integrate_begin), and within a run the store's copy may lag.
+    [[nodiscard]] TELLIN_INLINE vec3 contact_position(std::size_t i) const {
+        const quad& q = kernel_particles_[i * kernel_groups];
+        return {q.a, q.b, q.c};
+    }
+    [[nodiscard]] TELLIN_INLINE vec3 contact_velocity(std::size_t i) const {
+        const quad& q = kernel_particles_[i * kernel_groups + 1];
+        return {q.a, q.b, q.c};
+    }
+    [[nodiscard]] TELLIN_INLINE vec3 contact_spin(std::size_t i) const {
+        if constexpr (pair_torques) {
+            const quad& q = kernel_particles_[i * kernel_groups + 2];
+            return {q.a, q.b, q.c};
+        } else return force_w_[i];  // the store is current then (packed_can_hold_state)
+    }
+
     // Contact of particle i with a boundary surface: n from the surface to
     // the particle centre, dist the centre's distance, v_b the boundary
     // velocity at the contact point. Adds the load to particle i and returns
@@ -1318,8 +1390,8 @@ private:
         auto& P = particles;
         const real xi = P.radius[i] - dist;
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
-        vec3 v_rel = force_v_[i] - v_b;
-        if constexpr (has_rotation) v_rel -= a * force_w_[i].cross(n);
+        vec3 v_rel = contact_velocity(i) - v_b;
+        if constexpr (has_rotation) v_rel -= a * contact_spin(i).cross(n);
         const real vn = v_rel.dot(n);
         const normal_force fn = law.normal(xi, -vn, P.radius[i], P.mass[i]);
         vec3 force = fn.total * n;
@@ -1351,7 +1423,7 @@ private:
         const bool track = config.track_energy;
         for (std::size_t k = kb; k < ke; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
-            const real dist = wall.distance(P.x[i]);
+            const real dist = wall.distance(contact_position(i));
             if (dist >= P.radius[i]) {
                 bc.force[k].setZero();
                 if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
@@ -1372,7 +1444,8 @@ private:
         #pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
-            const body::surface_query s = part.shape.closest(rt * (P.x[i] - part.origin));
+            const vec3 x = contact_position(i);
+            const body::surface_query s = part.shape.closest(rt * (x - part.origin));
             if (s.distance >= P.radius[i]) {
                 bc.force[k].setZero();
                 bc.moment[k].setZero();
@@ -1381,7 +1454,7 @@ private:
                 continue;
             }
             const vec3 n = part.rotation * s.normal;
-            const vec3 point = P.x[i] - s.distance * n;
+            const vec3 point = x - s.distance * n;
             const vec3 v_b = part.velocity_at(point);
             // the free coordinate's share of v_b exchanges energy with the body, not with the outside
             const vec3 v_prescribed = part.frame_free ? vec3(v_b - part.frame_velocity) : v_b;
@@ -1423,6 +1496,8 @@ private:
     std::vector<char> flags_;
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
+    bool packed_state_ = false;  // ... and the current x, v, w, which the next fused step reads there
+    bool store_lags_ = false;    // the store's x, v, w are behind the packed rows (sync_store)
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
     // Each thread's share of the tiles (pair pass) and of the same particles
     // (integration), balanced by the tiles' smoothed times: a thread keeps
