@@ -1026,12 +1026,23 @@ private:
     }
     static constexpr std::size_t accumulation_stride = 8;
 
+    // A block of wall candidates, staged per lane as the pair kernel's
+    // particles are, with their histories in and their loads out.
+    static constexpr std::size_t wall_block = 32;
+    struct wall_lanes {
+        staged_block<kernel_groups, wall_block> particle;
+        alignas(64) real history[3][wall_block];
+        alignas(64) real load[6][wall_block];  // force, then torque
+        alignas(64) index_t index[wall_block];
+    };
+
     struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
         std::vector<particle_load> acc;  // max_tile_particles + 1: the last is the sink for other tiles
         alignas(64) block_load_rows rows{};  // one block's loads per lane, as the kernel writes them
         // the same per entry, as added to its first and its second particle (core/packed.hpp)
         std::array<particle_load, pair_block> on_i{}, on_j{};
         staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
+        wall_lanes walls;         // the same for a block of wall candidates (wall_block_at)
         double wall_seconds = 0;  // this pass's time in tile_walls
     };
 
@@ -1140,7 +1151,7 @@ private:
         }
         if (!walls.empty()) {
             const double w0 = omp_get_wtime();
-            tile_walls(p0, p1, dt);
+            tile_walls(p0, p1, dt, scratch.walls);
             scratch.wall_seconds += omp_get_wtime() - w0;
         }
     }
@@ -1151,12 +1162,106 @@ private:
     // A wall's candidates are sorted by particle (select), so a tile's are
     // one range. A particle's load is thus: its tile's pair sum, the walls
     // in order, then the crossing entries' loads.
-    void tile_walls(std::size_t p0, std::size_t p1, real dt) {
+    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes) {
         for (std::size_t w = 0; w < walls.size(); ++w) {
             auto& bc = wall_contacts_[w];
             const auto b = std::lower_bound(bc.particle.begin(), bc.particle.end(), index_t(p0));
             const auto e = std::lower_bound(b, bc.particle.end(), index_t(p1));
-            wall_contacts_in(walls[w], bc, std::size_t(b - bc.particle.begin()), std::size_t(e - bc.particle.begin()), dt);
+            const auto kb = std::size_t(b - bc.particle.begin()), ke = std::size_t(e - bc.particle.begin());
+            if constexpr (vector_walls) {
+                if (!config.track_energy) {
+                    for (std::size_t k0 = kb; k0 < ke; k0 += wall_block)
+                        wall_block_at(walls[w], bc, k0, std::min(ke, k0 + wall_block), dt, lanes);
+                    continue;
+                }
+            }
+            wall_contacts_in(walls[w], bc, kb, ke, dt);
+        }
+    }
+
+    // The walls' contacts go through a vectorised kernel as the pairs' do
+    // (wall_block_kernel), unless the energy budget is tracked, or the
+    // particles spin but the packed rows have no spin (frictionless pairs,
+    // frictional walls): then through boundary_contact, one at a time.
+    static constexpr bool vector_walls = pair_torques || !has_rotation;
+
+    // Wall candidates [k0, k1) of bc, at most wall_block: staged, through the
+    // kernel, then their loads added to their particles (each appears once
+    // per wall, so in any order).
+    template <class BC>
+    void wall_block_at(const boundary::plane& wall, BC& bc, std::size_t k0, std::size_t k1, real dt, wall_lanes& lanes) {
+        auto& P = particles;
+        const std::size_t valid = k1 - k0;
+        for (std::size_t t = 0; t < wall_block; ++t) {
+            const bool in = t < valid;
+            lanes.index[t] = bc.particle[in ? k0 + t : k0];  // padding lanes repeat the first, masked
+            if constexpr (stores_history_v<pw_friction>) {
+                const vec3 h = in ? bc.history[k0 + t] : vec3::Zero();
+                for (std::size_t c = 0; c < 3; ++c) lanes.history[c][t] = h[c];
+            }
+        }
+        stage_block(kernel_particles_.data(), lanes.index, lanes.particle);
+        wall_block_kernel(wall, valid, lanes, dt);
+        for (std::size_t t = 0; t < valid; ++t) {
+            const std::size_t i = std::size_t(lanes.index[t]);
+            const vec3 f(lanes.load[0][t], lanes.load[1][t], lanes.load[2][t]);
+            bc.force[k0 + t] = f;
+            P.f[i] += f;
+            if constexpr (pw_friction::has_friction) P.rot.t[i] += vec3(lanes.load[3][t], lanes.load[4][t], lanes.load[5][t]);
+            if constexpr (stores_history_v<pw_friction>)
+                bc.history[k0 + t] = vec3(lanes.history[0][t], lanes.history[1][t], lanes.history[2][t]);
+        }
+    }
+
+    // boundary_contact's arithmetic for a wall, over the lanes of a block:
+    // branch-free (non-touching lanes are computed with an overlap of zero
+    // and masked), with the plain v3 so that it vectorises.
+    [[gnu::noinline]] void wall_block_kernel(const boundary::plane& wall, std::size_t valid, wall_lanes& lanes, real dt) const {
+        const auto& s = lanes.particle;
+        const v3 n = to_v3(wall.normal), v_b = to_v3(wall.velocity), p = to_v3(wall.point);
+        const real nx = n.x_, ny = n.y_, nz = n.z_;
+        const auto law_k = law;
+        const auto friction_k = friction_pw;
+        auto& h_rows = lanes.history;
+        auto& load = lanes.load;
+        #pragma omp simd
+        for (std::size_t t = 0; t < wall_block; ++t) {
+            const v3 x{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]};
+            const real r = s.row[srow::r][t], m = s.row[srow::m][t];
+            const real dist = (x - p).dot(n);  // plane::distance
+            const bool touch = (t < valid) & (dist < r);
+            const real xi = touch ? r - dist : real(0);
+            [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
+            v3 v_rel = v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]} - v_b;
+            if constexpr (pw_friction::has_friction) {
+                const v3 w{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
+                v_rel -= a * w.cross(n);
+            }
+            const real vn = v_rel.dot(n);
+            const normal_force fn = law_k.normal(xi, -vn, r, m);
+            v3 force = fn.total * n;
+            if constexpr (pw_friction::has_friction) {
+                const basic_contact_frame<v3> frame{v3{nx, ny, nz}, xi, r, m};  // in place: a v3 copied in stops the vectoriser
+                const v3 vt = v_rel - vn * n;
+                kernel_state_t<wall_history_type> h{};
+                if constexpr (stores_history_v<pw_friction>) h = {h_rows[0][t], h_rows[1][t], h_rows[2][t]};
+                const v3 ft = friction_k.tangential(fn, frame, vt, dt, h);
+                force += ft;
+                if constexpr (stores_history_v<pw_friction>) {
+                    const v3 hk = tellin::select(touch, h, v3{});
+                    h_rows[0][t] = hk.x_;
+                    h_rows[1][t] = hk.y_;
+                    h_rows[2][t] = hk.z_;
+                }
+                const v3 tq = masked(touch, -a * n.cross(ft));
+                load[3][t] = tq.x_;
+                load[4][t] = tq.y_;
+                load[5][t] = tq.z_;
+            }
+            const v3 f = masked(touch, force);
+            load[0][t] = f.x_;
+            load[1][t] = f.y_;
+            load[2][t] = f.z_;
         }
     }
 
