@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/performance/{vs_lammps.csv, bench.csv}: tellin against
 # LAMMPS on the same settled beds (8k, 32k, 128k; 1 and 2 threads/ranks,
-# medians of 3 alternating runs each), then tellin alone at 512k on a bed it
+# medians of 3 alternating runs each; REPS=5 for 5), then tellin alone at 512k on a bed it
 # settles itself (the same lattice protocol; LAMMPS would need ~1 h to settle it).
 # usage: docs/performance/measure_bench.sh   (about 35 min on the 2-core machine)
 set -euo pipefail
