@@ -57,6 +57,7 @@ TELLIN_INLINE void store_v3(vec3* a, std::size_t i, const v3& v) {
     p[3 * i + 2] = v.z_;
 }
 TELLIN_INLINE v3 to_v3(const vec3& a) { return {a.x(), a.y(), a.z()}; }
+TELLIN_INLINE vec3 to_vec3(const v3& a) { return {a.x_, a.y_, a.z_}; }
 TELLIN_INLINE empty load_v3(const empty*, std::size_t) { return {}; }
 TELLIN_INLINE void store_v3(empty*, std::size_t, empty) {}
 

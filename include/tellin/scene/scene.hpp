@@ -550,11 +550,10 @@ private:
             bool mv = false;
             for (std::size_t i = b; i < e; ++i) {
                 const v3 a = load(f, i) * inv_m[i];
-                [[maybe_unused]] const quad* row = packed + i * kernel_groups;
                 v3 vi, xi;
                 if constexpr (FromPacked) {
-                    xi = {row[0].a, row[0].b, row[0].c};
-                    vi = {row[1].a, row[1].b, row[1].c};
+                    xi = packed_position(packed, i);
+                    vi = packed_velocity(packed, i);
                 } else {
                     vi = load(v, i);
                     xi = load(x, i);
@@ -569,7 +568,7 @@ private:
                 [[maybe_unused]] v3 wi{};
                 if constexpr (has_rotation) {
                     const v3 alpha = load(tq, i) * inv_i[i];
-                    if constexpr (FromPacked) wi = {row[2].a, row[2].b, row[2].c};
+                    if constexpr (FromPacked) wi = packed_spin(packed, i);
                     else wi = load(w, i);
                     if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
                     Int::begin_spin(wi, alpha, dt);
@@ -590,8 +589,10 @@ private:
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
         parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
-            if (from_packed) pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
-            else if (fuse_previous_end) {
+            if constexpr (rows_hold_state) {
+                if (from_packed) return pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
+            }
+            if (fuse_previous_end) {
                 if (pack) pass.template operator()<true, true, false>(b, e);
                 else pass.template operator()<true, false, false>(b, e);
             } else {
@@ -614,19 +615,17 @@ private:
     }
 
     // Whether the packed rows can stand for the store's x, v and w between
-    // the steps of a run: they hold w only with pair torques, and the energy
-    // budget reads the store's velocities.
-    [[nodiscard]] bool packed_can_hold_state() const {
-        return (!has_rotation || pair_torques) && !config.track_energy;
-    }
+    // the steps of a run: they hold w only with pair torques (rows_hold_state),
+    // and the energy budget reads the store's velocities.
+    [[nodiscard]] bool packed_can_hold_state() const { return rows_hold_state && !config.track_energy; }
 
     // Within a run, each step after the first reads and writes x, v and w
     // of the owned particles in the packed rows alone, and the store's copy
     // lags (store_lags_): the pass moves 72 bytes per particle less through
     // memory. Everything that reads the store in a step (rebuild, part
     // re-selection, the closing kick) copies the rows back first, and walls
-    // and body parts read the rows (packed_position, packed_velocity). Outside
-    // step() and run() the store is always current.
+    // and body parts read the rows (contact_position, contact_velocity,
+    // contact_spin). Outside step() and run() the store is always current.
     void sync_store() {
         if (!store_lags_) return;
         store_lags_ = false;
@@ -635,10 +634,9 @@ private:
         const std::size_t n = P.local_count();
         parallel::for_chunks(particle_queue_, n, tile_size(n), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
-                const quad* row = q + i * kernel_groups;
-                P.x[i] = vec3(row[0].a, row[0].b, row[0].c);
-                P.v[i] = vec3(row[1].a, row[1].b, row[1].c);
-                if constexpr (pair_torques) P.rot.w[i] = vec3(row[2].a, row[2].b, row[2].c);
+                store_v3(P.x.data(), i, packed_position(q, i));
+                store_v3(P.v.data(), i, packed_velocity(q, i));
+                if constexpr (pair_torques) store_v3(P.rot.w.data(), i, packed_spin(q, i));
             }
         });
     }
@@ -976,7 +974,8 @@ private:
             }
         });
     }
-    // The one place that knows the packed layout {x, r}, {v, m}, {w, 0}.
+    // The one place that knows the packed layout {x, r}, {v, m}, {w, 0}:
+    // pack_particle writes a particle's rows, the packed_* read them back.
     TELLIN_INLINE static void pack_particle(quad* q, std::size_t i, const v3& x, const v3& v, [[maybe_unused]] const v3& w,
                                             real r, real m) {
         quad* p = q + i * kernel_groups;
@@ -984,6 +983,22 @@ private:
         p[1] = {v.x_, v.y_, v.z_, m};
         if constexpr (pair_torques) p[2] = {w.x_, w.y_, w.z_, 0};
     }
+    TELLIN_INLINE static v3 packed_position(const quad* q, std::size_t i) {
+        const quad& p = q[i * kernel_groups];
+        return {p.a, p.b, p.c};
+    }
+    TELLIN_INLINE static v3 packed_velocity(const quad* q, std::size_t i) {
+        const quad& p = q[i * kernel_groups + 1];
+        return {p.a, p.b, p.c};
+    }
+    TELLIN_INLINE static v3 packed_spin(const quad* q, std::size_t i) {
+        static_assert(pair_torques, "the packed rows hold the spin only with pair torques");
+        const quad& p = q[i * kernel_groups + 2];
+        return {p.a, p.b, p.c};
+    }
+    // The rows hold every per-particle value a step reads from x, v and w
+    // (no spin is needed without rotation).
+    static constexpr bool rows_hold_state = pair_torques || !has_rotation;
 
     // The pair pass works on tiles: fixed ranges of tile_size(n)
     // particles (the list is sorted by first particle, so a tile's entries
@@ -1183,7 +1198,7 @@ private:
     // (wall_block_kernel), unless the energy budget is tracked, or the
     // particles spin but the packed rows have no spin (frictionless pairs,
     // frictional walls): then through boundary_contact, one at a time.
-    static constexpr bool vector_walls = pair_torques || !has_rotation;
+    static constexpr bool vector_walls = rows_hold_state;
 
     // Wall candidates [k0, k1) of bc, at most wall_block: staged, through the
     // kernel, then their loads added to their particles (each appears once
@@ -1471,18 +1486,14 @@ private:
     // force evaluation: the packed rows hold them then (pack_kernel_particles
     // or integrate_begin), and within a run the store's copy may lag.
     [[nodiscard]] TELLIN_INLINE vec3 contact_position(std::size_t i) const {
-        const quad& q = kernel_particles_[i * kernel_groups];
-        return {q.a, q.b, q.c};
+        return to_vec3(packed_position(kernel_particles_.data(), i));
     }
     [[nodiscard]] TELLIN_INLINE vec3 contact_velocity(std::size_t i) const {
-        const quad& q = kernel_particles_[i * kernel_groups + 1];
-        return {q.a, q.b, q.c};
+        return to_vec3(packed_velocity(kernel_particles_.data(), i));
     }
     [[nodiscard]] TELLIN_INLINE vec3 contact_spin(std::size_t i) const {
-        if constexpr (pair_torques) {
-            const quad& q = kernel_particles_[i * kernel_groups + 2];
-            return {q.a, q.b, q.c};
-        } else return force_w_[i];  // the store is current then (packed_can_hold_state)
+        if constexpr (pair_torques) return to_vec3(packed_spin(kernel_particles_.data(), i));
+        else return force_w_[i];  // the store is current then (rows_hold_state)
     }
 
     // Contact of particle i with a boundary surface: n from the surface to
