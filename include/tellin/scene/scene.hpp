@@ -44,6 +44,7 @@
 #include <cstdint>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace tellin {
@@ -588,7 +589,7 @@ private:
             }
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
-        parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
+        for_tiles(n, [&](std::size_t b, std::size_t e) {
             if constexpr (rows_hold_state) {
                 if (from_packed) return pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
             }
@@ -632,7 +633,7 @@ private:
         auto& P = particles;
         const quad* q = kernel_particles_.data();
         const std::size_t n = P.local_count();
-        parallel::for_chunks(particle_queue_, n, tile_size(n), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
+        for_tiles(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 store_v3(P.x.data(), i, packed_position(q, i));
                 store_v3(P.v.data(), i, packed_velocity(q, i));
@@ -645,7 +646,7 @@ private:
     void integrate_end(real dt) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        parallel::for_chunks(particle_queue_, n, tile_size(P.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
+        for_tiles(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 const vec3 a = P.f[i] * P.inv_mass[i];
                 Int::end(P.v[i], a, dt);
@@ -966,7 +967,7 @@ private:
         const std::size_t n = particles.size();
         kernel_particles_.resize(n * kernel_groups);
         quad* q = kernel_particles_.data();
-        parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), parallel_worth(n), tile_shares_, [&](std::size_t b, std::size_t e) {
+        for_tiles(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
                 v3 w{};
                 if constexpr (pair_torques) w = to_v3(force_w_[i]);
@@ -1040,6 +1041,15 @@ private:
         return std::max<std::size_t>(1, (n + even - 1) / even);
     }
     static constexpr std::size_t accumulation_stride = 8;
+
+    // A pass over particles [0, n) in the pair pass's tiles, each thread
+    // starting with its share of them: its particles stay in its caches from
+    // pass to pass (the integration, the packing, sync_store).
+    template <class Body>
+    void for_tiles(std::size_t n, Body&& body) {
+        parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), parallel_worth(n), tile_shares_,
+                             std::forward<Body>(body));
+    }
 
     // A block of wall candidates, staged per lane as the pair kernel's
     // particles are, with their histories in and their loads out.
