@@ -16,6 +16,8 @@ using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_c
                    field::gravity, two_wings>;
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
 using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
+// no bodies: on one thread its pair pass integrates ahead within run(n)
+using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
 
 // What a scene does not use it does not store.
 static_assert(std::is_empty_v<pair_state_t<medium_frictionless>>);
@@ -47,14 +49,16 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
     omp_set_num_threads(threads);
     Scene s;
     small_bed(s, 400);
-    auto& b = std::get<0>(s.bodies);
-    b.origin0 = vec3(3e-3, 2e-3, 4e-3);
-    b.mass = 1e-4;
-    auto& w = std::get<0>(b.parts);
-    w.shape = body::plate(vec3(0.5e-3, 1.5e-3, 1.5e-3));
-    w.motion.offset = vec3(0, 1.5e-3, 0);
-    w.motion.angle = [](real t) { return 20.0 * t; };
-    w.motion.rate = [](real) { return 20.0; };
+    if constexpr (Scene::body_count > 0) {
+        auto& b = std::get<0>(s.bodies);
+        b.origin0 = vec3(3e-3, 2e-3, 4e-3);
+        b.mass = 1e-4;
+        auto& w = std::get<0>(b.parts);
+        w.shape = body::plate(vec3(0.5e-3, 1.5e-3, 1.5e-3));
+        w.motion.offset = vec3(0, 1.5e-3, 0);
+        w.motion.angle = [](real t) { return 20.0 * t; };
+        w.motion.rate = [](real) { return 20.0; };
+    }
     if (one_step_at_a_time) {
         for (std::uint64_t k = 0; k < steps; ++k) s.step();
     } else {
@@ -72,7 +76,10 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
         out[n + id] = s.particles.v[i];
         out[2 * n + id] = s.particles.rot.w[i];
     }
-    out.push_back(vec3(b.s, b.s_dot, b.axial_force));
+    if constexpr (Scene::body_count > 0) {
+        const auto& b = std::get<0>(s.bodies);
+        out.push_back(vec3(b.s, b.s_dot, b.axial_force));
+    }
     return out;
 }
 }  // namespace
@@ -234,4 +241,21 @@ TEST_CASE("vectorised wall contacts agree with the scalar boundary_contact") {
         CHECK(h_nonzero > 5);
     }
     MESSAGE("wall contacts touching: " << touching);
+}
+
+TEST_CASE("integrating ahead in the pair pass (one thread, no bodies) is bit-identical to separate passes") {
+    // run(n) on one thread integrates each step's particles tile by tile in
+    // the pair pass; step() and two threads keep the separate pass
+    const auto ahead = run_with_threads<bed_only>(1, 600);
+    const auto stepped = run_with_threads<bed_only>(1, 600, true);
+    const auto two = run_with_threads<bed_only>(2, 600);
+    REQUIRE(ahead.size() == stepped.size());
+    REQUIRE(ahead.size() == two.size());
+    bool same_as_stepped = true, same_as_two = true;
+    for (std::size_t i = 0; i < ahead.size(); ++i) {
+        same_as_stepped = same_as_stepped && ahead[i] == stepped[i];
+        same_as_two = same_as_two && ahead[i] == two[i];
+    }
+    CHECK(same_as_stepped);
+    CHECK(same_as_two);
 }

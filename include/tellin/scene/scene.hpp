@@ -171,7 +171,7 @@ public:
     void run(std::uint64_t steps) {
         if (steps == 0) return;
         if (!ready_) initialize();
-        for (std::uint64_t s = 0; s < steps; ++s) advance(s > 0);
+        for (std::uint64_t s = 0; s < steps; ++s) advance(s > 0, s + 1 < steps);
         finish_step();
     }
 
@@ -477,7 +477,7 @@ private:
 
     // Opening kick-drift of a step (with the previous step's closing kick
     // first when fused), then the one step of time, boundaries and forces.
-    void advance(bool fuse_previous_end) {
+    void advance(bool fuse_previous_end, bool next_fused = false) {
         const real dt = config.dt;
         double t0 = omp_get_wtime();
         const bool moved = integrate_begin(dt, fuse_previous_end);
@@ -495,7 +495,7 @@ private:
             reselect_parts();
         }
         timers.neighbor += omp_get_wtime() - t1;
-        compute_forces(dt);
+        compute_forces(dt, next_fused);
     }
     void finish_step() {
         const double t0 = omp_get_wtime();
@@ -505,15 +505,93 @@ private:
         timers.integrate += omp_get_wtime() - t0;
     }
 
+    // The opening kick-drift of particle i (with the previous step's
+    // closing kick first when Fuse), as one pass over the particles or, in
+    // a pair pass that integrates ahead, tile by tile: the pointers are
+    // hoisted here because through the vectors the compiler must assume
+    // each store may move their data and reloads them every particle (it
+    // made this pass 16 % of a 32k-particle step). Returns whether i moved
+    // more than skin/2 since the list was built (or is not finite).
+    struct kick_drift {
+        real* __restrict x;
+        real* __restrict v;
+        const real* __restrict f;
+        const real* __restrict inv_m;
+        const real* __restrict x0;
+        const real* __restrict r;
+        const real* __restrict m;
+        real* __restrict w;
+        const real* __restrict tq;
+        const real* __restrict inv_i;
+        quad* packed;
+        real dt, lim2;
+
+        TELLIN_INLINE static v3 load(const real* a, std::size_t i) { return v3{a[3 * i], a[3 * i + 1], a[3 * i + 2]}; }
+        TELLIN_INLINE static void store(real* a, std::size_t i, const v3& u) {
+            a[3 * i] = u.x_;
+            a[3 * i + 1] = u.y_;
+            a[3 * i + 2] = u.z_;
+        }
+        template <bool Fuse, bool Pack, bool FromPacked>
+        TELLIN_INLINE bool operator()(std::size_t i) const {
+            const v3 a = load(f, i) * inv_m[i];
+            v3 vi, xi;
+            if constexpr (FromPacked) {
+                xi = packed_position(packed, i);
+                vi = packed_velocity(packed, i);
+            } else {
+                vi = load(v, i);
+                xi = load(x, i);
+            }
+            if constexpr (Fuse) Int::end(vi, a, dt);
+            Int::begin(xi, vi, a, dt);
+            if constexpr (!FromPacked) {
+                store(v, i, vi);
+                store(x, i, xi);
+            }
+            const bool moved = !((xi - load(x0, i)).squaredNorm() <= lim2);  // NaN counts as moved
+            [[maybe_unused]] v3 wi{};
+            if constexpr (has_rotation) {
+                const v3 alpha = load(tq, i) * inv_i[i];
+                if constexpr (FromPacked) wi = packed_spin(packed, i);
+                else wi = load(w, i);
+                if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
+                Int::begin_spin(wi, alpha, dt);
+                if constexpr (!FromPacked) store(w, i, wi);
+            }
+            if constexpr (Pack) {
+                // Claim the packed row ahead of its store: the pair pass of
+                // the thread with the neighbouring particles has read it,
+                // and a store to a line that another core holds waits for
+                // that copy's invalidation (+3-5 % on 2 threads).
+                // (an address, not a pointer into the array: near the end it lies past it)
+                const auto ahead = reinterpret_cast<std::uintptr_t>(packed) + (i + pack_claim_ahead) * kernel_groups * sizeof(quad);
+                __builtin_prefetch(reinterpret_cast<const void*>(ahead), 1, 3);
+                __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64), 1, 3);
+                pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
+            }
+            return moved;
+        }
+    };
+    [[nodiscard]] kick_drift make_kick_drift(real dt) {
+        auto& P = particles;
+        kick_drift k{P.x.data()->data(), P.v.data()->data(), P.f.data()->data(), P.inv_mass.data(),
+                     list_.reference_positions().data()->data(), P.radius.data(), P.mass.data(), nullptr, nullptr,
+                     nullptr, kernel_particles_.data(), dt, real(0.25) * config.skin * config.skin};
+        if constexpr (has_rotation) {
+            k.w = P.rot.w.data()->data();
+            k.tq = P.rot.t.data()->data();
+            k.inv_i = P.rot.inv_inertia.data();
+        }
+        return k;
+    }
+
     // Returns whether some owned particle moved more than skin/2 since the
     // list was built (or is not finite), checked in the same pass.
     bool integrate_begin(real dt, bool fuse_previous_end) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        const auto& x_ref = list_.reference_positions();
-        if (x_ref.size() != P.size()) return true;
-        const vec3* xr = x_ref.data();
-        const real lim2 = real(0.25) * config.skin * config.skin;
+        if (!integrated_ahead_ && list_.reference_positions().size() != P.size()) return true;
         // the pair kernel's packed copy, written here while x, v and w are in
         // registers, when the contact laws see exactly these values
         const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
@@ -521,86 +599,32 @@ private:
         // Steps after the first of a run read and write x, v and w in the
         // packed rows alone (see packed_state_).
         const bool from_packed = packed_state_ && pack;
-        quad* packed = kernel_particles_.data();
         std::atomic<bool> moved{false};
-        // Raw pointers, hoisted: through the vectors the compiler must assume
-        // each store may move their data and reloads them every particle
-        // (it made this pass 16 % of a 32k-particle step).
-        real* __restrict x = P.x.data()->data();
-        real* __restrict v = P.v.data()->data();
-        const real* __restrict f = P.f.data()->data();
-        const real* __restrict inv_m = P.inv_mass.data();
-        const real* __restrict x0 = xr->data();
-        const real* __restrict r = P.radius.data();
-        const real* __restrict m = P.mass.data();
-        [[maybe_unused]] real* __restrict w = nullptr;
-        [[maybe_unused]] const real* __restrict tq = nullptr;
-        [[maybe_unused]] const real* __restrict inv_i = nullptr;
-        if constexpr (has_rotation) {
-            w = P.rot.w.data()->data();
-            tq = P.rot.t.data()->data();
-            inv_i = P.rot.inv_inertia.data();
-        }
-        auto load = [](const real* a, std::size_t i) { return v3{a[3 * i], a[3 * i + 1], a[3 * i + 2]}; };
-        auto store = [](real* a, std::size_t i, const v3& u) {
-            a[3 * i] = u.x_;
-            a[3 * i + 1] = u.y_;
-            a[3 * i + 2] = u.z_;
-        };
+        const kick_drift kd = make_kick_drift(dt);
         auto pass = [&]<bool Fuse, bool Pack, bool FromPacked>(std::size_t b, std::size_t e) {
+            const kick_drift k = kd;
             bool mv = false;
-            for (std::size_t i = b; i < e; ++i) {
-                const v3 a = load(f, i) * inv_m[i];
-                v3 vi, xi;
-                if constexpr (FromPacked) {
-                    xi = packed_position(packed, i);
-                    vi = packed_velocity(packed, i);
-                } else {
-                    vi = load(v, i);
-                    xi = load(x, i);
-                }
-                if constexpr (Fuse) Int::end(vi, a, dt);
-                Int::begin(xi, vi, a, dt);
-                if constexpr (!FromPacked) {
-                    store(v, i, vi);
-                    store(x, i, xi);
-                }
-                mv |= !((xi - load(x0, i)).squaredNorm() <= lim2);  // NaN counts as moved
-                [[maybe_unused]] v3 wi{};
-                if constexpr (has_rotation) {
-                    const v3 alpha = load(tq, i) * inv_i[i];
-                    if constexpr (FromPacked) wi = packed_spin(packed, i);
-                    else wi = load(w, i);
-                    if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
-                    Int::begin_spin(wi, alpha, dt);
-                    if constexpr (!FromPacked) store(w, i, wi);
-                }
-                if constexpr (Pack) {
-                    // Claim the packed row ahead of its store: the pair pass of
-                    // the thread with the neighbouring particles has read it,
-                    // and a store to a line that another core holds waits for
-                    // that copy's invalidation (+3-5 % on 2 threads).
-                    // (an address, not a pointer into the array: near the end it lies past it)
-                    const auto ahead = reinterpret_cast<std::uintptr_t>(packed) + (i + pack_claim_ahead) * kernel_groups * sizeof(quad);
-                    __builtin_prefetch(reinterpret_cast<const void*>(ahead), 1, 3);
-                    __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64), 1, 3);
-                    pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
-                }
-            }
+            for (std::size_t i = b; i < e; ++i) mv |= k.template operator()<Fuse, Pack, FromPacked>(i);
             if (mv) moved.store(true, std::memory_order_relaxed);
         };
-        for_tiles(n, [&](std::size_t b, std::size_t e) {
-            if constexpr (rows_hold_state) {
-                if (from_packed) return pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
-            }
-            if (fuse_previous_end) {
-                if (pack) pass.template operator()<true, true, false>(b, e);
-                else pass.template operator()<true, false, false>(b, e);
-            } else {
-                if (pack) pass.template operator()<false, true, false>(b, e);
-                else pass.template operator()<false, false, false>(b, e);
-            }
-        });
+        if (integrated_ahead_) {
+            // the previous pair pass did this step's particles (can_integrate_in_pair_pass)
+            integrated_ahead_ = false;
+            moved.store(moved_ahead_);
+        } else {
+            for_tiles(n, [&](std::size_t b, std::size_t e) {
+                if constexpr (rows_hold_state) {
+                    if (from_packed) return pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
+                }
+                if (fuse_previous_end) {
+                    if (pack) pass.template operator()<true, true, false>(b, e);
+                    else pass.template operator()<true, false, false>(b, e);
+                } else {
+                    if (pack) pass.template operator()<false, true, false>(b, e);
+                    else pass.template operator()<false, false, false>(b, e);
+                }
+            });
+        }
         std::apply([&](auto&... b) {
             (([&] {
                  if (!b.free) return;
@@ -820,8 +844,13 @@ private:
         build_cross_entries();
     }
 
-    void compute_forces(real dt) {
+    // With next_fused (a step of the same run follows), the pair pass also
+    // does the next step's opening kick-drift where it can
+    // (can_integrate_in_pair_pass).
+    void compute_forces(real dt, bool next_fused = false) {
         double t0 = omp_get_wtime();
+        integrate_ahead_ = next_fused && can_integrate_in_pair_pass();
+        if (integrate_ahead_) kick_drift_ = make_kick_drift(dt);
         prepare_force_velocities(dt);
         if (config.track_energy) {
             previous_force_ = particles.f;
@@ -832,8 +861,15 @@ private:
         // per-pair loads and their per-particle sums, and each tile's wall contacts
         const double in_walls = pair_pass(dt);
         double t1 = omp_get_wtime();
-        timers.pairs += t1 - t0 - in_walls;
+        timers.pairs += t1 - t0 - in_walls - ahead_seconds_;
         timers.boundaries += in_walls;
+        timers.integrate += ahead_seconds_;
+        if (integrate_ahead_) {
+            integrate_ahead_ = false;
+            integrated_ahead_ = true;
+            packed_current_ = true;  // the rows hold the next step's values
+            store_lags_ = true;
+        }
         const double t2 = omp_get_wtime();
         for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
         std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
@@ -1005,11 +1041,13 @@ private:
     // particles (the list is sorted by first particle, so a tile's entries
     // are contiguous too). A thread runs the kernel over a tile's entries a
     // block at a time and adds each block's loads at once into per-tile
-    // accumulators that stay in its cache: first particle always, second
-    // particle when it is in the same tile. An entry whose second particle
-    // lies in a later tile (12-14 % in the dense beds) leaves its load in a
-    // slot of its own, and those particles add them after all tiles are
-    // done, in list order (add_cross_loads). Every particle's sum thus has one fixed order,
+    // accumulators in its cache: first particle always, second particle
+    // when it is in the same tile. An entry whose second particle lies in a
+    // later tile (5-7 % in the dense beds of 32k-512k, 12 % at 8k) leaves
+    // its load in a slot of its own, and those particles add them in list
+    // order (add_cross_loads) once all earlier tiles are done: after the
+    // tiles on several threads, right after their own tile on one
+    // (close_tile). Every particle's sum thus has one fixed order,
     // set by the list and the tile size, not by the threads: results are
     // bit-identical for any thread count. Tiles go to threads through
     // parallel::chunk_queue (own share first, then stealing).
@@ -1028,7 +1066,14 @@ private:
     // to reach memory. Measured at 32k particles on 1 thread (session 5):
     // the rows alone +2 %, the order alone 0 %, both +12 %; a stride of 16
     // is as good as 8, 4 is worse.
-    static constexpr std::size_t max_tile_particles = 2048;
+    // Larger tiles leave fewer entries crossing into a later tile, and a
+    // tile's accumulators need not fit in the cache: the entries reach
+    // them in Morton order, so only a window is in use at a time. Against
+    // 2048 (session 8, paired, medians of 3-5): 8192 was +2-4 % at 32k and
+    // 512k on 1 and 2 threads, +3.5 % / +8 % at 128k on 2 / 1 threads;
+    // 16384 another +3 % / +6 % at 128k and +4 % at 512k on one thread;
+    // 32768 no better on two threads (128k: 4 tiles).
+    static constexpr std::size_t max_tile_particles = 16384;
     // The tiles split the owned particles into equal ranges of at most
     // max_tile_particles, in a multiple of 4 tiles: with a short last tile,
     // the thread that has it waited for the other at 32k particles (5 % of
@@ -1069,18 +1114,23 @@ private:
         staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
         wall_lanes walls;         // the same for a block of wall candidates (wall_block_at)
         double wall_seconds = 0;  // this pass's time in tile_walls
+        double ahead_seconds = 0;  // ... and in integrating ahead (close_tile)
+        bool moved = false;  // some particle it integrated ahead moved more than skin/2
     };
 
     template <bool Track, bool Record>
     double pair_pass_blocks(real dt) {
         const std::size_t n = particles.local_count();
         const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
-        const int threads = parallel_worth(list_.size()) ? omp_get_max_threads() : 1;
+        const int threads = pair_threads();
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
-        for (auto& sc : scratch_) sc.wall_seconds = 0;
+        for (auto& sc : scratch_) sc.wall_seconds = sc.ahead_seconds = 0, sc.moved = false;
         auto wall_seconds = [&] {
-            double w = 0;
-            for (const auto& sc : scratch_) w += sc.wall_seconds;
+            double w = 0, a = 0;
+            bool moved = false;
+            for (const auto& sc : scratch_) w += sc.wall_seconds, a += sc.ahead_seconds, moved |= sc.moved;
+            ahead_seconds_ = a / threads;
+            moved_ahead_ = moved;
             return w / threads;
         };
         if (tile_cost_.size() != tiles) {
@@ -1099,12 +1149,16 @@ private:
         // crossing loads are added by the thread that summed the rest of its
         // load (written by another core, its cache lines would move twice)
         auto run_cross = [&](std::size_t b, std::size_t e) {
-            const index_t* cp = cross_particles_.data();
-            for (std::size_t c = std::size_t(cross_tile_particles_[b]); c < std::size_t(cross_tile_particles_[e]); ++c) add_cross_loads(std::size_t(cp[c]));
+            for (std::size_t t = b; t < e; ++t) add_crossing_loads(t);
         };
         if (threads <= 1 || tiles <= 1) {
-            run_tiles(0, tiles);
-            run_cross(0, tiles);
+            // One thread does the tiles in order, so all entries into a tile
+            // are done with it: close_tile finishes its particles right away.
+            auto& scratch = scratch_[0];
+            for (std::size_t t = 0; t < tiles; ++t) {
+                pair_tile<Track, Record>(t, scratch, dt);
+                close_tile(t, scratch);
+            }
             return wall_seconds();
         }
         tile_queue_.reset(tiles, threads, tile_shares_);
@@ -1180,6 +1234,47 @@ private:
             scratch.wall_seconds += omp_get_wtime() - w0;
         }
     }
+
+    // On one thread, after tile t's pairs and walls: the loads of the
+    // crossing entries into it, which earlier tiles left, are added while
+    // the tile is in this core's cache, and when integrating ahead its
+    // particles are integrated too. The arithmetic per particle and its
+    // order are those of the separate passes.
+    void close_tile(std::size_t t, tile_scratch& scratch) {
+        add_crossing_loads(t);
+        if constexpr (rows_hold_state) {
+            if (!integrate_ahead_) return;
+            const double a0 = omp_get_wtime();
+            const std::size_t size = tile_size(particles.local_count());
+            const std::size_t p0 = t * size, p1 = std::min(particles.local_count(), p0 + size);
+            const kick_drift k = kick_drift_;
+            bool mv = false;
+            for (std::size_t p = p0; p < p1; ++p) mv |= k.template operator()<true, true, true>(p);
+            scratch.moved |= mv;
+            scratch.ahead_seconds += omp_get_wtime() - a0;
+        }
+    }
+    void add_crossing_loads(std::size_t t) {
+        const index_t* cp = cross_particles_.data();
+        const std::size_t c0 = std::size_t(cross_tile_particles_[t]), c1 = std::size_t(cross_tile_particles_[t + 1]);
+        for (std::size_t c = c0; c < c1; ++c) add_cross_loads(std::size_t(cp[c]));
+    }
+
+    // Integrating ahead: on one thread, the pair pass of a step that the
+    // same run's next step follows also does that step's opening kick-drift
+    // (with this step's closing kick first), tile by tile, once nothing
+    // adds to a tile's loads or reads its rows in this evaluation any more
+    // (close_tile). Its loads, rows and state are still in the cache then,
+    // and the separate pass over all particles goes: +5.5 % at 512k
+    // particles, the same within noise at 8k-128k. Body parts add their
+    // loads after the pair pass, so scenes with bodies keep the pass. On
+    // two threads the second thread's first tiles wait for the first
+    // thread's last, and finishing them after the barrier made 8k 6 %
+    // slower (session 8).
+    [[nodiscard]] bool can_integrate_in_pair_pass() const {
+        return rows_hold_state && packed_state_ && body_count == 0 && pair_threads() <= 1;
+    }
+    [[nodiscard]] int pair_threads() const { return parallel_worth(list_.size()) ? omp_get_max_threads() : 1; }
 
     // The wall contacts of particles [p0, p1), done by the thread that just
     // summed their pair loads: their data are still in its cache, and no
@@ -1624,6 +1719,11 @@ private:
     bool packed_current_ = false;         // kernel_particles_ holds this step's values
     bool packed_state_ = false;  // ... and the current x, v, w, which the next fused step reads there
     bool store_lags_ = false;    // the store's x, v, w are behind the packed rows (sync_store)
+    bool integrate_ahead_ = false;   // this pair pass integrates ahead (can_integrate_in_pair_pass)
+    bool integrated_ahead_ = false;  // ... and has: the next integrate_begin skips the particles
+    bool moved_ahead_ = false;       // some particle it integrated moved more than skin/2
+    double ahead_seconds_ = 0;       // its time in integrating (a thread average)
+    kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
     // Each thread's share of the tiles (pair pass) and of the same particles
     // (integration), balanced by the tiles' smoothed times: a thread keeps
