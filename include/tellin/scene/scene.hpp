@@ -1069,19 +1069,25 @@ private:
     // Larger tiles leave fewer entries crossing into a later tile, and a
     // tile's accumulators need not fit in the cache: the entries reach
     // them in Morton order, so only a window is in use at a time. Against
-    // 2048 (session 8, paired, medians of 3-5): 8192 was +2-4 % at 32k and
-    // 512k on 1 and 2 threads, +3.5 % / +8 % at 128k on 2 / 1 threads;
-    // 16384 another +3 % / +6 % at 128k and +4 % at 512k on one thread;
-    // 32768 no better on two threads (128k: 4 tiles).
+    // tiles of at most 2048 (session 8, paired, medians of 3-5): 8192 was
+    // +8.5 % / +3.5 % at 128k on 1 / 2 threads and +4 % at 512k, 16384
+    // another +3.7 % at 512k on one thread. But two threads need enough
+    // tiles to balance: 32k in 4 tiles was 4.6 % slower on two threads than
+    // in 16 (9 pairs). So a bed is cut into at least min_tiles tiles (when
+    // they hold at least min_tile_particles) and tiles of at most
+    // max_tile_particles.
     static constexpr std::size_t max_tile_particles = 16384;
-    // The tiles split the owned particles into equal ranges of at most
-    // max_tile_particles, in a multiple of 4 tiles: with a short last tile,
-    // the thread that has it waited for the other at 32k particles (5 % of
-    // a step), and 3 tiles for 2 threads made the tiny preset 24 % slower.
-    // It depends on the particle count alone, so results do not depend on
-    // the threads.
+    static constexpr std::size_t min_tiles = 16;
+    static constexpr std::size_t min_tile_particles = 2048;
+    // The tiles split the owned particles into equal ranges, in a multiple
+    // of 4 tiles: with a short last tile, the thread that has it waited for
+    // the other at 32k particles (5 % of a step), and 3 tiles for 2 threads
+    // made the tiny preset 24 % slower. It depends on the particle count
+    // alone, so results do not depend on the threads.
     static std::size_t tile_size(std::size_t n) {
-        const std::size_t tiles = std::max<std::size_t>(1, (n + max_tile_particles - 1) / max_tile_particles);
+        auto tiles_of = [n](std::size_t size) { return (n + size - 1) / size; };
+        const std::size_t tiles =
+            std::max<std::size_t>({1, tiles_of(max_tile_particles), std::min(min_tiles, tiles_of(min_tile_particles))});
         const std::size_t even = (tiles + 3) / 4 * 4;
         return std::max<std::size_t>(1, (n + even - 1) / even);
     }
