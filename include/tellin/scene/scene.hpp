@@ -19,6 +19,9 @@
 //           entries, loads summed in a fixed order -> bit-identical for any
 //           thread count), walls, bodies, field
 //   end:    v += a dt/2
+// Within run(n) one step's end and the next one's begin are one pass; on
+// one thread, in scenes without bodies, the pair pass does it tile by tile
+// (close_tile), with the same arithmetic.
 #include <tellin/body/compound.hpp>
 #include <tellin/boundary/plane.hpp>
 #include <tellin/contact/boundary_contacts.hpp>
