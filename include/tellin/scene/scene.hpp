@@ -1134,7 +1134,9 @@ private:
         const int threads = pair_threads();
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
         for (auto& sc : scratch_) sc.wall_seconds = sc.ahead_seconds = 0, sc.moved = false;
-        auto wall_seconds = [&] {
+        // The threads' totals at the end of the pass: the integration ahead's
+        // time and moved flag into the scene, the walls' time returned.
+        auto totals = [&] {
             double w = 0, a = 0;
             bool moved = false;
             for (const auto& sc : scratch_) w += sc.wall_seconds, a += sc.ahead_seconds, moved |= sc.moved;
@@ -1168,7 +1170,7 @@ private:
                 pair_tile<Track, Record>(t, scratch, dt);
                 close_tile(t, scratch);
             }
-            return wall_seconds();
+            return totals();
         }
         tile_queue_.reset(tiles, threads, tile_shares_);
         cross_queue_.reset(tiles, threads, tile_shares_);
@@ -1182,7 +1184,7 @@ private:
         // thread does a tile does not change any result.
         for (std::size_t t = 0; t < tiles; ++t) tile_cost_[t] += tile_cost_smoothing * (tile_seconds_[t] - tile_cost_[t]);
         parallel::balance_shares(tile_cost_, threads, tile_shares_, tile_cut_);
-        return wall_seconds();
+        return totals();
     }
 
     static constexpr double tile_cost_smoothing = 0.25;  // weight of the latest time in a tile's cost
