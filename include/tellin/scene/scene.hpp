@@ -575,6 +575,14 @@ private:
             }
             return moved;
         }
+        // Particles [b, e); whether any of them moved.
+        template <bool Fuse, bool Pack, bool FromPacked>
+        TELLIN_INLINE bool over(std::size_t b, std::size_t e) const {
+            const kick_drift k = *this;  // a local copy: the stores cannot change its pointers
+            bool mv = false;
+            for (std::size_t i = b; i < e; ++i) mv |= k.template operator()<Fuse, Pack, FromPacked>(i);
+            return mv;
+        }
     };
     [[nodiscard]] kick_drift make_kick_drift(real dt) {
         auto& P = particles;
@@ -605,10 +613,7 @@ private:
         std::atomic<bool> moved{false};
         const kick_drift kd = make_kick_drift(dt);
         auto pass = [&]<bool Fuse, bool Pack, bool FromPacked>(std::size_t b, std::size_t e) {
-            const kick_drift k = kd;
-            bool mv = false;
-            for (std::size_t i = b; i < e; ++i) mv |= k.template operator()<Fuse, Pack, FromPacked>(i);
-            if (mv) moved.store(true, std::memory_order_relaxed);
+            if (kd.template over<Fuse, Pack, FromPacked>(b, e)) moved.store(true, std::memory_order_relaxed);
         };
         if (integrated_ahead_) {
             // the previous pair pass did this step's particles (can_integrate_in_pair_pass)
@@ -1095,6 +1100,11 @@ private:
         return std::max<std::size_t>(1, (n + even - 1) / even);
     }
     static constexpr std::size_t accumulation_stride = 8;
+    // The owned particles [first, second) of tile t.
+    [[nodiscard]] std::pair<std::size_t, std::size_t> tile_bounds(std::size_t t) const {
+        const std::size_t n = particles.local_count(), size = tile_size(n);
+        return {t * size, std::min(n, (t + 1) * size)};
+    }
 
     // A pass over particles [0, n) in the pair pass's tiles, each thread
     // starting with its share of them: its particles stay in its caches from
@@ -1196,7 +1206,7 @@ private:
         const auto* se = list_.second().data();
         const auto* row = list_.row().data();
         const std::size_t size = tile_size(P.local_count());
-        const std::size_t p0 = tile * size, p1 = std::min(P.local_count(), p0 + size);
+        const auto [p0, p1] = tile_bounds(tile);
         const std::size_t sink = p1 - p0;
         scratch.acc.assign(size + 1, particle_load{});
         particle_load* __restrict acc = scratch.acc.data();
@@ -1256,12 +1266,8 @@ private:
         if constexpr (rows_hold_state) {
             if (!integrate_ahead_) return;
             const double a0 = omp_get_wtime();
-            const std::size_t size = tile_size(particles.local_count());
-            const std::size_t p0 = t * size, p1 = std::min(particles.local_count(), p0 + size);
-            const kick_drift k = kick_drift_;
-            bool mv = false;
-            for (std::size_t p = p0; p < p1; ++p) mv |= k.template operator()<true, true, true>(p);
-            scratch.moved |= mv;
+            const auto [p0, p1] = tile_bounds(t);
+            scratch.moved |= kick_drift_.template over<true, true, true>(p0, p1);
             scratch.ahead_seconds += omp_get_wtime() - a0;
         }
     }
@@ -1276,8 +1282,9 @@ private:
     // (with this step's closing kick first), tile by tile, once nothing
     // adds to a tile's loads or reads its rows in this evaluation any more
     // (close_tile). Its loads, rows and state are still in the cache then,
-    // and the separate pass over all particles goes: +5.5 % at 512k
-    // particles, the same within noise at 8k-128k. Body parts add their
+    // and the separate pass over all particles goes: +8 % at 512k and
+    // +3.5 % at 128k particles, the same within noise at 8k and 32k
+    // (paired, session 8). Body parts add their
     // loads after the pair pass, so scenes with bodies keep the pass. On
     // two threads the second thread's first tiles wait for the first
     // thread's last, and finishing them after the barrier made 8k 6 %
