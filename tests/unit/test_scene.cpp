@@ -243,9 +243,10 @@ TEST_CASE("vectorised wall contacts agree with the scalar boundary_contact") {
     MESSAGE("wall contacts touching: " << touching);
 }
 
-TEST_CASE("integrating ahead in the pair pass (one thread, no bodies) is bit-identical to separate passes") {
-    // run(n) on one thread integrates each step's particles tile by tile in
-    // the pair pass; step() and two threads keep the separate pass
+TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to separate passes") {
+    // run(n) integrates each step's particles tile by tile in the pair
+    // pass: on one thread right after each tile, on two after the barrier
+    // (four tiles here); step() keeps the separate pass
     const auto ahead = run_with_threads<bed_only>(1, 600);
     const auto stepped = run_with_threads<bed_only>(1, 600, true);
     const auto two = run_with_threads<bed_only>(2, 600);

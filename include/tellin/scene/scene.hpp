@@ -19,9 +19,9 @@
 //           entries, loads summed in a fixed order -> bit-identical for any
 //           thread count), walls, bodies, field
 //   end:    v += a dt/2
-// Within run(n) one step's end and the next one's begin are one pass; on
-// one thread, in scenes without bodies, the pair pass does it tile by tile
-// (close_tile), with the same arithmetic.
+// Within run(n) one step's end and the next one's begin are one pass; in
+// scenes without bodies the pair pass does it tile by tile (close_tile),
+// with the same arithmetic.
 #include <tellin/body/compound.hpp>
 #include <tellin/boundary/plane.hpp>
 #include <tellin/contact/boundary_contacts.hpp>
@@ -1144,6 +1144,8 @@ private:
         const int threads = pair_threads();
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
         for (auto& sc : scratch_) sc.wall_seconds = sc.ahead_seconds = 0, sc.moved = false;
+        if constexpr (stores_history_v<pp_friction>)
+            prefetch_history_ = list_.size() * sizeof(pair_history_type) > history_prefetch_bytes;
         // The threads' totals at the end of the pass: the integration ahead's
         // time and moved flag into the scene, the walls' time returned.
         auto totals = [&] {
@@ -1167,10 +1169,12 @@ private:
             }
         };
         // by tile, as the tiles and the integration are: a particle's
-        // crossing loads are added by the thread that summed the rest of its
-        // load (written by another core, its cache lines would move twice)
+        // crossing loads are added (and, integrating ahead, the particle
+        // integrated) by the thread that summed the rest of its load
+        // (written by another core, its cache lines would move twice)
         auto run_cross = [&](std::size_t b, std::size_t e) {
-            for (std::size_t t = b; t < e; ++t) add_crossing_loads(t);
+            auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
+            for (std::size_t t = b; t < e; ++t) close_tile(t, scratch);
         };
         if (threads <= 1 || tiles <= 1) {
             // One thread does the tiles in order, so all entries into a tile
@@ -1277,20 +1281,23 @@ private:
         for (std::size_t c = c0; c < c1; ++c) add_cross_loads(std::size_t(cp[c]));
     }
 
-    // Integrating ahead: on one thread, the pair pass of a step that the
-    // same run's next step follows also does that step's opening kick-drift
-    // (with this step's closing kick first), tile by tile, once nothing
-    // adds to a tile's loads or reads its rows in this evaluation any more
-    // (close_tile). Its loads, rows and state are still in the cache then,
-    // and the separate pass over all particles goes: +8 % at 512k and
-    // +3.5 % at 128k particles, the same within noise at 8k and 32k
-    // (paired, session 8). Body parts add their
-    // loads after the pair pass, so scenes with bodies keep the pass. On
-    // two threads the second thread's first tiles wait for the first
-    // thread's last, and finishing them after the barrier made 8k 6 %
-    // slower (session 8).
+    // Integrating ahead: the pair pass of a step that the same run's next
+    // step follows also does that step's opening kick-drift (with this
+    // step's closing kick first), tile by tile, once nothing adds to a
+    // tile's loads or reads its rows in this evaluation any more
+    // (close_tile): on one thread right after the tile, whose loads, rows
+    // and state are still in the cache; on several, after the barrier, with
+    // the tile's crossing loads, in the same parallel region. The separate
+    // pass over all particles goes: on one thread +8 % at 512k and +3.5 %
+    // at 128k particles, the same within noise at 8k and 32k (session 8);
+    // on two threads +2.3 % at 32k and +2 % at 8k, 128k the same within
+    // noise (-0.6 %, 15 pairs; session 9). Body parts add their loads after
+    // the pair pass, so scenes with bodies keep the pass. Closing a tile
+    // on two threads as soon as the tiles that cross into it were done
+    // (per-tile flags) left the rest to the second thread after the
+    // barrier: 8k 6 % slower (session 8).
     [[nodiscard]] bool can_integrate_in_pair_pass() const {
-        return rows_hold_state && packed_state_ && body_count == 0 && pair_threads() <= 1;
+        return rows_hold_state && packed_state_ && body_count == 0;
     }
     [[nodiscard]] int pair_threads() const { return parallel_worth(list_.size()) ? omp_get_max_threads() : 1; }
 
@@ -1496,6 +1503,9 @@ private:
             stage_block(kernel_particles_.data(), fi + k0, si);
             stage_block(kernel_particles_.data(), se + k0, sj);
             if (k0 + 2 * pair_block <= m) prefetch_partners(se + k0 + pair_block);
+            if constexpr (stores_history_v<pp_friction>)
+                if (prefetch_history_ && k0 + (history_ahead_blocks + 1) * pair_block <= m)
+                    prefetch_history(dst.history + history_ahead_blocks * pair_block);
             pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
             return;
         }
@@ -1529,6 +1539,23 @@ private:
             __builtin_prefetch(p);
             __builtin_prefetch(p + kernel_groups * sizeof(quad) - 1);
         }
+    }
+
+    // The contact histories of a block history_ahead_blocks ahead, claimed
+    // for writing while this block computes. In beds whose histories exceed
+    // the cache their stream (read and written, 24 bytes per entry with
+    // Mindlin friction) is the largest of the pair pass, and the hardware
+    // prefetcher alone left the kernel waiting for it: at 512k particles
+    // +5.5 % on one thread, at 128k +3.7 % / +2.3 % on one / two threads
+    // (paired, session 9; one block ahead +4.6 %, three +2.6 % at 512k).
+    // In a bed whose histories fit (32k: 2.8 MB) the prefetches only cost
+    // instructions (-0.5 % / -1.5 %), so they are made above
+    // history_prefetch_bytes of histories (32k: 2.8 MB, 128k: 11 MB).
+    static constexpr std::size_t history_ahead_blocks = 2;
+    static constexpr std::size_t history_prefetch_bytes = std::size_t(8) << 20;
+    TELLIN_INLINE static void prefetch_history(const pair_history_type* h) {
+        const char* bytes = reinterpret_cast<const char*>(h);
+        for (std::size_t b = 0; b < pair_block * sizeof(pair_history_type); b += 64) __builtin_prefetch(bytes + b, 1, 3);
     }
 
     // One block of pair_block list entries; lanes >= valid are padding.
@@ -1740,6 +1767,7 @@ private:
     bool integrate_ahead_ = false;   // this pair pass integrates ahead (can_integrate_in_pair_pass)
     bool integrated_ahead_ = false;  // ... and has: the next integrate_begin skips the particles
     bool moved_ahead_ = false;       // some particle it integrated moved more than skin/2
+    bool prefetch_history_ = false;  // the pair pass prefetches the histories (prefetch_history)
     double ahead_seconds_ = 0;       // its time in integrating (a thread average)
     kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
