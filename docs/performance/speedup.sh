@@ -18,5 +18,8 @@ for _ in $(seq "$REPS"); do
 done
 med() { grep "^$1 " "$raw" | awk '{print $2}' | sort -g | awk '{a[NR] = $1} END { print a[int((NR + 1) / 2)] }'; }
 m1=$(med 1); m2=$(med 2)
-awk -v n="$N" -v a="$m1" -v b="$m2" 'BEGIN { printf "N=%s 1 thread %.4g  2 threads %.4g  speed-up %.3f\n", n, a, b, b / a }'
+# each pair's own ratio too: the VM's speed drifts between pairs more than within one
+pairs=$(paste -d' ' <(grep '^1 ' "$raw" | awk '{print $2}') <(grep '^2 ' "$raw" | awk '{print $2}') |
+        awk '{print $2 / $1}' | sort -g | awk '{r[NR] = $1} END { printf "median of %d pairs %.3f (min %.3f, max %.3f)", NR, r[int((NR + 1) / 2)], r[1], r[NR] }')
+awk -v n="$N" -v a="$m1" -v b="$m2" -v p="$pairs" 'BEGIN { printf "N=%s 1 thread %.4g  2 threads %.4g  speed-up %.3f; %s\n", n, a, b, b / a, p }'
 rm -f "$raw"
