@@ -16,7 +16,7 @@ using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_c
                    field::gravity, two_wings>;
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
 using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
-// no bodies: on one thread its pair pass integrates ahead within run(n)
+// no bodies: its pair pass integrates ahead within run(n)
 using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
 
 // What a scene does not use it does not store.

@@ -1144,8 +1144,6 @@ private:
         const int threads = pair_threads();
         if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
         for (auto& sc : scratch_) sc.wall_seconds = sc.ahead_seconds = 0, sc.moved = false;
-        if constexpr (stores_history_v<pp_friction>)
-            prefetch_history_ = list_.size() * sizeof(pair_history_type) > history_prefetch_bytes;
         // The threads' totals at the end of the pass: the integration ahead's
         // time and moved flag into the scene, the walls' time returned.
         auto totals = [&] {
@@ -1172,7 +1170,7 @@ private:
         // crossing loads are added (and, integrating ahead, the particle
         // integrated) by the thread that summed the rest of its load
         // (written by another core, its cache lines would move twice)
-        auto run_cross = [&](std::size_t b, std::size_t e) {
+        auto close_tiles = [&](std::size_t b, std::size_t e) {
             auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
             for (std::size_t t = b; t < e; ++t) close_tile(t, scratch);
         };
@@ -1192,7 +1190,7 @@ private:
         {
             parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
             #pragma omp barrier
-            parallel::for_chunks_in_region(cross_queue_, tiles, 1, run_cross);
+            parallel::for_chunks_in_region(cross_queue_, tiles, 1, close_tiles);
         }
         // Shares for the next passes, from the tiles' measured times. Which
         // thread does a tile does not change any result.
@@ -1260,9 +1258,10 @@ private:
         }
     }
 
-    // On one thread, after tile t's pairs and walls: the loads of the
-    // crossing entries into it, which earlier tiles left, are added while
-    // the tile is in this core's cache, and when integrating ahead its
+    // Once no tile adds to tile t any more (on one thread right after its
+    // pairs and walls, on several after the barrier): the loads of the
+    // crossing entries into it, which earlier tiles left, are added by the
+    // thread that has its other loads, and when integrating ahead its
     // particles are integrated too. The arithmetic per particle and its
     // order are those of the separate passes.
     void close_tile(std::size_t t, tile_scratch& scratch) {
@@ -1504,7 +1503,7 @@ private:
             stage_block(kernel_particles_.data(), se + k0, sj);
             if (k0 + 2 * pair_block <= m) prefetch_partners(se + k0 + pair_block);
             if constexpr (stores_history_v<pp_friction>)
-                if (prefetch_history_ && k0 + (history_ahead_blocks + 1) * pair_block <= m)
+                if (prefetches_history() && k0 + (history_ahead_blocks + 1) * pair_block <= m)
                     prefetch_history(dst.history + history_ahead_blocks * pair_block);
             pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
             return;
@@ -1553,6 +1552,9 @@ private:
     // history_prefetch_bytes of histories (32k: 2.8 MB, 128k: 11 MB).
     static constexpr std::size_t history_ahead_blocks = 2;
     static constexpr std::size_t history_prefetch_bytes = std::size_t(8) << 20;
+    [[nodiscard]] bool prefetches_history() const {
+        return list_.size() * sizeof(pair_history_type) > history_prefetch_bytes;
+    }
     TELLIN_INLINE static void prefetch_history(const pair_history_type* h) {
         const char* bytes = reinterpret_cast<const char*>(h);
         for (std::size_t b = 0; b < pair_block * sizeof(pair_history_type); b += 64) __builtin_prefetch(bytes + b, 1, 3);
@@ -1767,7 +1769,6 @@ private:
     bool integrate_ahead_ = false;   // this pair pass integrates ahead (can_integrate_in_pair_pass)
     bool integrated_ahead_ = false;  // ... and has: the next integrate_begin skips the particles
     bool moved_ahead_ = false;       // some particle it integrated moved more than skin/2
-    bool prefetch_history_ = false;  // the pair pass prefetches the histories (prefetch_history)
     double ahead_seconds_ = 0;       // its time in integrating (a thread average)
     kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
