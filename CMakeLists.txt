@@ -23,6 +23,8 @@ find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(CLI11 REQUIRED)          # scenario front end (tellin::app)
 find_package(tomlplusplus REQUIRED)
+# xxHash (libxxhash-dev), used header-only for checkpoint checksums.
+find_path(TELLIN_XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 
 add_library(tellin INTERFACE)
 add_library(tellin::tellin ALIAS tellin)
@@ -37,6 +39,9 @@ foreach(p IN LISTS _tellin_plugins)
 endforeach()
 target_link_libraries(tellin INTERFACE Eigen3::Eigen Boost::headers fmt::fmt
                       OpenMP::OpenMP_CXX hdf5::hdf5)
+if(NOT TELLIN_XXHASH_INCLUDE_DIR STREQUAL "/usr/include")
+  target_include_directories(tellin SYSTEM INTERFACE $<BUILD_INTERFACE:${TELLIN_XXHASH_INCLUDE_DIR}>)
+endif()
 # sqrt must not set errno, or the contact loops (#pragma omp simd) cannot be
 # vectorised. Changes no floating-point result.
 # No contraction of a*b+c into fused multiply-adds: GCC contracts by default
@@ -53,7 +58,16 @@ set_target_properties(tellin_app PROPERTIES EXPORT_NAME app)
 target_link_libraries(tellin_app INTERFACE tellin CLI11::CLI11 tomlplusplus::tomlplusplus)
 
 # Project-local flags for our own executables (never forced on users).
+# They also see tellin/build_commit.h, regenerated at every build, so that a
+# run directory records the commit that computed it (core/build_info.hpp).
+add_custom_target(tellin_build_commit ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/generated/tellin/build_commit.h -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_commit.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/generated/tellin/build_commit.h
+  COMMENT "tellin commit for run records")
 add_library(tellin_project_flags INTERFACE)
+target_include_directories(tellin_project_flags INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(tellin_project_flags tellin_build_commit)
 target_compile_options(tellin_project_flags INTERFACE -Wall -Wextra -Wpedantic
   $<$<BOOL:${TELLIN_NATIVE}>:-march=native> $<$<CONFIG:Release>:-O3>)
 

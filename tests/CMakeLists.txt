@@ -13,7 +13,7 @@ function(tellin_test name)
 endfunction()
 
 tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.cpp unit/test_shapes.cpp
-            unit/test_time_step.cpp unit/test_parallel.cpp)
+            unit/test_time_step.cpp unit/test_parallel.cpp unit/test_app.cpp)
 tellin_test(test_contact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
 tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp unit/test_pair_kernel.cpp)
@@ -51,6 +51,11 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
 endif()
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
   add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
+endif()
+if(TELLIN_BUILD_SCENARIOS)
+  # Fault injection on run directories (issue 18; docs/verification/faults.md).
+  add_test(NAME swimmer_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/faults.sh $<TARGET_FILE:tellin-swimmer>
+                                       ${PROJECT_SOURCE_DIR}/scenarios/scallop/sweep.py)
 endif()
 if(TELLIN_BUILD_SCENARIOS)
   add_test(NAME bench_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bench_bad_input.sh $<TARGET_FILE:tellin-bench>)

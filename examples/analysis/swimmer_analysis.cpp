@@ -22,6 +22,7 @@
 #include <filesystem>
 
 #include "scallop/case.hpp"
+#include "scallop/prepared_bed.hpp"
 
 namespace fs = std::filesystem;
 namespace an = tellin::analysis;
@@ -29,33 +30,20 @@ using namespace scallop;
 
 namespace {
 
-/// The prepared-bed key of tellin-swimmer (scenarios/scallop/swimmer.cpp), so the cache is shared.
-std::string bed_key(const run_config& c, const preset& p, bool friction) {
-    return fmt::format("{}_S{}_{}_wmu{}_E{}_A{}_rho{}_rod{}_{}_seed{}", c.variant == "frictionless" ? "base" : c.variant,
-                       c.gap * 1e3, friction ? fmt::format("mu{}", c.mu) : "mu0", c.wall_mu, c.youngs, c.dissipation,
-                       c.density, c.variant == "rods" ? c.rod_diameter * 1e3 : 0.0, p.name, c.seed);
-}
-
 template <class Scene>
-int run(const run_config& c, const preset& p, const std::string& angle_list, double q) {
+int run(const run_config& c, const preset& p, const case_identity& id, const std::string& angle_list, double q) {
     const geometry g = make_geometry(c, p);
     auto st = make_stroke(c, p);
     validate_case(c, p, g, *st);
-    const int cycles = c.cycles > 0 ? c.cycles : p.cycles;
+    const int cycles = c.cycles;
     Scene s;
     configure(s, c, p, g, st);
-    const std::string key = bed_key(c, p, Scene::pp_friction::has_friction);
-    const std::string bed_path = c.beds + "/" + key + ".h5";
-    if (fs::exists(bed_path)) {
-        tellin::io::read_checkpoint(s, bed_path, "bed/" + key);
-        fmt::print("reusing prepared bed {}\n", bed_path);
-    } else {
-        fs::create_directories(c.beds);
-        prepare(s, c, p, g, /*quiet=*/true);
-        tellin::io::write_checkpoint(s, bed_path, "bed/" + key);
-        fmt::print("prepared bed written to {}\n", bed_path);
-    }
-    const auto bed = measure_bed(s, g, p.diameter);
+    // the same prepared beds as tellin-swimmer (scallop/prepared_bed.hpp)
+    fs::create_directories(c.beds);
+    tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
+    double preparation_wall = 0;
+    const bed_record bed_rec = obtain_bed(s, c, p, g, id, preparation_wall);
+    const bed_stats bed{bed_rec.phi0, bed_rec.coordination};
     const double t0 = s.time, dt = s.config.dt, T = st->period, L = g.wing_length, omega = st->omega();
     st->start = t0;
     auto& body = std::get<0>(s.bodies);
@@ -142,14 +130,17 @@ int main(int argc, char** argv) {
     add_options(opt, c);
     opt.add("analysis.angles", angles, "wing angles (deg) evaluated in both strokes; include theta_c and theta_o for dN_c");
     opt.add("analysis.quantile", q, "per-snapshot threshold S^-1(q) shown next to the fixed F_c", 1e-6, 1);
+    opt.role(tellin::app::key_role::output, {"analysis.angles", "analysis.quantile"});
     return tellin::app::guarded_main("swimmer_analysis", [&] {
         if (!opt.parse(argc, argv)) return 0;
         const preset p = find_preset(c.preset_name);
-        if (c.variant == "base") return run<base_swimmer>(c, p, angles, q);
-        if (c.variant == "frictionless") return run<frictionless_swimmer>(c, p, angles, q);
-        if (c.variant == "one_wing") return run<one_wing_swimmer>(c, p, angles, q);
-        if (c.variant == "mid_body") return run<mid_body_swimmer>(c, p, angles, q);
-        if (c.variant == "rods") return run<rod_swimmer>(c, p, angles, q);
+        resolve_defaults(c, p);
+        const case_identity id = identify(opt);
+        if (c.variant == "base") return run<base_swimmer>(c, p, id, angles, q);
+        if (c.variant == "frictionless") return run<frictionless_swimmer>(c, p, id, angles, q);
+        if (c.variant == "one_wing") return run<one_wing_swimmer>(c, p, id, angles, q);
+        if (c.variant == "mid_body") return run<mid_body_swimmer>(c, p, id, angles, q);
+        if (c.variant == "rods") return run<rod_swimmer>(c, p, id, angles, q);
         tellin::fail("swimmer_analysis: variant '{}' (valid: base, frictionless, one_wing, mid_body, rods)", c.variant);
     });
 }

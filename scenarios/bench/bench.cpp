@@ -25,7 +25,9 @@
 
 #include <omp.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -124,8 +126,19 @@ void write_lammps_data(const Scene& s, double box, double top, const std::string
     std::filesystem::rename(tmp, path);
 }
 
+/// The CSV table, opened (and so checked writable) before any work.
+std::ofstream open_table(const std::string& path, bool& fresh) {
+    fresh = !std::ifstream(path).good();
+    std::ofstream tab(path, std::ios::app);
+    if (!tab) throw io_error(fmt::format("cannot open --table '{}' for appending: {}", path, std::strerror(errno)));
+    return tab;
+}
+
 template <class Scene>
 int run(const config& c) {
+    bool fresh_table = false;
+    std::ofstream tab;
+    if (!c.table.empty()) tab = open_table(c.table, fresh_table);
     Scene s;
     if constexpr (Scene::pp_friction::has_friction) s.friction_pp = plugins::mindlin_coulomb({.friction_coefficient = c.mu});
     s.friction_pw = plugins::mindlin_coulomb({.friction_coefficient = c.mu > 0 ? c.mu : 0.4});
@@ -181,13 +194,14 @@ int run(const config& c) {
                100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
                s.bytes_per_particle());
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
+    if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
     if (!c.table.empty()) {
-        const bool fresh = !std::ifstream(c.table).good();
-        std::ofstream tab(c.table, std::ios::app);
-        if (fresh) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
+        if (fresh_table) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
         tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu, omp_get_max_threads(),
                            c.steps, wall, rate, t.integrate / wall, t.neighbor / wall, t.pairs / wall, t.boundaries / wall,
                            s.bytes_per_particle());
+        tab.close();
+        if (!tab) throw io_error(fmt::format("writing the row to --table '{}' failed: {}", c.table, std::strerror(errno)));
     }
     return 0;
 }
@@ -196,7 +210,8 @@ int run(const config& c) {
 int main(int argc, char** argv) {
     config c;
     app::options opt("tellin-bench", "Dense-bed throughput benchmark (the LAMMPS comparison scene)");
-    opt.add("n", c.n, "particle count when tellin settles the bed", 8, 1e8);
+    // Below 27 the box formula gives no lattice cell across (nx = 0).
+    opt.add("n", c.n, "particle count when tellin settles the bed", 27, 1e8);
     opt.add("mu", c.mu, "particle friction (0 = frictionless medium; walls keep 0.4)", 0, 10);
     opt.add("threads", c.threads, "OpenMP threads (0 = default)", 0, 1024);
     opt.add("steps", c.steps, "timed steps", 1, 1e9);

@@ -37,6 +37,7 @@ namespace {
 
 // Sentinels for "not given" where the flag has no default value of its own.
 constexpr double unset = -1;
+constexpr double max_steps_per_collision = 1e7;
 
 struct probe_config {
     std::string law = "hertz_viscoelastic";
@@ -81,7 +82,10 @@ void add_options(app::options& opt, probe_config& c) {
     opt.add("angle", c.angle, "incidence angle from the normal (deg), [0, 90); 0 = head-on");
     opt.add("spin", c.spin, "initial angular velocity of sphere 1 about n x t (rad/s; > 0 = forward rolling)");
     opt.add("dt", c.dt, "time step (s), > 0; -1 = collision time / steps-per-collision");
-    opt.add("steps-per-collision", c.steps_per_collision, "steps per law collision time, when --dt is not given", 1, 1e9);
+    // The probe keeps the overlap and force of every step in contact (16 bytes
+    // a step): 1e7 steps is 160 MB and minutes of run time.
+    opt.add("steps-per-collision", c.steps_per_collision, "steps per law collision time, when --dt is not given", 1,
+            max_steps_per_collision);
     opt.add("allow-unsafe-dt", c.allow_unsafe_dt, "accept a dt above the engine's limit (0.1 t_c at >= 0.1 m/s)");
     opt.cli().add_flag("--json", c.json, "print one JSON object instead of text");
 }
@@ -170,7 +174,17 @@ int run(const probe_config& c) {
         s.friction_pp = s.friction_pw = plugins::mindlin_coulomb({.friction_coefficient = c.mu});
     }
     const real tc = probe::collision_time(s.law, setup);
+    if (!(std::isfinite(tc) && tc > 0))
+        fail("speed = {} m/s (normal {} m/s) gives a collision time of {} s with this law: not a finite positive time; "
+             "choose a physical speed",
+             c.speed, probe::normal_speed(setup), tc);
     setup.dt = c.dt != unset ? c.dt : tc / real(c.steps_per_collision);
+    if (!(std::isfinite(setup.dt) && setup.dt > 0))
+        fail("time step {} s (collision time {} s / {} steps) is not a finite positive time", setup.dt, tc,
+             c.steps_per_collision);
+    if (tc / setup.dt > max_steps_per_collision)
+        fail("dt = {} s resolves the collision time {} s in {:.3g} steps; at most {:g} (each is stored)", setup.dt, tc,
+             tc / setup.dt, max_steps_per_collision);
     s.config.allow_unsafe_dt = c.allow_unsafe_dt;
     const probe::collision_result r = probe::simulate(s, setup);
 

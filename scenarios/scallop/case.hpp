@@ -2,6 +2,7 @@
 // One case of the scallop study: its configuration, the preparation protocol
 // and the measurements of a prepared bed, shared by tellin-swimmer and the
 // scenario tests.
+#include <tellin/app/interrupt.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/particles/insertion.hpp>
@@ -37,7 +38,7 @@ struct run_config {
     std::string snapshot_angles;       // e.g. "25,50,75" (deg), both strokes
     int snapshot_cycles = 1;           // snapshots in the last N cycles
     std::int64_t seed = 1;
-    bool resume = true;
+    bool fresh = false;  // move an earlier run's outputs aside and start over
     double ps_l = 2.91;  // P_s L (N/m), one value for all cases as in the paper
 };
 
@@ -63,11 +64,29 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("run.dt", c.dt, "time step (s), 0 = preset", 0, 1);
     opt.add("run.ke_threshold", c.ke_threshold, "equilibrium criterion: mean KE / (m g d)", 1e-12, 1);
     opt.add("run.output_interval", c.output_interval, "time-series interval in units of T", 1e-6, 1);
-    opt.add("run.checkpoint_interval", c.checkpoint_interval, "wall seconds between checkpoints", 1, 1e6);
-    opt.add("run.resume", c.resume, "resume from <out>/run.h5 if present");
+    opt.add("run.checkpoint_interval", c.checkpoint_interval,
+            "wall seconds between checkpoints (0 = after every output row: for fault tests)", 0, 1e6);
+    opt.add("run.fresh", c.fresh, "move the outputs of an earlier run in --out to <out>/replaced/N and start over");
     opt.add("output.snapshot_angles", c.snapshot_angles, "wing angles (deg, comma list) for snapshots in both strokes");
     opt.add("output.snapshot_cycles", c.snapshot_cycles, "take snapshots in the last N cycles", 0, 1000);
     opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
+    // Every other key changes the result and is part of the run's identity.
+    using tellin::app::key_role;
+    opt.role(key_role::extent, {"stroke.cycles"});
+    opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles"});
+    // ps_l only scales the reported T_c/T: the summary is rewritten from the
+    // checkpoint at every invocation.
+    opt.role(key_role::operational,
+             {"out", "beds", "run.checkpoint_interval", "run.fresh", "analysis.ps_l"});
+}
+
+/// The effective configuration: the preset's defaults filled in, so that the
+/// identity depends on what is run, not on how it was asked for.
+inline void resolve_defaults(run_config& c, const preset& p) {
+    if (c.period == 0) c.period = p.period;
+    if (c.dt == 0) c.dt = p.dt;
+    if (c.cycles == 0) c.cycles = p.cycles;
+    if (c.variant == "frictionless") c.mu = 0;  // particle-particle and -swimmer friction do not exist there
 }
 
 inline geometry make_geometry(const run_config& c, const preset& p) {
@@ -134,6 +153,7 @@ void settle(Scene& s, double d, double threshold, double t_max, const char* labe
     const std::uint64_t chunk = 500, total = std::uint64_t(t_max / s.config.dt);
     tellin::app::progress bar(label, total, quiet ? 1e30 : 5.0);
     for (std::uint64_t k = 0; k < total; k += chunk) {
+        tellin::app::throw_if_interrupted("the bed preparation");
         s.run(chunk);
         bar.update(k + chunk, s.time, s.particles.size());
         if (k * s.config.dt > 0.05 && mean_ke_ratio(s, d) < threshold) break;
@@ -176,6 +196,7 @@ void prepare(Scene& s, const run_config& c, const preset& p, const geometry& g, 
     plane.stop_height = g.height;
     plane.speed = 0.1;
     while (!plane.done()) {
+        if (s.step_count % 500 == 0) tellin::app::throw_if_interrupted("the bed preparation");
         s.step();
         plane.advance(s, s.config.dt);
     }

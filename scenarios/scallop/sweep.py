@@ -1,10 +1,18 @@
 #!/usr/bin/env python3
 """Sweep runner for the scallop study: each case a separate tellin-swimmer
-process, resumable (a case with a summary.toml is skipped; an interrupted case
-resumes from its own checkpoint), one summary table at the end.
+process, resumable, one summary table at the end.
+
+Whether a case is done is decided by tellin-swimmer, never from a file's
+existence: every case is run; a finished case with the same identity (every
+result-changing parameter) and manifest reports itself finished in a moment,
+an interrupted one resumes from its own checkpoint, and a case directory that
+holds a run with other parameters is an error naming them (use a new --root,
+or --fresh to move the old outputs aside). A case counts as done when the
+process exited 0 and its summary.toml is complete (complete = true) and
+carries the identity digest the process printed.
 
 usage: sweep.py [--preset small] [--exe build/scenarios/tellin-swimmer]
-                [--root runs/sweep_<preset>] [--only REGEX] [--list] [-- extra args]
+                [--root runs/sweep_<preset>] [--only REGEX] [--list] [--fresh] [-- extra args]
 
 The default list (issue "Scallop swimmer scenes"):
   geometry: S in {0, 2.75, 5.5, 11, 22} mm, one wing, mid-body, rods at the
@@ -39,6 +47,16 @@ def default_cases():
     return cases
 
 
+def complete_summary(path):
+    """The summary as a dict if it is whole (ends with complete = true), else None."""
+    try:
+        with open(path, "rb") as f:
+            m = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+    return m if m.get("complete") is True and "identity_digest" in m else None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", default="small")
@@ -47,6 +65,7 @@ def main():
     ap.add_argument("--beds", default="runs/beds")
     ap.add_argument("--only", default=None, help="run only cases whose name matches this regex")
     ap.add_argument("--list", action="store_true", help="list the cases and exit")
+    ap.add_argument("--fresh", action="store_true", help="move earlier outputs of every case aside and rerun")
     ap.add_argument("extra", nargs="*", help="arguments passed to every case (after --)")
     a = ap.parse_args()
     root = a.root or f"runs/sweep_{a.preset}"
@@ -57,31 +76,48 @@ def main():
         return 0
     os.makedirs(root, exist_ok=True)
     failed = []
+    done = {}
     for name, args in cases:
         out = os.path.join(root, name)
-        if os.path.exists(os.path.join(out, "summary.toml")):
-            print(f"[sweep] {name}: done, skipped")
-            continue
         cmd = [a.exe, "--preset", a.preset, "--out", out, "--beds", a.beds] + args + a.extra
+        if a.fresh:
+            cmd += ["--run.fresh", "true"]
         print("[sweep] " + " ".join(cmd), flush=True)
         os.makedirs(out, exist_ok=True)
         with open(os.path.join(out, "log.txt"), "a") as log:
+            log.flush()
+            start = log.tell()
             rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
         if rc != 0:
             failed.append(name)
             print(f"[sweep] {name}: exit {rc}, see {out}/log.txt", file=sys.stderr)
+            if rc in (130, 143):  # interrupted: the case checkpointed; stop the sweep too
+                break
+            continue
+        with open(os.path.join(out, "log.txt"), "rb") as log:
+            log.seek(start)
+            printed = log.read().decode(errors="replace")
+        m = complete_summary(os.path.join(out, "summary.toml"))
+        digest = re.findall(r"^identity_digest = '([^']+)'", printed, re.M)
+        if m is None or not digest or m["identity_digest"] != digest[-1]:
+            failed.append(name)
+            print(f"[sweep] {name}: exit 0 but no complete summary of this run, see {out}/log.txt", file=sys.stderr)
+            continue
+        done[name] = m
+        print(f"[sweep] {name}: done, dy/L = {m['dy_over_L_mean']:.6g}", flush=True)
     rows = []
-    for name, _ in default_cases():
-        path = os.path.join(root, name, "summary.toml")
-        if os.path.exists(path):
-            with open(path, "rb") as f:
-                m = tomllib.load(f)
+    for name, _ in cases:
+        if name in done:
+            m = done[name]
             rows.append((name, m["preset"], m["Tc_over_T"], m["dy_over_L_mean"], m["dy_over_L_spread"], m["wall_time_s"]))
     table = os.path.join(root, "summary.csv")
-    with open(table, "w") as f:
+    with open(table + ".tmp", "w") as f:  # whole or not at all
         f.write("case,preset,Tc_over_T,dy_over_L,spread,wall_time_s\n")
         for r in rows:
             f.write(",".join(str(v) for v in r) + "\n")
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(table + ".tmp", table)
     print(f"[sweep] {len(rows)} cases in {table}; failed: {failed or 'none'}")
     return 1 if failed else 0
 

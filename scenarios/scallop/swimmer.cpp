@@ -8,18 +8,32 @@
 // closed), settle under gravity, lower a deletion plane to the free surface
 // H, equilibrate (mean kinetic energy per particle below run.ke_threshold x
 // m g d), checkpoint the prepared bed, then run the cycles. A prepared bed
-// is reused by every case with the same geometry, friction and preset.
+// is reused by every case whose bed-shaping parameters are the same (its
+// file name carries their digest).
+//
+// The run directory never reports what it did not compute
+// (scenarios/scallop/run_directory.hpp): a rerun continues only a run of the
+// same identity, a finished one asked for more cycles continues from its
+// last checkpoint, anything else is refused with the differing keys or
+// (--run.fresh true) moved aside. SIGTERM / SIGINT write a checkpoint and
+// exit with 143 / 130. Every output is written whole (temporary file, then
+// rename); checkpoints and beds carry a checksum that is verified on load.
+#include <tellin/app/directory_lock.hpp>
+#include <tellin/app/interrupt.hpp>
 #include <tellin/app/main.hpp>
+#include <tellin/core/build_info.hpp>
 #include <tellin/io/checkpoint.hpp>
 #include <tellin/io/snapshot.hpp>
-#include <tellin/io/time_series.hpp>
+#include <tellin/io/text_file.hpp>
 
+#include <algorithm>
 #include <filesystem>
-#include <fstream>
 
 #include "scallop/case.hpp"
+#include "scallop/prepared_bed.hpp"
+#include "scallop/run_directory.hpp"
+#include "scallop/run_record.hpp"
 
-namespace fs = std::filesystem;
 using namespace scallop;
 
 namespace {
@@ -67,84 +81,161 @@ void append_forces(const Body& body, std::vector<double>& row) {
 }
 
 template <class Scene>
-int run_case(const run_config& c, const preset& p) {
+int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const geometry g = make_geometry(c, p);
     auto st = make_stroke(c, p);
     validate_case(c, p, g, *st);
-    const int cycles = c.cycles > 0 ? c.cycles : p.cycles;
+    const int cycles = c.cycles;
     const auto snapshot_angles = parse_angles(c.snapshot_angles);
+    snapshot_manifest want;
+    for (double a : snapshot_angles) want.angles_deg.push_back(a * 180 / M_PI);
+    std::sort(want.angles_deg.begin(), want.angles_deg.end());
+    want.snapshot_cycles = c.snapshot_cycles;
+    want.cycles = cycles;
 
+    // Fail before the work: the time step against the smallest sphere the
+    // preset's generator makes (the scene checks it again on the real bed),
+    // both folders exist and are writable, and no other process works in
+    // this run directory.
+    {
+        Scene probe;
+        configure(probe, c, p, g, st);
+        const double r_min = (0.5 - 0.12 / 2) * p.diameter;  // diameters d (1 +/- 0.12), case.hpp: prepare
+        const double m_min = c.density * 4.0 / 3 * M_PI * r_min * r_min * r_min;
+        tellin::enforce(tellin::assess_time_step(probe.law, probe.config.dt, r_min, m_min,
+                                                 probe.config.characteristic_speed, probe.config.safe_fraction),
+                        probe.config.allow_unsafe_dt);
+    }
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
     if (c.out.empty() || c.beds == run_config{}.beds) fs::create_directories("runs");  // the defaults live under runs/
     for (const auto& dir : {out, c.beds}) {
         const fs::path parent = fs::absolute(dir).parent_path();
         if (!fs::is_directory(parent)) fail("output directory '{}': its parent '{}' does not exist", dir, parent.string());
-        fs::create_directories(dir);
+        std::error_code ec;
+        fs::create_directories(dir, ec);
+        if (ec) throw tellin::io_error(fmt::format("cannot create '{}': {}", dir, ec.message()));
     }
-    const std::string friction_tag = Scene::pp_friction::has_friction ? fmt::format("mu{}", c.mu) : "mu0";
-    // Everything the prepared bed depends on (not the stroke, mass or period:
-    // the mass/period sweep reuses one bed per geometry and friction).
-    const std::string bed_key =
-        fmt::format("{}_S{}_{}_wmu{}_E{}_A{}_rho{}_rod{}_{}_seed{}", c.variant == "frictionless" ? "base" : c.variant,
-                    c.gap * 1e3, friction_tag, c.wall_mu, c.youngs, c.dissipation, c.density,
-                    c.variant == "rods" ? c.rod_diameter * 1e3 : 0.0, p.name, c.seed);
-    const std::string bed_path = c.beds + "/" + bed_key + ".h5";
-    const std::string run_ckpt = out + "/run.h5";
-    const std::string tag = "scallop/" + c.variant + "/" + bed_key;
+    tellin::app::require_writable_directory(out, "output directory");
+    tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
+    tellin::app::directory_lock lock(out, ".lock", tellin::app::directory_lock::mode::fail_if_held);
+    const run_paths paths(out);
+    const std::string tag = "scallop/" + c.variant;
+    if (c.fresh) set_aside(out, "--run.fresh");
 
     Scene s;
     configure(s, c, p, g, st);
-    double t_start = 0;
-    bool resumed = false;
-    const tellin::app::progress wall("total", 1, 1e30);
-    double prep_wall = 0;
-    if (c.resume && fs::exists(run_ckpt) && fs::exists(out + "/run_meta.toml")) {
-        tellin::io::read_checkpoint(s, run_ckpt, tag);
-        t_start = toml::parse_file(out + "/run_meta.toml")["t_start"].value_or(0.0);
-        resumed = true;
-        fmt::print("resuming from {} at t = {:.4f} s\n", run_ckpt, s.time - t_start);
-    } else if (fs::exists(bed_path)) {
-        tellin::io::read_checkpoint(s, bed_path, "bed/" + bed_key);
-        fmt::print("reusing prepared bed {}\n", bed_path);
-        t_start = s.time;
-    } else {
-        prepare(s, c, p, g);
-        tellin::io::write_checkpoint(s, bed_path, "bed/" + bed_key);
-        prep_wall = wall.elapsed();
-        fmt::print("prepared bed written to {} ({:.1f} s)\n", bed_path, prep_wall);
-        t_start = s.time;
-    }
-    const auto bed = measure_bed(s, g, p.diameter);
-    fmt::print("bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts)\n", s.particles.size(),
-               bed.phi, bed.coordination);
-    st->start = t_start;
     auto& body = std::get<0>(s.bodies);
-    body.free = true;
-    if (!resumed) std::ofstream(out + "/run_meta.toml") << fmt::format("t_start = {:.17g}\n", t_start);
-    if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
-    else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
-    const double dt = s.config.dt;
-    const std::uint64_t steps = std::uint64_t(std::llround(cycles * st->period / dt));
-    const std::uint64_t done0 = std::uint64_t(std::llround((s.time - t_start) / dt));
-    const std::uint64_t out_every = std::max<std::uint64_t>(1, std::uint64_t(c.output_interval * st->period / dt));
-
     std::vector<std::string> cols{"t", "theta_deg", "opening", "y", "ydot", "Fy_total"};
     for (auto& col : force_columns(body)) cols.push_back(col);
-    tellin::io::time_series ts(out + "/series.h5", cols, resumed ? std::optional<double>(s.time - t_start) : std::nullopt);
+    series_store series(cols);
+    run_record rec;
+    const double dt = s.config.dt;
+    const std::uint64_t steps = std::uint64_t(std::llround(cycles * st->period / dt));
+    const std::uint64_t out_every = std::max<std::uint64_t>(1, std::uint64_t(c.output_interval * st->period / dt));
+    const tellin::app::progress wall("total", 1, 1e30);
+    bool resumed = false;
+
+    // What an earlier run left here.
+    if (fs::exists(paths.checkpoint())) {
+        tellin::io::checkpoint_reader r(paths.checkpoint(), tag);  // verifies the checksum
+        run_record old;
+        try {
+            old.serialize(r);
+        } catch (const tellin::io_error& e) {
+            throw tellin::io_error(fmt::format("checkpoint '{}' holds no run record of this version ({}); use "
+                                               "--run.fresh true to start over",
+                                               paths.checkpoint(), e.what()));
+        }
+        if (old.identity_digest != id.digest) refuse_other_run(out, "checkpoint run.h5", old.identity, id.text);
+        tellin::io::read_checkpoint(s, r, series);
+        const std::uint64_t done = s.step_count - old.step_start;
+        const double cycles_done = double(done) * dt / st->period;
+        if (done > steps)
+            fail("'{}' already holds {:.3g} cycles; stroke.cycles = {} asks for fewer. Use a new --out directory or "
+                 "--run.fresh true",
+                 out, cycles_done, cycles);
+        if (old.build != tellin::build_description())
+            fmt::print("note: this run was written by another build ({}); continuing with {}\n", old.build,
+                       tellin::build_description());
+        const auto missing = missing_snapshot_cycles(old.manifest, want, cycles_done);
+        if (!missing.empty()) {
+            std::string list;
+            for (auto m : missing) list += fmt::format("{}{}", list.empty() ? "" : ", ", m);
+            set_aside(out, fmt::format("snapshots at [{}] deg are requested in cycle(s) {}, which this run has already "
+                                       "passed without them: rerunning from the prepared bed",
+                                       want.angles_text(), list));
+            s = Scene{};
+            configure(s, c, p, g, st);
+            series = series_store(cols);
+        } else {
+            rec = old;
+            rec.manifest = want;
+            resumed = true;
+            // A finished run's last row lies off the output grid when the
+            // steps are not a multiple of it; a longer run has no such row.
+            if (done < steps && done % out_every != 0 && series.rows() > 0 &&
+                std::uint64_t(std::llround(series.data[0].back() / dt)) == done)
+                series.truncate(series.rows() - 1);
+            if (const auto why = series.compare_file(paths.series()); !why.empty())
+                fmt::print("series.h5 does not match the checkpoint ({}): it is rewritten from the checkpoint's {} rows\n",
+                           why, series.rows());
+            if (done < steps)
+                fmt::print("resuming from {} at cycle {:.3f} of {}\n", paths.checkpoint(), cycles_done, cycles);
+            else
+                fmt::print("{} is finished ({} cycles); nothing to compute\n", out, cycles);
+        }
+    } else if (fs::exists(paths.record())) {
+        const std::string old = identity_in_record(paths.record());
+        if (old != id.text) refuse_other_run(out, "run.toml", old, id.text);
+        // The same run that stopped before its first checkpoint, or whose
+        // checkpoint was removed: start it again; keep anything else it made.
+        bool only_records = true;
+        for (const auto& f : run_outputs(out))
+            only_records = only_records && (f.filename() == "run.toml" || f.filename() == "config.toml");
+        if (only_records) fmt::print("{} holds this run's record but no checkpoint: starting it\n", out);
+        else set_aside(out, "this run's record but no checkpoint run.h5 (removed?)");
+    } else if (const auto foreign = run_outputs(out); !foreign.empty()) {
+        throw tellin::io_error(fmt::format("'{}' holds files that are not a run of this version ({}{}); use another "
+                                           "--out directory, or --run.fresh true to move them aside",
+                                           out, foreign.front().filename().string(), foreign.size() > 1 ? ", ..." : ""));
+    }
+    if (!resumed) {
+        // The record first: a run stopped before its first checkpoint leaves
+        // a directory that says whose it is.
+        write_run_record(paths, id, "preparing", 0, cycles);
+        rec = {};
+        rec.identity = id.text;
+        rec.identity_digest = id.digest;
+        rec.bed_key = id.bed_digest;
+        rec.manifest = want;
+        const bed_record bed = obtain_bed(s, c, p, g, id, rec.preparation_wall_s);
+        rec.phi0 = bed.phi0;
+        rec.coordination = bed.coordination;
+        rec.t_start = s.time;
+        rec.step_start = s.step_count;
+    }
+    rec.build = tellin::build_description();
+    tellin::io::write_text_atomic(paths.config(), id.config_toml);
+    fmt::print("bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
+               s.particles.size(), rec.phi0, rec.coordination);
+    const double t_start = rec.t_start;
+    st->start = t_start;
+    body.free = true;
+    if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
+    else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
+    const std::uint64_t done0 = s.step_count - rec.step_start;
+    auto cycles_done = [&] { return double(s.step_count - rec.step_start) * dt / st->period; };
+
     auto record = [&] {
         std::vector<double> row{s.time - t_start, st->theta(s.time) * 180 / M_PI, st->opening(s.time) ? 1.0 : 0.0,
                                 body.s, body.s_dot, body.axial_force};
         append_forces(body, row);
-        ts.append(row);
+        series.append(row);
     };
     if (!resumed) record();
 
-    std::vector<std::string> snapshot_files;
-    std::vector<double> snapshot_times;
     // Snapshots (and their contact forces) come from the last snapshot_cycles cycles.
-    auto snapshot_cycle = [&](double t) {
-        return !snapshot_angles.empty() && int(std::floor((t - t_start) / st->period)) >= cycles - c.snapshot_cycles;
-    };
+    auto snapshot_cycle = [&](double t) { return want.takes_snapshots_in(std::int64_t(std::floor((t - t_start) / st->period))); };
     auto maybe_snapshot = [&](double t_prev) {
         if (!snapshot_cycle(s.time)) return;
         const int cycle = int(std::floor((s.time - t_start) / st->period));
@@ -155,15 +246,25 @@ int run_case(const run_config& c, const preset& p) {
             if (!open_hit && !close_hit) continue;
             const std::string name = fmt::format("snap_c{}_{}_{:.0f}deg.h5", cycle, open_hit ? "opening" : "closing",
                                                  target * 180 / M_PI);
-            tellin::io::write_snapshot(s, out + "/" + name);
-            snapshot_files.push_back(out + "/" + name);
-            snapshot_times.push_back(s.time - t_start);
+            tellin::io::write_snapshot(s, paths.file(name));
+            rec.snapshot_files.push_back(name);
+            rec.snapshot_times.push_back(s.time - t_start);
         }
     };
 
     s.timers = {};
     tellin::app::progress bar(c.variant + "/" + p.name, steps);
+    const double stroke_wall_before = rec.stroke_wall_s;
     double last_ckpt = bar.elapsed();
+    // The checkpoint first, then series.h5 from the same rows: a process
+    // killed between the two leaves a series that the resume rewrites.
+    auto save = [&](const char* status) {
+        rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
+        tellin::io::write_checkpoint(s, paths.checkpoint(), tag, rec, series);
+        series.write(paths.series(), id.digest);
+        write_run_record(paths, id, status, cycles_done(), cycles);
+    };
+    if (!resumed) save("running");
     // Step by step where a snapshot may follow a step (the snapshot cycles)
     // and for the last step: those record pair forces (they cost ~5 %).
     // Between them the steps up to the next record run fused (scene::run:
@@ -189,22 +290,42 @@ int run_case(const run_config& c, const preset& p) {
         if (k % out_every == 0) record();
         if (n == 1) maybe_snapshot(t_prev);  // a fused run ends before any snapshot cycle
         bar.update(k, s.time - t_start, s.particles.size());
+        if (const int sig = tellin::app::interrupt_requested(); sig && k < steps) {
+            save("interrupted");
+            fmt::print("{}: checkpoint written at cycle {:.4f} of {} (step {} of {}); rerun the same command to "
+                       "continue\n",
+                       tellin::app::signal_name(sig), cycles_done(), cycles, k, steps);
+            return tellin::app::exit_code_for(sig);
+        }
         if (bar.elapsed() - last_ckpt > c.checkpoint_interval) {
-            ts.flush();
-            tellin::io::write_checkpoint(s, run_ckpt, tag);
+            save("running");
             last_ckpt = bar.elapsed();
         }
     }
     if (steps % out_every != 0 && done0 < steps) record();  // the last state, so that the last cycle is complete
-    const double stroke_wall = bar.elapsed();  // this session's stroke loop (after a resume: the remaining part)
-    const double simulated = double(steps - done0) * dt;
-    ts.flush();
-    tellin::io::write_checkpoint(s, run_ckpt, tag);
-    if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, out + "/final.h5");
-    else fmt::print("final.h5 kept: the stroke was already complete when this run resumed\n");  // no step ran
-    if (!snapshot_files.empty()) tellin::io::write_xdmf_series(snapshot_files, snapshot_times, out + "/snapshots.xdmf");
+    const double session_wall = bar.elapsed();
+    if (done0 < steps) {
+        save("finished");
+        if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, paths.file("final.h5"));
+    } else {
+        write_run_record(paths, id, "finished", cycles_done(), cycles);
+    }
+    if (!fs::exists(paths.file("final.h5")))
+        fmt::print("note: final.h5 is missing; the final step's contact forces are not in the checkpoint (rerun with "
+                   "--run.fresh true to make it again)\n");
+    std::vector<std::string> snap_paths;
+    std::vector<double> snap_times;
+    for (std::size_t k = 0; k < rec.snapshot_files.size(); ++k)
+        if (want.takes_snapshots_in(std::int64_t(std::floor(rec.snapshot_times[k] / st->period)))) {
+            snap_paths.push_back(paths.file(rec.snapshot_files[k]));
+            snap_times.push_back(rec.snapshot_times[k]);
+        }
+    if (!snap_paths.empty()) tellin::io::write_xdmf_series(snap_paths, snap_times, paths.file("snapshots.xdmf"));
+    if (s.removed_outside > 0)
+        fmt::print("warning: {} particles left the domain and were removed (see removed_outside in the summary)\n",
+                   s.removed_outside);
 
-    const auto dy = per_cycle_displacement(ts.column("t"), ts.column("y"), st->period, g.wing_length);
+    const auto dy = per_cycle_displacement(series.column("t"), series.column("y"), st->period, g.wing_length);
     double mean = 0, spread = 0;
     for (double v : dy) mean += v / dy.size();
     for (double v : dy) spread += (v - mean) * (v - mean) / std::max<std::size_t>(1, dy.size() - 1);
@@ -212,40 +333,58 @@ int run_case(const run_config& c, const preset& p) {
     std::string dy_list;
     for (double v : dy) dy_list += fmt::format("{}{:.6g}", dy_list.empty() ? "" : ", ", v);
     const double tc_over_t = c.mass / (c.ps_l * st->period * st->period);
+    const double session_steps = double(steps - done0);
+    const double stroke_wall = rec.stroke_wall_s;
+    auto split = [&](double t) { return session_wall > 0 && session_steps > 0 ? t / session_wall : 0.0; };
     std::string summary = fmt::format(
         "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\nmass = {}\n"
         "mu = {}\nTc_over_T = {:.4g}\nL_over_d = {:.4g}\nS_over_d = {:.4g}\nphi0 = {:.4f}\ncoordination = {:.4f}\n"
         "dy_over_L_per_cycle = [{}]\ndy_over_L_mean = {:.6g}\ndy_over_L_spread = {:.6g}\nfinal_y_over_L = {:.6g}\n"
         "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
-        "split_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\nsplit_neighbor = {:.4f}\n",
+        "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
+        "split_neighbor = {:.4f}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
+        "build = '{}'\ncomplete = true\n",
         c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.mass,
-        Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, bed.phi,
-        bed.coordination, dy_list, mean, spread, body.s / g.wing_length, wall.elapsed(), prep_wall, s.removed_outside,
-        omp_get_max_threads(), stroke_wall, simulated > 0 ? stroke_wall / simulated : 0.0,
-        steps > done0 ? 1e9 * stroke_wall / (double(steps - done0) * double(s.particles.size())) : 0.0,
-        s.timers.pairs / stroke_wall, (s.timers.boundaries - s.timers.bodies) / stroke_wall, s.timers.bodies / stroke_wall,
-        s.timers.integrate / stroke_wall, s.timers.neighbor / stroke_wall);
-    std::ofstream(out + "/summary.toml") << summary;
+        Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
+        rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
+        rec.preparation_wall_s, s.removed_outside, omp_get_max_threads(), stroke_wall,
+        stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(s.particles.size())) : 0.0,
+        steps - done0, split(s.timers.pairs), split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies),
+        split(s.timers.integrate), split(s.timers.neighbor), id.digest, id.bed_digest, tellin::io::state_digest(s),
+        series.digest(), tellin::build_description());
+    tellin::io::write_text_atomic(paths.summary(), summary);
     fmt::print("\n{}", summary);
-    fmt::print("time series: {}/series.h5, snapshot: {}/final.h5 (+ .xdmf for ParaView)\n", out, out);
+    fmt::print("time series: {}, snapshot: {}/final.h5 (+ .xdmf for ParaView), {:.1f} s this session\n", paths.series(), out,
+               wall.elapsed());
     return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+    std::setvbuf(stdout, nullptr, _IOLBF, 0);  // logs show each line as it happens
     run_config c;
     tellin::app::options opt("tellin-swimmer", "Scallop-like swimmer in a granular bed (Nazemi & Xiao, J. Fluid Mech.)");
     add_options(opt, c);
+    bool print_identity = false;
+    opt.cli().add_flag("--print-identity", print_identity,
+                       "print the run's identity (digest and keys) and its prepared bed's file, and exit");
     return tellin::app::guarded_main("tellin-swimmer", [&] {
+        tellin::app::install_interrupt_handlers();
         if (!opt.parse(argc, argv)) return 0;
         const preset p = find_preset(c.preset_name);
-        if (c.variant == "base") return run_case<base_swimmer>(c, p);
-        if (c.variant == "frictionless") return run_case<frictionless_swimmer>(c, p);
-        if (c.variant == "one_wing") return run_case<one_wing_swimmer>(c, p);
-        if (c.variant == "mid_body") return run_case<mid_body_swimmer>(c, p);
-        if (c.variant == "rods") return run_case<rod_swimmer>(c, p);
+        resolve_defaults(c, p);
+        const case_identity id = identify(opt);
+        if (print_identity) {
+            fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);
+            return 0;
+        }
+        if (c.variant == "base") return run_case<base_swimmer>(c, p, id);
+        if (c.variant == "frictionless") return run_case<frictionless_swimmer>(c, p, id);
+        if (c.variant == "one_wing") return run_case<one_wing_swimmer>(c, p, id);
+        if (c.variant == "mid_body") return run_case<mid_body_swimmer>(c, p, id);
+        if (c.variant == "rods") return run_case<rod_swimmer>(c, p, id);
         tellin::fail("unknown variant '{}' (valid: base, frictionless, one_wing, mid_body, rods)", c.variant);
     });
 }

@@ -77,6 +77,10 @@ TEST_CASE("tellin-probe: unknown flags and non-physical values exit with code 2,
         {"--mu -0.1", "mu = -0.1"},            {"--dt 0", "dt = 0"},            {"--dt -2e-6", "dt = -2e-06"},
         {"--law nope", "nope"},                {"--friction nope", "nope"},     {"--integrator nope", "nope"},
         {"--radius2 big", "big"},              {"--restitution 1.5", "restitution = 1.5"},
+        // issue 18: an overflowing speed and a step count that cannot be stored
+        {"--speed 1e308", "speed = 1e+308"},   {"--speed inf", "speed = inf"},
+        {"--steps-per-collision 1000000000", "steps-per-collision = 1000000000 is out of range"},
+        {"--dt 1e-15", "at most"},
     };
     for (auto [args, named] : bad) {
         const auto r = run_probe(args);

@@ -159,7 +159,7 @@ inline void write_fields(const coarse_fields& f, const std::string& h5_path, con
     const std::vector<hsize_t> vdims{hsize_t(g.n[2]), hsize_t(g.n[1]), hsize_t(g.n[0]), 3};
     io::detail::atomic_output out(h5_path);
     {
-        io::hdf5_file h = io::hdf5_file::create(out.temp_path());
+        io::hdf5_file h = io::hdf5_file::create_in_memory(out.temp_path());
         h.write_attribute("/", "format", std::string(fields_format_name));
         h.write_attribute("/", "frames", std::uint64_t(f.frames));
         h.write_attribute("/", "time", time);

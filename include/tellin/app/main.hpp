@@ -2,7 +2,9 @@
 // The one place where scenario executables turn tellin's errors into exit
 // codes: 2 for bad input (a value out of range, an unknown key, an unsafe
 // time step), 3 for files (an unreadable checkpoint), 1 for anything else,
-// each with "<program>: error: <message>" on stderr.
+// each with "<program>: error: <message>" on stderr; 128 + signal for a run
+// stopped by SIGTERM or SIGINT (app/interrupt.hpp).
+#include <tellin/app/interrupt.hpp>
 #include <tellin/core/error.hpp>
 
 #include <fmt/core.h>
@@ -16,6 +18,9 @@ template <class Body>
 int guarded_main(const char* program, Body&& body) noexcept {
     try {
         return body();
+    } catch (const interrupted& e) {
+        fmt::print(stderr, "{}: stopped: {}\n", program, e.what());
+        return exit_code_for(e.signal);
     } catch (const input_error& e) {
         fmt::print(stderr, "{}: error: {}\n", program, e.what());
         return 2;

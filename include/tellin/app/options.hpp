@@ -8,6 +8,16 @@
 // in the file, unknown flags and values out of range are errors that name
 // the key, the value and the limit; --print-config writes the effective
 // configuration as TOML (a config file that reproduces the run).
+//
+// Each key has a role, for run directories (scenarios/scallop/run_record.hpp):
+//   result       changes what the run computes: part of the run's identity
+//                (the default, so that a key nobody thought about is safe);
+//   extent       how far the run goes (the number of cycles): a finished
+//                run asked for more continues;
+//   output       what is written along the way (snapshot angles): checked
+//                against what a run directory already holds;
+//   operational  where and how (paths, checkpoint interval, threads): free to
+//                change between a run and its resume.
 #include <tellin/core/error.hpp>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +25,9 @@
 #include <toml++/toml.h>
 
 #include <cstdint>
+#include <functional>
+#include <initializer_list>
+#include <stdexcept>
 #include <limits>
 #include <map>
 #include <optional>
@@ -24,6 +37,8 @@
 #include <vector>
 
 namespace tellin::app {
+
+enum class key_role { result, extent, output, operational };
 
 class options {
 public:
@@ -108,6 +123,70 @@ public:
         return out;
     }
 
+    /// Give `keys` a role (see the header comment; result is the default).
+    options& role(key_role r, std::initializer_list<const char*> keys) {
+        for (const char* k : keys) {
+            auto it = entries_.find(k);
+            if (it == entries_.end()) throw std::logic_error(fmt::format("options::role: no key '{}'", k));
+            it->second.role = r;
+        }
+        return *this;
+    }
+
+    /// "key = value" lines, sorted by key, of every key with role `r`: the
+    /// canonical text whose digest is a run's identity. Numbers are written
+    /// in the shortest form that reads back to the same double.
+    [[nodiscard]] std::string canonical_text(key_role r) const {
+        std::string out;
+        for (const auto& [key, e] : entries_)
+            if (e.role == r) out += key + " = " + canonical_value(e) + "\n";
+        return out;
+    }
+
+    /// The current value of `key` in canonical form.
+    [[nodiscard]] std::string value_text(const std::string& key) const {
+        auto it = entries_.find(key);
+        if (it == entries_.end()) throw std::logic_error(fmt::format("options: no key '{}'", key));
+        return canonical_value(it->second);
+    }
+
+    /// True when `key` was given on the command line or in the config file.
+    [[nodiscard]] bool given(const std::string& key) const {
+        auto it = entries_.find(key);
+        return it != entries_.end() && (!it->second.flag_text.empty() || it->second.from_file);
+    }
+
+    /// Parse canonical_text() back into key -> value.
+    static std::map<std::string, std::string> parse_canonical(const std::string& text) {
+        std::map<std::string, std::string> m;
+        std::size_t pos = 0;
+        while (pos < text.size()) {
+            const std::size_t end = std::min(text.find('\n', pos), text.size());
+            const std::string line = text.substr(pos, end - pos);
+            const std::size_t eq = line.find(" = ");
+            if (eq != std::string::npos) m[line.substr(0, eq)] = line.substr(eq + 3);
+            pos = end + 1;
+        }
+        return m;
+    }
+
+    /// "a: 1 -> 2, b: (absent) -> 3" for the keys whose values differ.
+    static std::string describe_differences(const std::map<std::string, std::string>& before,
+                                            const std::map<std::string, std::string>& now) {
+        std::string out;
+        auto add = [&](const std::string& k, const std::string& a, const std::string& b) {
+            out += fmt::format("{}{} = {} there, {} now", out.empty() ? "" : "; ", k, a, b);
+        };
+        for (const auto& [k, v] : before) {
+            auto it = now.find(k);
+            if (it == now.end()) add(k, v, "(no such key)");
+            else if (it->second != v) add(k, v, it->second);
+        }
+        for (const auto& [k, v] : now)
+            if (!before.count(k)) add(k, "(no such key)", v);
+        return out;
+    }
+
     CLI::App& cli() { return cli_; }
 
 private:
@@ -115,6 +194,8 @@ private:
     struct entry {
         std::string key, help, flag_text;
         kind_t kind = kind_double;
+        key_role role = key_role::result;
+        bool from_file = false;
         double lo = 0, hi = 0;
         std::function<void(const value&)> set;
         std::function<value()> get;
@@ -128,6 +209,10 @@ private:
             else if constexpr (std::is_same_v<X, double>) return fmt::format("{}", x);
             else return std::to_string(x);
         }, v);
+    }
+    static std::string canonical_value(const entry& e) {
+        const std::string t = to_text(e.get());
+        return e.kind == kind_string ? toml_quote(t) : t;
     }
     static std::string toml_quote(const std::string& s) {
         std::ostringstream o;
@@ -191,6 +276,7 @@ private:
                 continue;
             }
             auto& e = it->second;
+            e.from_file = true;
             const std::string where = fmt::format("config file '{}', key {}", path, key);
             if (e.kind == kind_double && (node.is_floating_point() || node.is_integer()))
                 e.set(node.value<double>().value());

@@ -6,9 +6,15 @@
 // provides the two archives (HDF5 writer and reader) and the file protocol:
 //
 //   /                  attributes: format = "tellin-checkpoint",
-//                      format_version, scene (caller's tag), complete = 1
+//                      format_version, scene (caller's tag),
+//                      checksum = "xxh3-64:<hex>", complete = 1
 //   /time, /step, ...  scalar datasets   (ar.value(name, v))
 //   /particles/..., /list/..., /walls/<w>/...   arrays (ar.array(name, v))
+//   /text              string attributes (ar.text(name, s)): run records
+//
+// Besides the scene, a checkpoint may carry any number of "parts" (objects
+// with serialize(Archive&), e.g. a scenario's run record and its time
+// series), written after the scene and read back by the same call.
 //
 // Protocol, so that a crash never costs the last good checkpoint:
 //   - the file is written as `path.tmp` and renamed over `path` only when
@@ -16,13 +22,17 @@
 //   - the root attribute `complete` is written last, after all state: a file
 //     without it is refused even if it somehow got the final name;
 //   - `scene` holds a caller-chosen tag (e.g. the scenario name) so that a
-//     run refuses a checkpoint written by another scene type.
+//     run refuses a checkpoint written by another scene type;
+//   - `checksum` is the digest of every dataset and attribute (io/digest.hpp),
+//     computed from the written file before `complete` is set and verified
+//     before anything is read: a changed number anywhere is refused.
 //
 // Values keep their exact C++ type in the file (float64, uint64, int32, int8,
 // bool as uint8) and reads check the type strictly, so a restart reproduces
 // the original run bit for bit.
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
+#include <tellin/io/digest.hpp>
 #include <tellin/io/hdf5_file.hpp>
 
 #include <fmt/core.h>
@@ -39,7 +49,8 @@ namespace tellin::io {
 
 inline constexpr const char* checkpoint_format_name = "tellin-checkpoint";
 /// Bump when the layout changes incompatibly; readers refuse newer files.
-inline constexpr int checkpoint_format_version = 1;
+/// Version 2 added the checksum (version 1 files load unverified).
+inline constexpr int checkpoint_format_version = 2;
 
 namespace detail {
 template <class T>
@@ -54,9 +65,10 @@ inline constexpr bool checkpoint_element_v = std::is_same_v<T, double> || std::i
 /// Archive that writes a scene's state (Scene::serialize with loading() == false).
 class checkpoint_writer {
 public:
-    /// Create `path` (truncating it) and write the format header.
+    /// Create `path` (truncating it) and write the format header. The file is
+    /// built in memory and written by finish() (hdf5_file::create_in_memory).
     explicit checkpoint_writer(const std::string& path, const std::string& scene_tag = "")
-        : file_(hdf5_file::create(path)) {
+        : file_(hdf5_file::create_in_memory(path)) {
         file_.write_attribute("/", "format", std::string(checkpoint_format_name));
         file_.write_attribute("/", "format_version", checkpoint_format_version);
         file_.write_attribute("/", "scene", scene_tag);
@@ -77,8 +89,17 @@ public:
         file_.write(name, v);
     }
 
-    /// Mark the file complete (last write) and close it, reporting errors.
+    /// A short string (stored as an attribute of /text).
+    void text(const std::string& name, std::string& v) {
+        file_.require_group("text");
+        file_.write_attribute("text", name, v);
+    }
+
+    /// Store the checksum of everything written, mark the file complete
+    /// (last write) and close it, reporting errors.
     void finish() {
+        file_.flush();
+        file_.write_attribute("/", "checksum", content_digest(file_, {"checksum", "complete"}));
         file_.write_attribute("/", "complete", std::uint8_t(1));
         file_.close();
     }
@@ -115,6 +136,17 @@ public:
             throw io_error(fmt::format("checkpoint '{}' is incomplete (no 'complete' marker: its writer stopped "
                                        "before finishing)",
                                        path));
+        if (version_ >= 2) {
+            if (!file_.has_attribute("/", "checksum"))
+                throw io_error(fmt::format("checkpoint '{}' has no checksum attribute (format version {} requires one)",
+                                           path, version_));
+            const auto stored = file_.read_attribute<std::string>("/", "checksum");
+            const auto actual = content_digest(file_, {"checksum", "complete"});
+            if (stored != actual)
+                throw io_error(fmt::format("checkpoint '{}' is corrupt: its contents hash to {}, its checksum says {} "
+                                           "(a changed or damaged byte; the file is left as it is)",
+                                           path, actual, stored));
+        }
         tag_ = file_.read_attribute<std::string>("/", "scene");
         if (!expect_tag.empty() && tag_ != expect_tag)
             throw io_error(fmt::format("checkpoint '{}' was written by scene '{}', this run expects scene '{}'", path,
@@ -136,6 +168,15 @@ public:
         file_.read(name, v);
     }
 
+    void text(const std::string& name, std::string& v) {
+        if (!file_.exists("text") || !file_.has_attribute("text", name))
+            throw io_error(fmt::format("checkpoint '{}' has no text entry '{}'", path_, name));
+        v = file_.read_attribute<std::string>("text", name);
+    }
+    [[nodiscard]] bool has_text(const std::string& name) const {
+        return file_.exists("text") && file_.has_attribute("text", name);
+    }
+
     [[nodiscard]] const std::string& path() const { return path_; }
     [[nodiscard]] const std::string& scene_tag() const { return tag_; }
     [[nodiscard]] int format_version() const { return version_; }
@@ -148,17 +189,52 @@ private:
     int version_ = 0;
 };
 
+/// An archive that hashes what a writer would store (names, types, values),
+/// for a digest of a scene's whole dynamic state: positions, velocities,
+/// spins, contact histories, lists, walls and bodies. Two runs have the same
+/// state_digest exactly when their checkpoints would hold the same numbers.
+class digest_archive {
+public:
+    [[nodiscard]] bool loading() const { return false; }
+    template <class T>
+    void value(const std::string& name, T& v) {
+        static_assert(detail::checkpoint_scalar_v<T>, "checkpoint value: double, bool or a 32/64-bit integer");
+        d_.text(name).number(v);
+    }
+    template <class T>
+    void array(const std::string& name, std::vector<T>& v) {
+        static_assert(detail::checkpoint_element_v<T>,
+                      "checkpoint array: double, vec3, index_t, particle_id or std::int8_t elements");
+        d_.text(name).number(std::uint64_t(v.size())).bytes(v.data(), v.size() * sizeof(T));
+    }
+    void text(const std::string& name, std::string& v) { d_.text(name).text(v); }
+    [[nodiscard]] std::string hex() const { return d_.hex(); }
+
+private:
+    digest d_;
+};
+
+/// The digest of a scene's dynamic state (see digest_archive).
+template <class Scene>
+std::string state_digest(Scene& s) {
+    digest_archive a;
+    s.serialize(a);
+    return a.hex();
+}
+
 /// Write the state of `s` to `path`, atomically: `path.tmp` is written,
 /// synced and renamed over `path`; on any failure `path` is untouched and
 /// the temporary file removed. `scene_tag` is stored for read_checkpoint's
 /// expect_tag check. (Scene::serialize is non-const; saving does not change
 /// the state.)
-template <class Scene>
-void write_checkpoint(Scene& s, const std::string& path, const std::string& scene_tag = "") {
+/// Each of `parts` (serialize(Archive&)) is written after the scene.
+template <class Scene, class... Parts>
+void write_checkpoint(Scene& s, const std::string& path, const std::string& scene_tag = "", Parts&... parts) {
     detail::atomic_output out(path);
     {
         checkpoint_writer w(out.temp_path(), scene_tag);
         s.serialize(w);
+        (parts.serialize(w), ...);
         w.finish();
     }
     out.commit(/*durable=*/true);
@@ -171,12 +247,13 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
 /// a checkpoint, incomplete, of another scene tag (when `expect_tag` is not
 /// empty) or inconsistent with the scene. When Scene is copyable the load is
 /// all-or-nothing: on failure `s` is unchanged.
-template <class Scene>
-void read_checkpoint(Scene& s, const std::string& path, const std::string& expect_tag = "") {
-    checkpoint_reader r(path, expect_tag);
+template <class Scene, class... Parts>
+void read_checkpoint(Scene& s, checkpoint_reader& r, Parts&... parts) {
+    const std::string& path = r.path();
     auto load = [&](Scene& target) {
         try {
             target.serialize(r);
+            (parts.serialize(r), ...);
         } catch (const io_error& e) {
             // The reader's messages name the file; the scene's own checks
             // ("checkpoint has 5 walls, the scene 6") do not.
@@ -195,6 +272,14 @@ void read_checkpoint(Scene& s, const std::string& path, const std::string& expec
     } else {
         load(s);
     }
+}
+
+/// As above, opening (and verifying) `path` first; each of `parts` is read
+/// after the scene.
+template <class Scene, class... Parts>
+void read_checkpoint(Scene& s, const std::string& path, const std::string& expect_tag = "", Parts&... parts) {
+    checkpoint_reader r(path, expect_tag);
+    read_checkpoint(s, r, parts...);
 }
 
 }  // namespace tellin::io

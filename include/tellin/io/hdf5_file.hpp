@@ -111,6 +111,44 @@ inline std::string hdf5_reason() {
     return deepest;
 }
 
+}  // namespace detail
+}  // namespace tellin::io
+
+// HDF5's own metadata checksum (Jenkins' lookup3), exported by libhdf5 since
+// 1.8.7 but declared only in its private headers.
+extern "C" uint32_t H5_checksum_metadata(const void* data, size_t len, uint32_t initval);
+
+namespace tellin::io {
+namespace detail {
+
+/// H5Fget_file_image (HDF5 1.10) clears the "open for writing" flag in the
+/// image's version 2/3 superblock but keeps the checksum computed with the
+/// flag set, so the image would not open ("incorrect metadata checksum").
+/// Recompute it over the superblock (12 bytes + 4 addresses) as HDF5 does.
+inline void fix_superblock_checksum(std::vector<unsigned char>& image) {
+    if (image.size() < 12) return;
+    const int version = image[8];
+    if (version != 2 && version != 3) return;  // versions 0 and 1 have no checksum
+    const std::size_t covered = 12 + 4 * std::size_t(image[9]);
+    if (image.size() < covered + 4) return;
+    const std::uint32_t sum = H5_checksum_metadata(image.data(), covered, 0);
+    for (std::size_t k = 0; k < 4; ++k) image[covered + k] = static_cast<unsigned char>(sum >> (8 * k));  // little-endian
+}
+
+/// Write `n` bytes to `path` (created or truncated), every call checked: a
+/// full disk or an I/O error is an io_error naming the file and the reason.
+inline void write_file(const std::string& path, const void* data, std::size_t n) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (!f) throw io_error(fmt::format("cannot create '{}': {}", path, std::strerror(errno)));
+    const std::size_t written = std::fwrite(data, 1, n, f);
+    int err = written == n ? 0 : errno;
+    if (std::fflush(f) != 0 && err == 0) err = errno;
+    if (std::fclose(f) != 0 && err == 0) err = errno;
+    if (written != n || err != 0)
+        throw io_error(fmt::format("cannot write '{}' ({} of {} bytes written): {}", path, written, n,
+                                   std::strerror(err != 0 ? err : EIO)));
+}
+
 template <class T>
 inline constexpr bool is_h5_integer_v = std::is_integral_v<T> && !std::is_same_v<T, bool>;
 
@@ -178,6 +216,27 @@ public:
         return hdf5_file(path, h5_file_handle(id));
     }
 
+    /// Create a file that HDF5 builds in memory (the core driver, no backing
+    /// store) and that close() writes to `path` in one checked write. For
+    /// whole-file outputs (checkpoints, snapshots, series), always written
+    /// to a temporary file and renamed: HDF5 itself never writes to the
+    /// disk, so a full disk is one clear io_error. (When HDF5 1.10's own
+    /// writes fail, its file stays half-closed and the library crashes at
+    /// exit, in H5F__close_cb.) Until close(), nothing is on disk.
+    static hdf5_file create_in_memory(const std::string& path) {
+        detail::quiet_hdf5();
+        h5_handle fapl = access_plist(path);
+        H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
+        if (H5Pset_fapl_core(fapl.get(), std::size_t(1) << 20, /*backing_store=*/0) < 0)
+            throw io_error(fmt::format("cannot set up an in-memory HDF5 file for '{}'{}", path, reason_suffix()));
+        // The core driver needs a name; any name unique to this file will do.
+        const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+        if (id < 0) throw io_error(fmt::format("cannot create HDF5 file '{}'{}", path, reason_suffix()));
+        hdf5_file f(path, h5_file_handle(id));
+        f.in_memory_ = true;
+        return f;
+    }
+
     /// Open an existing file. Fails (io_error) if it is missing or is not a
     /// readable HDF5 file (e.g. truncated by a crash).
     static hdf5_file open(const std::string& path, open_mode mode = open_mode::read) {
@@ -213,9 +272,31 @@ public:
         if (H5Fflush(id(), H5F_SCOPE_GLOBAL) < 0) fail("cannot flush");
     }
     /// Close, reporting failures (the destructor closes silently). With the
-    /// strong close degree this also closes any object still open.
+    /// strong close degree this also closes any object still open. A file
+    /// made by create_in_memory is written to its path here.
     void close() {
-        if (file_.valid() && file_.reset() < 0) fail("cannot close (data may be incomplete)");
+        if (!file_.valid()) return;
+        if (in_memory_) {
+            std::vector<unsigned char> image;
+            if (H5Fflush(id(), H5F_SCOPE_GLOBAL) >= 0) {
+                const ssize_t n = H5Fget_file_image(id(), nullptr, 0);
+                if (n > 0) {
+                    image.resize(std::size_t(n));
+                    if (H5Fget_file_image(id(), image.data(), image.size()) != n) image.clear();
+                }
+            }
+            file_.reset();  // in memory: cannot fail for want of disk
+            if (image.empty()) throw io_error(fmt::format("HDF5 file '{}': cannot build its image in memory", path_));
+            detail::fix_superblock_checksum(image);
+            detail::write_file(path_, image.data(), image.size());
+            // The image must open as a file: a check of the above, and of
+            // what reached the disk.
+            detail::quiet_hdf5();
+            h5_handle check = h5_file_handle(H5Fopen(path_.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+            if (!check) fail("the file written from its in-memory image does not open");
+            return;
+        }
+        if (file_.reset() < 0) fail("cannot close (data may be incomplete)");
     }
 
     // ---- structure -----------------------------------------------------
@@ -551,6 +632,7 @@ private:
 
     std::string path_;
     h5_handle file_;
+    bool in_memory_ = false;
 };
 
 namespace detail {

@@ -31,6 +31,7 @@
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 #include <tellin/io/hdf5_file.hpp>
+#include <tellin/io/text_file.hpp>
 
 #include <fmt/core.h>
 
@@ -176,15 +177,7 @@ inline std::string xdmf_document(const std::string& body) {
 }
 
 inline void write_text_atomically(const std::string& path, const std::string& text) {
-    atomic_output out(path);
-    {
-        std::ofstream f(out.temp_path(), std::ios::binary | std::ios::trunc);
-        if (!f) throw io_error(fmt::format("cannot create '{}'", out.temp_path()));
-        f << text;
-        f.close();
-        if (!f) throw io_error(fmt::format("cannot write '{}' (disk full?)", out.temp_path()));
-    }
-    out.commit(/*durable=*/false);
+    write_text_atomic(path, text, /*durable=*/false);
 }
 
 }  // namespace detail
@@ -246,7 +239,7 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
 
     detail::atomic_output out(h5_path);
     {
-        hdf5_file f = hdf5_file::create(out.temp_path());
+        hdf5_file f = hdf5_file::create_in_memory(out.temp_path());
         f.write_attribute("/", "format", std::string(snapshot_format_name));
         f.write_attribute("/", "format_version", snapshot_format_version);
         f.write_scalar("time", double(s.time));

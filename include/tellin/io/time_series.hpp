@@ -39,13 +39,16 @@ public:
     /// be a time series with exactly these columns (in this order). With
     /// `resume_from_time`, rows from the first one whose column 0 exceeds it
     /// are dropped (restart from a checkpoint at that time).
+    /// `in_memory`: a new file is built in memory and written whole by
+    /// close() (hdf5_file::create_in_memory), for a series written at once.
     time_series(const std::string& path, std::vector<std::string> columns,
-                std::optional<double> resume_from_time = std::nullopt, std::size_t buffer_rows = 1024)
+                std::optional<double> resume_from_time = std::nullopt, std::size_t buffer_rows = 1024,
+                bool in_memory = false)
         : columns_(std::move(columns)), buffer_rows_(std::max<std::size_t>(buffer_rows, 1)) {
         check_columns(path);
         std::error_code ec;
         if (std::filesystem::exists(path, ec)) open_existing(path);
-        else create_new(path);
+        else create_new(path, in_memory);
         buffer_.assign(columns_.size(), {});
         if (resume_from_time) truncate_after(*resume_from_time);
     }
@@ -122,6 +125,8 @@ public:
     [[nodiscard]] std::size_t rows() const { return stored_ + (buffer_.empty() ? 0 : buffer_[0].size()); }
     [[nodiscard]] const std::vector<std::string>& columns() const { return columns_; }
     [[nodiscard]] const std::string& path() const { return file_.path(); }
+    /// The file, for attributes of the caller's.
+    [[nodiscard]] hdf5_file& file() { return file_; }
 
 private:
     void check_columns(const std::string& path) const {
@@ -140,8 +145,8 @@ private:
         return s;
     }
 
-    void create_new(const std::string& path) {
-        file_ = hdf5_file::create(path);
+    void create_new(const std::string& path, bool in_memory) {
+        file_ = in_memory ? hdf5_file::create_in_memory(path) : hdf5_file::create(path);
         file_.write_attribute("/", "format", std::string(time_series_format_name));
         file_.write_string_list_attribute("/", "columns", columns_);
         // Extendable 1-D datasets must be chunked; 1024 doubles (8 KiB) per

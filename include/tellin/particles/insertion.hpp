@@ -26,6 +26,11 @@ template <class Store, class Accept>
 insertion_report insert_random(Store& store, polydisperse_spheres& gen, const aabb& region, std::size_t count,
                                Accept&& accept, const vec3& velocity = vec3::Zero(), int attempts = 200) {
     if (!((region.hi.array() > region.lo.array()).all())) fail("insertion region must have hi > lo in every direction");
+    // A sphere is placed with its centre at least r inside every face.
+    const vec3 extent = region.extent();
+    if (!((extent.array() >= 2 * gen.max_radius()).all()))
+        fail("insertion region of {} x {} x {} m cannot hold a sphere of diameter up to {} m (the generator's largest)",
+             extent.x(), extent.y(), extent.z(), 2 * gen.max_radius());
     const real cell = 2 * gen.max_radius();
     auto key = [&](const vec3& p) {
         const auto c = ((p - region.lo) / cell).array().floor().template cast<std::int64_t>();

@@ -93,6 +93,10 @@ public:
         real dt = 1e-5;                   // s
         real skin = 0.1e-3;               // m, Verlet skin
         aabb domain{vec3::Constant(-1), vec3::Constant(1)};  // particles leaving it are removed and counted
+        // what a particle leaving the domain does: removed and counted in
+        // removed_outside, with a warning on stderr (warn), silently (count),
+        // or the step throws naming it (fail)
+        enum class outside_policy { warn, count, fail } on_leaving_domain = outside_policy::warn;
         bool sort_on_rebuild = true;      // spatial (Morton-order) sort at each rebuild
         real safe_fraction = 0.1;         // of the collision time, see contact/time_step.hpp
         bool allow_unsafe_dt = false;
@@ -135,6 +139,10 @@ public:
     /// Check the time step, build the lists and evaluate the first forces.
     /// Called by step() if needed; call it again after adding particles.
     void initialize() {
+        if (!((config.domain.hi.array() > config.domain.lo.array()).all()))
+            fail("config.domain: lo = ({}, {}, {}) m must be below hi = ({}, {}, {}) m in every direction",
+                 config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
+                 config.domain.hi.y(), config.domain.hi.z());
         enforce(time_step(), config.allow_unsafe_dt);
         place_boundaries();
         rebuild();
@@ -750,6 +758,28 @@ private:
 
     void rebuild() { rebuild_from(save_histories()); }
 
+    // Say which particles are about to be removed for leaving the domain
+    // (config.on_leaving_domain), before their indices change.
+    void report_leaving_domain() const {
+        using policy = typename settings::outside_policy;
+        if (config.on_leaving_domain == policy::count) return;
+        const auto& P = particles;
+        std::size_t n = 0;
+        std::string first;
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            if (!config.domain.contains(P.x[i]) && n++ < 3)
+                first += fmt::format("{}id {} at ({:.4g}, {:.4g}, {:.4g}) m", first.empty() ? "" : ", ", P.id[i],
+                                     P.x[i].x(), P.x[i].y(), P.x[i].z());
+        if (n == 0) return;
+        const std::string what = fmt::format("{} particle(s) left the domain [({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, "
+                                             "{:.4g})] m at step {} (t = {} s): {}{}",
+                                             n, config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(),
+                                             config.domain.hi.x(), config.domain.hi.y(), config.domain.hi.z(),
+                                             step_count, time, first, n > 3 ? ", ..." : "");
+        if (config.on_leaving_domain == policy::fail) throw error(what);
+        fmt::print(stderr, "tellin: warning: {}; removed ({} removed so far)\n", what, removed_outside + n);
+    }
+
     void rebuild_from(const saved_histories& saved) {
         packed_current_ = packed_state_ = false;  // particles are reordered and removed below
         auto& P = particles;
@@ -758,6 +788,7 @@ private:
                 throw error(fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
                                         "the time step is too large for this contact stiffness or speed",
                                         P.id[i], step_count, time));
+        report_leaving_domain();
         removed_outside += P.remove_if([&](std::size_t i) { return !config.domain.contains(P.x[i]); });
         real r_max = 0;
         for (auto r : P.radius) r_max = std::max(r_max, r);

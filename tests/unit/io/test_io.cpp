@@ -5,6 +5,8 @@
 #include <tellin/boundary/plane.hpp>
 #include <tellin/core/random.hpp>
 #include <tellin/io/checkpoint.hpp>
+#include <tellin/io/digest.hpp>
+#include <tellin/io/text_file.hpp>
 #include <tellin/io/hdf5_file.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/io/time_series.hpp>
@@ -243,7 +245,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         frictional_scene t = configured_scene();
         CHECK(message_of([&] { io::read_checkpoint(t, p); }).find("not a tellin checkpoint") != std::string::npos);
     }
-    SUBCASE("a missing dataset is named") {
+    SUBCASE("a removed dataset: the checksum no longer matches") {
         const std::string p = dir.file("holed.h5");
         fs::copy_file(good, p);
         {
@@ -253,8 +255,70 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         frictional_scene t = configured_scene();
         const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
+        CHECK(msg.find("corrupt") != std::string::npos);
+        CHECK(t.particles.local_count() == 0);
+    }
+    SUBCASE("a missing dataset is named (checksum made to match: a writer that left it out)") {
+        const std::string p = dir.file("holed2.h5");
+        fs::copy_file(good, p);
+        {
+            auto f = io::hdf5_file::open(p, io::open_mode::read_write);
+            REQUIRE(H5Ldelete(f.id(), "list/history", H5P_DEFAULT) >= 0);
+            f.write_attribute("/", "checksum", io::content_digest(f, {"checksum", "complete"}));
+        }
+        frictional_scene t = configured_scene();
+        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("list/history") != std::string::npos);
         CHECK(t.particles.local_count() == 0);  // all-or-nothing load
+    }
+    SUBCASE("one changed number in a dataset is detected") {
+        const std::string p = dir.file("flipped.h5");
+        fs::copy_file(good, p);
+        {
+            auto f = io::hdf5_file::open(p, io::open_mode::read_write);
+            auto v = f.read<vec3>("particles/velocity");
+            REQUIRE(v.size() > 3);
+            v[3].x() = std::nextafter(v[3].x(), 1.0);  // one ulp
+            f.write("particles/velocity", v);
+        }
+        frictional_scene t = configured_scene();
+        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        CHECK(msg.find("corrupt") != std::string::npos);
+        CHECK(t.particles.local_count() == 0);
+    }
+    SUBCASE("flipped bytes anywhere in the file are refused, never loaded") {
+        // Raw bit flips at seeded offsets: HDF5's metadata checksums, the
+        // content checksum or a read error catch every one.
+        const auto size = fs::file_size(good);
+        rng g(20261217);
+        for (int trial = 0; trial < 24; ++trial) {
+            const std::string p = dir.file("bits.h5");
+            fs::remove(p);
+            fs::copy_file(good, p);
+            const auto at = std::uint64_t(g.uniform(0, double(size)));
+            {
+                std::fstream f(p, std::ios::in | std::ios::out | std::ios::binary);
+                f.seekg(std::streamoff(at));
+                char c = 0;
+                f.get(c);
+                c = char(c ^ (1 << (trial % 8)));
+                f.seekp(std::streamoff(at));
+                f.put(c);
+            }
+            frictional_scene t = configured_scene();
+            bool refused = false;
+            try {
+                io::read_checkpoint(t, p, "drop-test");
+                // A flip in unused bytes (padding, free space) changes no
+                // content: then the loaded state must be the original.
+                CHECK(io::state_digest(t) == io::state_digest(s));
+            } catch (const io_error&) {
+                refused = true;
+            }
+            INFO("byte ", at, " of ", size, " refused: ", refused);
+            CHECK((refused || io::state_digest(t) == io::state_digest(s)));
+        }
     }
     SUBCASE("a scene with other walls: refused, the scene left as it was") {
         frictional_scene t = configured_scene(/*closed_top=*/true);
@@ -473,4 +537,38 @@ TEST_CASE("time_series: append, reopen to append, refuse other columns, truncate
         t << std::ifstream(other).rdbuf();
         CHECK(t.str() == "notes");
     }
+}
+
+TEST_CASE("digest: content digests are stable and see every change") {
+    CHECK(io::digest_of_text("contact.mu = 0.4\n") == io::digest_of_text("contact.mu = 0.4\n"));
+    CHECK(io::digest_of_text("contact.mu = 0.4\n") != io::digest_of_text("contact.mu = 0.40000000000000002\n"));
+    // XXH3-64 of the empty input plus terminator is a fixed value: a change
+    // of library or seed would change every stored checksum.
+    CHECK(io::digest().hex() == "xxh3-64:2d06800538d394c2");  // XXH3_64bits("") from the xxHash spec
+    temp_dir dir("digest");
+    frictional_scene s = dropped_scene();
+    s.run(20);
+    const std::string a = dir.file("a.h5"), b = dir.file("b.h5");
+    io::write_checkpoint(s, a, "t");
+    io::write_checkpoint(s, b, "t");
+    auto fa = io::hdf5_file::open(a), fb = io::hdf5_file::open(b);
+    CHECK(fa.read_attribute<std::string>("/", "checksum") == fb.read_attribute<std::string>("/", "checksum"));
+    frictional_scene t = configured_scene();
+    io::read_checkpoint(t, a, "t");
+    CHECK(io::state_digest(t) == io::state_digest(s));
+    t.run(1);
+    CHECK(io::state_digest(t) != io::state_digest(s));
+}
+
+TEST_CASE("write_text_atomic: whole file or the old one") {
+    temp_dir dir("text");
+    const std::string p = dir.file("summary.toml");
+    io::write_text_atomic(p, "a = 1\n");
+    CHECK(io::read_text_file(p) == "a = 1\n");
+    io::write_text_atomic(p, "a = 2\ncomplete = true\n");
+    CHECK(io::read_text_file(p) == "a = 2\ncomplete = true\n");
+    CHECK_FALSE(fs::exists(p + ".tmp"));
+    const std::string msg = message_of([&] { io::write_text_atomic(dir.file("missing/x.toml"), "x"); });
+    CHECK(msg.find("missing/x.toml") != std::string::npos);
+    CHECK(io::read_text_file(p) == "a = 2\ncomplete = true\n");
 }

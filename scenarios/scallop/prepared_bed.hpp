@@ -1,0 +1,79 @@
+#pragma once
+// Prepared beds, shared by every case whose bed-shaping parameters are the
+// same: <beds>/<variant>_<preset>_<digest>.h5, the digest of the canonical
+// text of those parameters (run_directory.hpp: identify), beside a .toml
+// that lists them. The bed's packing fraction and coordination number are
+// measured once, when it is prepared, and kept in it. A bed is prepared under
+// an flock on <name>.lock: a second case asking for it waits and then reads
+// it. Beds are checkpoints, so their checksum is verified on load.
+#include <tellin/app/directory_lock.hpp>
+#include <tellin/app/progress.hpp>
+#include <tellin/io/checkpoint.hpp>
+#include <tellin/io/text_file.hpp>
+
+#include <filesystem>
+#include <string>
+
+#include "scallop/case.hpp"
+#include "scallop/run_directory.hpp"
+
+namespace scallop {
+
+/// Everything a prepared bed keeps besides the scene: the parameters that
+/// shaped it and its packing fraction and coordination number, measured once,
+/// when it was prepared.
+struct bed_record {
+    std::string parameters;
+    double phi0 = 0, coordination = 0;
+    template <class Archive>
+    void serialize(Archive& ar) {
+        ar.text("bed_parameters", parameters);
+        ar.value("bed/phi0", phi0);
+        ar.value("bed/coordination", coordination);
+    }
+};
+
+/// The prepared bed of this case in `s`: read from the beds folder, or
+/// prepared and written there. A bed being prepared by another process is
+/// waited for (its lock), not prepared twice.
+/// <beds>/<variant>_<preset>_<digest of the bed-shaping keys>, without ".h5".
+inline std::string bed_stem(const run_config& c, const preset& p, const case_identity& id) {
+    return fmt::format("{}_{}_{}", c.variant, p.name, id.bed_digest.substr(id.bed_digest.find(':') + 1));
+}
+inline std::string bed_path(const run_config& c, const preset& p, const case_identity& id) {
+    return c.beds + "/" + bed_stem(c, p, id) + ".h5";
+}
+
+template <class Scene>
+bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geometry& g, const case_identity& id,
+                      double& preparation_wall) {
+    const std::string name = bed_stem(c, p, id);
+    const std::string path = bed_path(c, p, id), tag = "bed/" + c.variant;
+    tellin::app::directory_lock lock(c.beds, name + ".lock", tellin::app::directory_lock::mode::wait, [&] {
+        fmt::print("waiting for bed {}: another process is preparing it\n", path);
+        std::fflush(stdout);
+    });
+    bed_record bed;
+    if (fs::exists(path)) {
+        tellin::io::read_checkpoint(s, path, tag, bed);
+        if (bed.parameters != id.bed_text)
+            throw tellin::io_error(fmt::format("prepared bed '{}' was made with other parameters than its name says; "
+                                               "delete it to prepare it again",
+                                               path));
+        fmt::print("reusing prepared bed {}\n", path);
+        return bed;
+    }
+    const tellin::app::progress wall("prepare", 1, 1e30);
+    prepare(s, c, p, g);
+    const auto stats = measure_bed(s, g, p.diameter);
+    bed = {id.bed_text, stats.phi, stats.coordination};
+    tellin::io::write_checkpoint(s, path, tag, bed);
+    tellin::io::write_text_atomic(c.beds + "/" + name + ".toml",
+                                  fmt::format("# prepared bed {}.h5\nphi0 = {}\ncoordination = {}\nparameters = '''\n{}'''\n",
+                                              name, bed.phi0, bed.coordination, bed.parameters));
+    preparation_wall = wall.elapsed();
+    fmt::print("prepared bed written to {} ({:.1f} s)\n", path, preparation_wall);
+    return bed;
+}
+
+}  // namespace scallop
