@@ -106,7 +106,7 @@ for kv in "contact.poisson_ratio 0.3" "run.dt 3e-5" "run.ke_threshold 2e-5" "con
 done
 for kv in "swimmer.mass 1e-3" "stroke.period 0.3" "stroke.theta_o 70" "stroke.cycles 4" "output.snapshot_angles 30"; do
     b=$(run --print-identity --${kv% *} "${kv#* }" | grep '^bed = ')
-    [ "$b" = "$base_bed" ] && ok "bed key: --$kv shares the bed" || bad "bed key: --$kv: $b vs $base_bed"
+    [ -n "$b" ] && [ "$b" = "$base_bed" ] && ok "bed key: --$kv shares the bed" || bad "bed key: --$kv: '$b' vs '$base_bed'"
 done
 # a corrupted bed is refused, never used
 cp -r beds beds_flip
@@ -138,6 +138,10 @@ for trial in 1 2 3; do
     else bad "SIGTERM trial $trial: exit $rc (the run should still have been going) $(tail -2 term$trial.log)"; fi
     run --out term$trial --stroke.cycles 4 > term$trial.resume.log 2>&1 || bad "resume after SIGTERM $trial: $(tail -2 term$trial.resume.log)"
     same_as "  SIGTERM trial $trial resumed" term$trial ref4
+    [ "$(key coordination term$trial/summary.toml) $(key phi0 term$trial/summary.toml)" = \
+      "$(key coordination ref4/summary.toml) $(key phi0 ref4/summary.toml)" ] \
+        && ok "  phi0 and Z of the resumed run are the prepared bed's: $(key coordination ref4/summary.toml)" \
+        || bad "  resumed run reports $(key coordination term$trial/summary.toml), the bed $(key coordination ref4/summary.toml)"
 done
 rm -rf int1; signal_run int1 int1/run.h5 INT --run.checkpoint_interval 1000 --stroke.cycles 4
 [ $rc -eq 130 ] && ok "SIGINT (Ctrl-C): checkpoint, exit 130" || bad "SIGINT: exit $rc"
@@ -150,7 +154,6 @@ for trial in 1 2; do  # during the bed preparation: abandoned, nothing half-writ
     sleep "0.$((RANDOM % 50 + 5))"; kill -TERM $pid; wait $pid; rc=$?
     if [ $rc -eq 143 ] && ! ls beds_prep$trial/*.h5 >/dev/null 2>&1 && grep -q "bed preparation" prep$trial.log; then
         ok "SIGTERM during bed preparation $trial: exit 143, no bed kept"
-    elif [ $rc -eq 143 ] || [ $rc -eq 0 ]; then ok "SIGTERM during preparation $trial came after it (exit $rc)"
     else bad "SIGTERM during preparation $trial: exit $rc $(tail -2 prep$trial.log)"; fi
     "$exe" --preset ci --beds beds_prep$trial --out prep$trial > prep$trial.resume.log 2>&1
     same_as "  rerun after the interrupted preparation $trial" prep$trial ref1
@@ -223,6 +226,10 @@ EOF
         && ok "series.h5 deleted before a resume: said so, rewritten from the checkpoint" || bad "missing series: rc $rc $(tail -2 tseries.log)"
     same_as "  and the result is the uninterrupted one" tcut ref1
 else bad "could not interrupt tcut (rc $rc)"; fi
+mkdir -p foreign; echo "my notes" > foreign/notes.txt; cp foreign/notes.txt notes.keep
+run --out foreign > foreign.log 2>&1; rc=$?
+expect_rc "an --out folder holding files that are not a run" 3 "holds files that are not a run.*notes.txt" foreign.log $rc
+cmp -s notes.keep foreign/notes.txt && ok "  and they are left as they were" || bad "  foreign files were touched"
 mkdir -p mal; echo 'status = "running' > mal/run.toml
 run --out mal > mal.log 2>&1; rc=$?
 expect_rc "a malformed run.toml" 3 "mal/run.toml' is malformed.*line 1" mal.log $rc
