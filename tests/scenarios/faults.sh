@@ -203,11 +203,11 @@ expect_rc "a second process on a busy run directory" 3 "in use by another proces
 wait $pid; same_as "  the first process was not disturbed" busy ref2
 
 # --- damaged files --------------------------------------------------------
-rm -rf tcut; signal_run tcut tcut/run.h5 TERM --run.checkpoint_interval 1000
+rm -rf tcut; signal_run tcut tcut/run.h5 TERM --run.checkpoint_interval 1000 --stroke.cycles 4
 if [ -f tcut/run.h5 ] && ! complete tcut; then
     cp tcut/run.h5 tcut.keep
     truncate -s $(( $(stat -c %s tcut/run.h5) / 2 )) tcut/run.h5; cp tcut/run.h5 tcut.half
-    run --out tcut > tcut.log 2>&1; rc=$?
+    run --out tcut --stroke.cycles 4 > tcut.log 2>&1; rc=$?
     expect_rc "a checkpoint cut in half" 3 "cannot be read\|truncated" tcut.log $rc
     cmp -s tcut.half tcut/run.h5 && ok "  the damaged checkpoint is left as it was" || bad "  the damaged checkpoint was modified"
     cp tcut.keep tcut/run.h5
@@ -217,14 +217,14 @@ with h5py.File(sys.argv[1], "r+") as f:
     v = f["particles/velocity"][...]; v[3, 0] = v[3, 0] * (1 + 1e-12); f["particles/velocity"][...] = v
     t = f["time"][()]; f["time"][()] = t + 1e-9
 EOF
-    run --out tcut > tflip.log 2>&1; rc=$?
+    run --out tcut --stroke.cycles 4 > tflip.log 2>&1; rc=$?
     expect_rc "two changed numbers in a checkpoint" 3 "corrupt" tflip.log $rc
     cp tcut.keep tcut/run.h5
     rm tcut/series.h5
-    run --out tcut > tseries.log 2>&1; rc=$?
+    run --out tcut --stroke.cycles 4 > tseries.log 2>&1; rc=$?
     [ $rc -eq 0 ] && grep -q "series.h5 does not match the checkpoint (it is missing)" tseries.log \
         && ok "series.h5 deleted before a resume: said so, rewritten from the checkpoint" || bad "missing series: rc $rc $(tail -2 tseries.log)"
-    same_as "  and the result is the uninterrupted one" tcut ref1
+    same_as "  and the result is the uninterrupted one" tcut ref4
 else bad "could not interrupt tcut (rc $rc)"; fi
 mkdir -p foreign; echo "my notes" > foreign/notes.txt; cp foreign/notes.txt notes.keep
 run --out foreign > foreign.log 2>&1; rc=$?
