@@ -8,4 +8,4 @@ scripts/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DTELLIN_BUILD_TESTS=OFF
 cmake --build build -j"$(nproc)" --target tellin-swimmer
 ./build/scenarios/tellin-swimmer --preset tiny --out runs/base_tiny "$@"
-/usr/bin/python3 examples/fig2a/plot_fig2a.py runs/base_tiny --out runs/base_tiny/fig2a.png
+/usr/bin/python3 examples/fig02_trajectories/plot_fig2a.py runs/base_tiny --out runs/base_tiny/fig2a.png

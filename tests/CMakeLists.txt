@@ -57,6 +57,11 @@ if(TELLIN_BUILD_SCENARIOS)
   add_test(NAME swimmer_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/faults.sh $<TARGET_FILE:tellin-swimmer>
                                        ${PROJECT_SOURCE_DIR}/scenarios/scallop/sweep.py)
 endif()
+if(TELLIN_BUILD_SCENARIOS AND TELLIN_BUILD_EXAMPLES)
+  # The figure pipeline at the ci preset (issue 19), with checks that bite.
+  add_test(NAME figures_ci COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures/figures_ci.sh ${PROJECT_SOURCE_DIR}
+                                   ${PROJECT_BINARY_DIR} $<TARGET_FILE:tellin-swimmer>)
+endif()
 if(TELLIN_BUILD_SCENARIOS)
   add_test(NAME bench_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bench_bad_input.sh $<TARGET_FILE:tellin-bench>)
 endif()

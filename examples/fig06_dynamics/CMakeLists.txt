@@ -1,0 +1,2 @@
+add_executable(fig06_reversal fig06_reversal.cpp)
+target_link_libraries(fig06_reversal PRIVATE tellin::app tellin_project_flags)

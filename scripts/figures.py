@@ -1,0 +1,236 @@
+#!/usr/bin/env python3
+"""The paper's figures from tellin-swimmer runs (scripts/figures.sh calls this).
+
+Each figure is a folder examples/figNN_<name>/ with a figure.py that declares
+  NUMBER, TITLE
+  cases(ctx)      -> [(case_name, [tellin-swimmer arguments])]
+  make(ctx, runs) -> rows for values.csv; writes figNN.png/.pdf/.csv via ctx
+Cases are run once each (a case several figures share runs once), as
+tellin-swimmer run directories under --root: a finished case reports itself
+finished, an interrupted one resumes, one with other parameters is refused
+(issue 18). A case counts as done only with a complete summary whose identity
+digest is the one its process printed.
+
+values.csv columns: figure,quantity,preset,ours,stderr,paper,unit,note. Means
+over cycles leave the first cycle out (it starts from the static bed) and
+report the standard error over the remaining cycles; the first cycle's value
+is in the figure's CSV.
+"""
+import argparse
+import importlib.util
+import math
+import os
+import re
+import subprocess
+import sys
+import time
+import tomllib
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+L = 15e-3  # wing length (m), paper table 1
+
+
+def figure_modules():
+    mods = {}
+    ex = os.path.join(ROOT, "examples")
+    for d in sorted(os.listdir(ex)):
+        path = os.path.join(ex, d, "figure.py")
+        if re.match(r"fig\d\d_", d) and os.path.exists(path):
+            spec = importlib.util.spec_from_file_location(d, path)
+            m = importlib.util.module_from_spec(spec)
+            spec.loader.exec_module(m)
+            mods[m.NUMBER] = m
+    return mods
+
+
+def complete_summary(path):
+    try:
+        with open(path, "rb") as f:
+            m = tomllib.load(f)
+    except (OSError, tomllib.TOMLDecodeError):
+        return None
+    return m if m.get("complete") is True and "identity_digest" in m else None
+
+
+def mean_stderr(values, skip_first=True):
+    """Mean and standard error of the cycles after the first (all if only one)."""
+    v = list(values[1:]) if skip_first and len(values) > 1 else list(values)
+    if not v:
+        return float("nan"), float("nan")
+    m = sum(v) / len(v)
+    if len(v) < 2:
+        return m, float("nan")
+    s = math.sqrt(sum((x - m) ** 2 for x in v) / (len(v) - 1))
+    return m, s / math.sqrt(len(v))
+
+
+class Run:
+    """One finished case: its summary and its series columns."""
+
+    def __init__(self, name, out):
+        self.name, self.dir = name, out
+        self.summary = complete_summary(os.path.join(out, "summary.toml"))
+        self._series = None
+
+    @property
+    def identity(self):
+        return self.summary["identity_digest"]
+
+    def series(self):
+        if self._series is None:
+            import h5py
+            import numpy as np
+            with h5py.File(os.path.join(self.dir, "series.h5"), "r") as h:
+                self._series = {k: np.asarray(h[k]) for k in h.keys()}
+        return self._series
+
+
+class Context:
+    def __init__(self, a):
+        self.preset = a.preset
+        self.cycles = a.cycles
+        self.root = a.root or os.path.join(ROOT, "runs", f"figures_{a.preset}")
+        self.out = a.out or os.path.join(ROOT, "figures", a.preset)
+        self.exe = a.exe
+        self.beds = a.beds or os.path.join(self.root, "beds")
+        self.build = a.build
+
+    def cycles_at_least(self, n):
+        """--stroke.cycles for a case that needs n cycles (or --cycles, if more)."""
+        return ["--stroke.cycles", str(max(n, self.cycles or 0))]
+
+    def driver(self, name):
+        return os.path.join(self.build, "examples", name)
+
+    def save(self, fig, number, suffix=""):
+        os.makedirs(self.out, exist_ok=True)
+        base = os.path.join(self.out, f"fig{number:02d}{suffix}")
+        fig.savefig(base + ".png", dpi=150)
+        fig.savefig(base + ".pdf")
+        return base
+
+    def write_csv(self, number, header, rows, runs, suffix=""):
+        """The plotted data, with the run identities it came from as comment lines."""
+        os.makedirs(self.out, exist_ok=True)
+        path = os.path.join(self.out, f"fig{number:02d}{suffix}.csv")
+        with open(path + ".tmp", "w") as f:
+            for r in runs:
+                f.write(f"# run {r.name}: identity {r.identity}, build {r.summary.get('build', '?')}\n")
+            f.write(",".join(header) + "\n")
+            for row in rows:
+                f.write(",".join(fmt(v) for v in row) + "\n")
+        os.replace(path + ".tmp", path)
+        return path
+
+
+def fmt(v):
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.9g}"
+    return str(v)
+
+
+def run_cases(ctx, cases):
+    os.makedirs(ctx.root, exist_ok=True)
+    names = list(cases)
+    started, done_times, runs, failed = time.time(), [], {}, []
+    for i, name in enumerate(names):
+        out = os.path.join(ctx.root, name)
+        cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + cases[name]
+        eta = ""
+        if done_times:
+            per = sum(done_times) / len(done_times)
+            eta = f", ETA {time.strftime('%H:%M:%S', time.gmtime(per * (len(names) - i)))} for the set"
+        print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
+        os.makedirs(out, exist_ok=True)
+        t0 = time.time()
+        with open(os.path.join(out, "log.txt"), "a") as log:
+            start = log.tell()
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        with open(os.path.join(out, "log.txt"), "rb") as log:
+            log.seek(start)
+            printed = log.read().decode(errors="replace")
+        if rc in (130, 143):
+            print(f"[figures] stopped by a signal during {name}; rerun the same command to continue", flush=True)
+            sys.exit(rc)
+        run = Run(name, out)
+        digest = re.findall(r"^identity_digest = '([^']+)'", printed, re.M)
+        if rc != 0 or run.summary is None or not digest or run.identity != digest[-1]:
+            failed.append(name)
+            tail = printed.strip().splitlines()[-1:] or ["(no output)"]
+            print(f"[figures] {name}: exit {rc}: {tail[0]} (log: {out}/log.txt)", file=sys.stderr, flush=True)
+            continue
+        runs[name] = run
+        done_times.append(time.time() - t0)
+    print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s", flush=True)
+    return runs, failed
+
+
+def write_values(path, rows, figures_made):
+    """values.csv: the rows of the figures made now replace their old rows; others are kept."""
+    header = "figure,quantity,preset,ours,stderr,paper,unit,note"
+    kept = []
+    if os.path.exists(path):
+        with open(path) as f:
+            for line in f.read().splitlines()[1:]:
+                if line and int(line.split(",", 1)[0]) not in figures_made:
+                    kept.append(line)
+    new = [",".join(fmt(v) if not isinstance(v, str) else (f'"{v}"' if "," in v else v) for v in r) for r in rows]
+    with open(path + ".tmp", "w") as f:
+        f.write(header + "\n" + "\n".join(sorted(kept + new, key=lambda l: int(l.split(",", 1)[0]))) + "\n")
+    os.replace(path + ".tmp", path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--preset", default="small")
+    ap.add_argument("--only", default=None, help="comma list of figure numbers, e.g. 2,6")
+    ap.add_argument("--cycles", type=int, default=None, help="at least this many cycles in every case")
+    ap.add_argument("--seeds", type=int, default=1, help="independent beds per case (only 1 so far)")
+    ap.add_argument("--root", default=None, help="run directories (default runs/figures_<preset>)")
+    ap.add_argument("--beds", default=None, help="prepared beds (default <root>/beds)")
+    ap.add_argument("--out", default=None, help="figures folder (default figures/<preset>)")
+    ap.add_argument("--exe", default=os.path.join(ROOT, "build", "scenarios", "tellin-swimmer"))
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
+    a = ap.parse_args()
+    if a.seeds != 1:
+        ap.error("--seeds other than 1 is not built yet (issue 19)")
+    mods = figure_modules()
+    want = sorted(int(x) for x in a.only.split(",")) if a.only else sorted(mods)
+    missing = [n for n in want if n not in mods]
+    if missing:
+        ap.error(f"figure(s) {missing} have no examples/figNN_*/figure.py yet; available: {sorted(mods)}")
+    ctx = Context(a)
+    cases = {}
+    for n in want:
+        for name, args in mods[n].cases(ctx):
+            if name in cases and cases[name] != args:
+                sys.exit(f"case {name}: figures disagree on its arguments ({cases[name]} vs {args})")
+            cases[name] = args
+    if a.list:
+        for n in want:
+            print(f"figure {n}: {mods[n].TITLE}")
+        for name, args in cases.items():
+            print(f"  {name}: {' '.join(args)}")
+        return 0
+    not_built = sorted(set(range(1, 13)) - set(mods))
+    if not_built:
+        print(f"[figures] not built yet: figures {not_built}", flush=True)
+    runs, failed = run_cases(ctx, cases)
+    rows, made = [], []
+    for n in want:
+        need = [name for name, _ in mods[n].cases(ctx)]
+        if any(name not in runs for name in need):
+            print(f"[figures] figure {n}: skipped, its cases did not all finish", file=sys.stderr)
+            continue
+        rows += mods[n].make(ctx, {name: runs[name] for name in need})
+        made.append(n)
+        print(f"[figures] figure {n} ({mods[n].TITLE}) -> {ctx.out}/fig{n:02d}.png", flush=True)
+    os.makedirs(ctx.out, exist_ok=True)
+    write_values(os.path.join(ctx.out, "values.csv"), rows, set(made))
+    print(f"[figures] {ctx.out}/values.csv: {len(rows)} rows from figures {made}; failed cases: {failed or 'none'}")
+    return 1 if failed or len(made) != len(want) else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,109 @@
+#!/usr/bin/env python3
+"""Independent checks of a figures run (issue 19): each value recomputed by
+another route than the pipeline's, so a wrong pipeline fails here.
+
+  check_figures.py RUN_ROOT FIGURES_DIR
+
+- T_c/T of every case from eq. (3.2), T_c/T = m_s / (P_s L T^2) with the
+  paper's P_s L = 2.91 N/m, against the summary;
+- phi0 of the frictional beds in [0.55, 0.66], of the frictionless ones in
+  [0.60, 0.70] (denser without friction; the paper has 0.60 and 0.64);
+- figure 6's retardations against a recomputation from the series alone: the
+  wing reversals found from the `opening` column (not from the period), the
+  swimmer's reversal as the first sample whose velocity has the new stroke's
+  sign (opening pushes +y), dt_R to within 1 % of T and the same stroke and
+  sign of dy_R;
+- the values.csv rows of figure 2's dy/L against the summaries' per-cycle
+  values (mean of cycles 2..n).
+Exits 1 with the failed checks listed.
+"""
+import csv
+import math
+import os
+import sys
+import tomllib
+
+import h5py
+import numpy as np
+
+PS_L, L = 2.91, 15e-3
+fails, checks = [], 0
+
+
+def check(ok, what):
+    global checks
+    checks += 1
+    if not ok:
+        fails.append(what)
+
+
+def summary(d):
+    with open(os.path.join(d, "summary.toml"), "rb") as f:
+        return tomllib.load(f)
+
+
+def reversals_from_series(path):
+    """[(t_rev, stroke that ended, dt_R, dy_R)] from the series' own columns."""
+    with h5py.File(path, "r") as h:
+        t, y, v, op = (np.asarray(h[k]) for k in ("t", "y", "ydot", "opening"))
+    out = []
+    for k in range(1, len(t)):
+        if op[k] == op[k - 1]:
+            continue
+        t_rev = 0.5 * (t[k - 1] + t[k])
+        ended = "opening" if op[k - 1] > 0.5 else "closing"
+        sign = -1.0 if ended == "opening" else 1.0  # the new stroke's direction
+        j = next((i for i in range(k - 1, len(t)) if sign * v[i] > 0), None)
+        if j is None:
+            continue
+        out.append((t_rev, ended, t[j] - t_rev, np.interp(t[j], t, y) - np.interp(t_rev, t, y)))
+    return out
+
+
+def main(root, figdir):
+    for name in sorted(os.listdir(root)):
+        d = os.path.join(root, name)
+        if not os.path.exists(os.path.join(d, "summary.toml")):
+            continue
+        m = summary(d)
+        tc = m["mass"] / (PS_L * m["period"] ** 2)
+        check(abs(tc - m["Tc_over_T"]) <= 1e-3 * tc, f"{name}: T_c/T {m['Tc_over_T']} vs eq. 3.2 {tc:.4g}")
+        lo, hi = (0.60, 0.70) if m["mu"] == 0 else (0.55, 0.66)
+        check(lo <= m["phi0"] <= hi, f"{name}: phi0 = {m['phi0']} outside [{lo}, {hi}]")
+    ret_csv = os.path.join(figdir, "fig06_retardation.csv")
+    if os.path.exists(ret_csv):
+        with open(ret_csv) as f:
+            rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+        for case in sorted({r["case"] for r in rows}):
+            T = summary(os.path.join(root, case))["period"]
+            indep = reversals_from_series(os.path.join(root, case, "series.h5"))
+            for r in (r for r in rows if r["case"] == case and r["found"] == "1"):
+                tr = float(r["t_reversal_over_T"]) * T
+                near = min(indep, key=lambda q: abs(q[0] - tr), default=None)
+                what = f"{case} reversal at t/T = {r['t_reversal_over_T']}"
+                if near is None or abs(near[0] - tr) > 0.01 * T:
+                    check(False, f"{what}: no wing reversal there in the series")
+                    continue
+                check(near[1] == r["stroke"], f"{what}: the series says the {near[1]} stroke ended, the figure says {r['stroke']}")
+                check(abs(near[2] / T - float(r["dt_R_over_T"])) <= 0.01,
+                      f"{what}: dt_R/T {r['dt_R_over_T']} vs {near[2] / T:.4g} from the series")
+                dy = float(r["dy_R_over_L"])
+                if abs(dy) > 1e-3:
+                    check(math.copysign(1, dy) == math.copysign(1, near[3]), f"{what}: dy_R sign {dy} vs {near[3] / L:.3g}")
+    values = os.path.join(figdir, "values.csv")
+    if os.path.exists(values):
+        with open(values) as f:
+            for r in csv.DictReader(f):
+                if r["figure"] == "2" and r["quantity"].startswith("dy_over_L_"):
+                    case = r["quantity"][len("dy_over_L_"):]
+                    dy = summary(os.path.join(root, case))["dy_over_L_per_cycle"]
+                    rest = dy[1:] if len(dy) > 1 else dy
+                    check(abs(float(r["ours"]) - sum(rest) / len(rest)) <= 1e-6, f"values.csv {r['quantity']}")
+    for f_ in fails:
+        print("FAIL:", f_)
+    print(f"{checks} checks, {len(fails)} failed")
+    return 1 if fails or checks == 0 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1], sys.argv[2]))
