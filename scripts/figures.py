@@ -30,15 +30,23 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 L = 15e-3  # wing length (m), paper table 1
 
 
+def _load(name, path):
+    spec = importlib.util.spec_from_file_location(name, path)
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+SWEEP = _load("sweep", os.path.join(ROOT, "scenarios", "scallop", "sweep.py"))
+
+
 def figure_modules():
     mods = {}
     ex = os.path.join(ROOT, "examples")
     for d in sorted(os.listdir(ex)):
         path = os.path.join(ex, d, "figure.py")
         if re.match(r"fig\d\d_", d) and os.path.exists(path):
-            spec = importlib.util.spec_from_file_location(d, path)
-            m = importlib.util.module_from_spec(spec)
-            spec.loader.exec_module(m)
+            m = _load(d, path)
             mods[m.NUMBER] = m
     return mods
 
@@ -95,6 +103,15 @@ class Context:
         self.beds = a.beds or os.path.join(self.root, "beds")
         self.build = a.build
 
+    def sweep_case(self, name, cycles):
+        """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
+        name, with at least `cycles` cycles: the figures and the sweep share run
+        directories when pointed at the same --root."""
+        for n, args in SWEEP.default_cases():
+            if n == name:
+                return n, list(args) + self.cycles_at_least(cycles)
+        raise KeyError(f"no sweep case '{name}'")
+
     def cycles_at_least(self, n):
         """--stroke.cycles for a case that needs n cycles (or --cycles, if more)."""
         return ["--stroke.cycles", str(max(n, self.cycles or 0))]
@@ -129,13 +146,33 @@ def fmt(v):
     return str(v)
 
 
+def merge_cycles(name, a, b):
+    """Two figures' arguments for one case: equal but for --stroke.cycles, of which the larger wins."""
+    def split(args):
+        args = list(args)
+        if "--stroke.cycles" not in args:
+            return args, 0
+        k = args.index("--stroke.cycles")
+        return args[:k] + args[k + 2:], int(args[k + 1])
+    (ra, ca), (rb, cb) = split(a), split(b)
+    if ra != rb:
+        sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
+    return ra + (["--stroke.cycles", str(max(ca, cb))] if max(ca, cb) else [])
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     names = list(cases)
     started, done_times, runs, failed = time.time(), [], {}, []
     for i, name in enumerate(names):
         out = os.path.join(ctx.root, name)
-        cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + cases[name]
+        args = list(cases[name])
+        # "at least n cycles": a finished run with more is used as it is
+        done = complete_summary(os.path.join(out, "summary.toml"))
+        if done and "--stroke.cycles" in args:
+            k = args.index("--stroke.cycles") + 1
+            args[k] = str(max(int(args[k]), int(done["cycles"])))
+        cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
         eta = ""
         if done_times:
             per = sum(done_times) / len(done_times)
@@ -204,8 +241,8 @@ def main():
     cases = {}
     for n in want:
         for name, args in mods[n].cases(ctx):
-            if name in cases and cases[name] != args:
-                sys.exit(f"case {name}: figures disagree on its arguments ({cases[name]} vs {args})")
+            if name in cases:  # shared: the most cycles any figure needs
+                args = merge_cycles(name, cases[name], args)
             cases[name] = args
     if a.list:
         for n in want:
@@ -220,16 +257,18 @@ def main():
     rows, made = [], []
     for n in want:
         need = [name for name, _ in mods[n].cases(ctx)]
-        if any(name not in runs for name in need):
-            print(f"[figures] figure {n}: skipped, its cases did not all finish", file=sys.stderr)
+        lacking = [name for name in need if name not in runs]
+        if lacking and not getattr(mods[n], "TOLERATES_MISSING", False):
+            print(f"[figures] figure {n}: skipped, cases {lacking} did not finish", file=sys.stderr)
             continue
-        rows += mods[n].make(ctx, {name: runs[name] for name in need})
+        rows += mods[n].make(ctx, {name: runs[name] for name in need if name in runs})
         made.append(n)
         print(f"[figures] figure {n} ({mods[n].TITLE}) -> {ctx.out}/fig{n:02d}.png", flush=True)
     os.makedirs(ctx.out, exist_ok=True)
     write_values(os.path.join(ctx.out, "values.csv"), rows, set(made))
     print(f"[figures] {ctx.out}/values.csv: {len(rows)} rows from figures {made}; failed cases: {failed or 'none'}")
-    return 1 if failed or len(made) != len(want) else 0
+    tolerated = {name for n in made if getattr(mods[n], "TOLERATES_MISSING", False) for name, _ in mods[n].cases(ctx)}
+    return 1 if set(failed) - tolerated or len(made) != len(want) else 0
 
 
 if __name__ == "__main__":

@@ -10,11 +10,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 NUMBER = 2
 TITLE = "swimmer trajectories: base, rods, frictionless (panel a)"
 L = 15e-3
-CASES = (("base", "base (mu = 0.4)"), ("rods", "with mounting rods"), ("frictionless", "mu = 0"))
+# the sweep runner's cases (scenarios/scallop/sweep.py), so that runs are shared
+CASES = (("geom_S11", "base (mu = 0.4)"), ("geom_rods", "with mounting rods"), ("geom_mu0", "mu = 0"))
 
 
 def cases(ctx):
-    return [(name, ["--variant", name] + ctx.cycles_at_least(3)) for name, _ in CASES]
+    return [ctx.sweep_case(name, 3) for name, _ in CASES]
 
 
 def make(ctx, runs):
@@ -26,21 +27,21 @@ def make(ctx, runs):
         s, m = r.series(), r.summary
         T = m["period"]
         ax.plot(s["t"] / T, s["y"] / L, label=label)
-        rows += [(name, t / T, y / L) for t, y in zip(s["t"], s["y"])]
+        rows += [(m["variant"], t / T, y / L) for t, y in zip(s["t"], s["y"])]
         dy = m["dy_over_L_per_cycle"]
         mean, se = mean_stderr(dy)
-        values.append((2, f"dy_over_L_{name}", ctx.preset, mean, se, "", "",
+        values.append((2, f"dy_over_L_{m['variant']}", ctx.preset, mean, se, "", "",
                        f"cycles 2-{len(dy)} (first: {dy[0]:.4g}); paper: base and rods move +y, rods more; mu = 0 about 0"))
     ax.set_xlabel("t / T")
     ax.set_ylabel("y / L")
     ax.axhline(0, color="0.7", lw=0.5)
     ax.legend(fontsize=8)
-    ax.set_title(f"preset {ctx.preset}, T = {runs['base'].summary['period']:g} s", fontsize=9)
+    ax.set_title(f"preset {ctx.preset}, T = {runs['geom_S11'].summary['period']:g} s", fontsize=9)
     fig.tight_layout()
     ctx.save(fig, NUMBER)
     plt.close(fig)
     ctx.write_csv(NUMBER, ["case", "t_over_T", "y_over_L"], rows, [runs[n] for n, _ in CASES])
-    b, f = runs["base"].summary, runs["frictionless"].summary
+    b, f = runs["geom_S11"].summary, runs["geom_mu0"].summary
     values += [(2, "phi0_mu0.4", ctx.preset, b["phi0"], float("nan"), 0.60, "", "bulk of the prepared bed"),
                (2, "Z_mu0.4", ctx.preset, b["coordination"], float("nan"), "", "", "paper gives no value"),
                (2, "phi0_mu0", ctx.preset, f["phi0"], float("nan"), 0.64, "", "bulk of the prepared bed"),

@@ -19,12 +19,13 @@ import numpy as np  # noqa: E402
 NUMBER = 6
 TITLE = "quasi-static vs dynamic swimmer: trajectories and retardation"
 L = 15e-3
-CASES = (("quasistatic_m0.60_T2", "quasi-static: 0.60 g, T = 2 s", ["--swimmer.mass", "0.0006", "--stroke.period", "2"]),
-         ("dynamic_m2.38_T0.05", "dynamic: 2.38 g, T = 0.05 s", ["--swimmer.mass", "0.00238", "--stroke.period", "0.05"]))
+# the sweep runner's cases (scenarios/scallop/sweep.py), so that runs are shared
+CASES = (("inertia_mu0.4_m0.60_T2", "quasi-static: 0.60 g, T = 2 s", None),
+         ("inertia_mu0.4_m2.38_T0.05", "dynamic: 2.38 g, T = 0.05 s", None))
 
 
 def cases(ctx):
-    return [(name, ["--variant", "base"] + args + ctx.cycles_at_least(3)) for name, _, args in CASES]
+    return [ctx.sweep_case(name, 3) for name, _, _ in CASES]
 
 
 def retardations(ctx, run):

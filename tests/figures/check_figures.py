@@ -95,7 +95,8 @@ def main(root, figdir):
         with open(values) as f:
             for r in csv.DictReader(f):
                 if r["figure"] == "2" and r["quantity"].startswith("dy_over_L_"):
-                    case = r["quantity"][len("dy_over_L_"):]
+                    variant = r["quantity"][len("dy_over_L_"):]
+                    case = {"base": "geom_S11", "rods": "geom_rods", "frictionless": "geom_mu0"}[variant]
                     dy = summary(os.path.join(root, case))["dy_over_L_per_cycle"]
                     rest = dy[1:] if len(dy) > 1 else dy
                     check(abs(float(r["ours"]) - sum(rest) / len(rest)) <= 1e-6, f"values.csv {r['quantity']}")

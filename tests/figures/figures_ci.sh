@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figure pipeline end to end at the `ci` preset (figures 2 and 6), its
+# The figure pipeline end to end at the `ci` preset (figures 2, 5 and 6), its
 # independent checks (check_figures.py), and a deliberately wrong input (a
 # series with opening and closing swapped) that the checks must catch.
 # usage: figures_ci.sh SOURCE_DIR BUILD_DIR TELLIN_SWIMMER
@@ -9,22 +9,24 @@ work=$(mktemp -d /var/tmp/tellin_figures.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,6 --root "$work/runs" --out "$work/figures" \
+figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,6 --root "$work/runs" --out "$work/figures" \
              --exe "$exe" --build "$build"; }
 figs > "$work/first.log" 2>&1 || fail "figures.py: $(tail -5 "$work/first.log")"
 tail -4 "$work/first.log"
-for f in fig02.png fig02.pdf fig02.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv values.csv; do
+for f in fig02.png fig02.pdf fig02.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv values.csv; do
     [ -s "$work/figures/$f" ] || fail "figures/ci/$f missing or empty"
 done
-grep -q "^# run base: identity xxh3-64:" "$work/figures/fig02.csv" || fail "fig02.csv does not name its runs"
+grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "fig02.csv does not name its runs"
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/figures" || fail "independent checks"
 # A second invocation computes nothing: every case reports itself finished.
 figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/second.log")"
-n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l)
-[ "$n" -eq 5 ] && echo "ok:   rerun: all 5 cases reported finished" || fail "rerun: $n of 5 cases reported finished"
+n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*/summary.toml | wc -l)
+[ "$n" -eq "$m" ] && [ "$m" -ge 10 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
+grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
+    || fail "fig05.csv does not list the skipped gap"
 # The checks must bite: swap opening and closing in the dynamic case's series.
 cp -r "$work/runs" "$work/bad"
-/usr/bin/python3 - "$work/bad/dynamic_m2.38_T0.05/series.h5" <<'PY'
+/usr/bin/python3 - "$work/bad/inertia_mu0.4_m2.38_T0.05/series.h5" <<'PY'
 import h5py, sys
 with h5py.File(sys.argv[1], "r+") as h:
     h["opening"][...] = 1.0 - h["opening"][...]
@@ -35,8 +37,8 @@ else
     echo "ok:   swapped opening/closing caught: $(grep -c FAIL "$work/bad.log") failed checks, e.g. $(grep -m1 FAIL "$work/bad.log")"
 fi
 # and a summary whose T_c/T disagrees with eq. (3.2)
-sed -i 's/^Tc_over_T = .*/Tc_over_T = 0.5/' "$work/bad/base/summary.toml"
-/usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/bad" "$work/figures" 2>&1 | grep -q "base: T_c/T 0.5 vs eq. 3.2" \
+sed -i 's/^Tc_over_T = .*/Tc_over_T = 0.5/' "$work/bad/geom_S11/summary.toml"
+/usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/bad" "$work/figures" 2>&1 | grep -q "geom_S11: T_c/T 0.5 vs eq. 3.2" \
     && echo "ok:   a wrong T_c/T is caught" || fail "a wrong T_c/T passed"
 echo "$failures failure(s)"
 [ "$failures" -eq 0 ]
