@@ -37,6 +37,7 @@ def _load(name, path):
     return m
 
 
+TAIL = 0.25  # periods the stroke continues after the last cycle (the paper's swimmer never stops)
 SWEEP = _load("sweep", os.path.join(ROOT, "scenarios", "scallop", "sweep.py"))
 
 
@@ -113,8 +114,9 @@ class Context:
         raise KeyError(f"no sweep case '{name}'")
 
     def cycles_at_least(self, n):
-        """--stroke.cycles for a case that needs n cycles (or --cycles, if more)."""
-        return ["--stroke.cycles", str(max(n, self.cycles or 0))]
+        """--stroke.cycles for a case that needs n cycles (or --cycles, if more), and
+        a tail of 0.25 T after the last one, so that its retardation is measured."""
+        return ["--stroke.cycles", str(max(n, self.cycles or 0)), "--stroke.tail", str(TAIL)]
 
     def driver(self, name):
         return os.path.join(self.build, "examples", name)

@@ -3,9 +3,9 @@
 displacement within one cycle vs t/T with the wing reversals and the swimmer's
 own reversals (retardation dt_R, dy_R after each stroke), (c) the
 displacement within that cycle vs theta. The retardations come from the C++
-driver fig06_reversal (analysis/kinematics.hpp). The last closing stroke has
-no retardation unless the run continues past its last cycle (a tail, not built
-yet): it is reported as not found."""
+driver fig06_reversal (analysis/kinematics.hpp); every case runs a tail of
+0.25 T after its last cycle (the stroke goes on), so the last closing
+stroke's retardation is measured too."""
 import csv
 import io
 import subprocess

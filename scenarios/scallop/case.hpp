@@ -25,6 +25,7 @@ struct run_config {
     double mass = 0.60e-3;  // m_s (kg)
     double period = 0;      // T (s), 0 = preset
     int cycles = 0;         // 0 = preset
+    double tail = 0;        // periods the stroke continues after the last cycle
     double theta_c_deg = 20, theta_o_deg = 80;
     double gap = 11e-3;  // S (m)
     double mu = 0.4;     // particle-particle and particle-swimmer (frictional variants)
@@ -52,6 +53,7 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("swimmer.rod_diameter", c.rod_diameter, "mounting rod diameter (m), rods variant", 1e-5, 0.02);
     opt.add("stroke.period", c.period, "period T (s), 0 = preset", 0, 100);
     opt.add("stroke.cycles", c.cycles, "number of cycles, 0 = preset", 0, 1000);
+    opt.add("stroke.tail", c.tail, "periods the stroke goes on after the last cycle (for its last retardation)", 0, 0.99);
     opt.add("stroke.theta_c", c.theta_c_deg, "closed angle (deg)", 0, 90);
     opt.add("stroke.theta_o", c.theta_o_deg, "open angle (deg)", 0, 90);
     opt.add("contact.mu", c.mu, "particle-particle / particle-swimmer friction (frictional variants)", 0, 10);
@@ -72,7 +74,7 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
     // Every other key changes the result and is part of the run's identity.
     using tellin::app::key_role;
-    opt.role(key_role::extent, {"stroke.cycles"});
+    opt.role(key_role::extent, {"stroke.cycles", "stroke.tail"});
     opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles"});
     // ps_l only scales the reported T_c/T: the summary is rewritten from the
     // checkpoint at every invocation.

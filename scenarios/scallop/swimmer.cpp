@@ -130,7 +130,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     series_store series(cols);
     run_record rec;
     const double dt = s.config.dt;
-    const std::uint64_t steps = std::uint64_t(std::llround(cycles * st->period / dt));
+    // The stroke goes on for `tail` periods after the last cycle (the paper's
+    // swimmer never stops), so that the last reversal's retardation is seen.
+    const std::uint64_t steps = std::uint64_t(std::llround((cycles + c.tail) * st->period / dt));
     const std::uint64_t out_every = std::max<std::uint64_t>(1, std::uint64_t(c.output_interval * st->period / dt));
     const tellin::app::progress wall("total", 1, 1e30);
     bool resumed = false;
@@ -151,9 +153,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         const std::uint64_t done = s.step_count - old.step_start;
         const double cycles_done = double(done) * dt / st->period;
         if (done > steps)
-            fail("'{}' already holds {:.3g} cycles; stroke.cycles = {} asks for fewer. Use a new --out directory or "
-                 "--run.fresh true",
-                 out, cycles_done, cycles);
+            fail("'{}' already holds {:.4g} cycles (tail included); stroke.cycles = {} with stroke.tail = {} asks for "
+                 "fewer. Use a new --out directory or --run.fresh true",
+                 out, cycles_done, cycles, c.tail);
         if (old.build != tellin::build_description())
             fmt::print("note: this run was written by another build ({}); continuing with {}\n", old.build,
                        tellin::build_description());
@@ -337,7 +339,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const double stroke_wall = rec.stroke_wall_s;
     auto split = [&](double t) { return session_wall > 0 && session_steps > 0 ? t / session_wall : 0.0; };
     std::string summary = fmt::format(
-        "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\nmass = {}\n"
+        "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\ntail = {}\nmass = {}\n"
         "mu = {}\nTc_over_T = {:.4g}\nL_over_d = {:.4g}\nS_over_d = {:.4g}\nphi0 = {:.4f}\ncoordination = {:.4f}\n"
         "dy_over_L_per_cycle = [{}]\ndy_over_L_mean = {:.6g}\ndy_over_L_spread = {:.6g}\nfinal_y_over_L = {:.6g}\n"
         "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
@@ -345,7 +347,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
         "split_neighbor = {:.4f}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
         "build = '{}'\ncomplete = true\n",
-        c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.mass,
+        c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.mass,
         Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
         rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
         rec.preparation_wall_s, s.removed_outside, omp_get_max_threads(), stroke_wall,

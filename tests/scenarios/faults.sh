@@ -88,6 +88,10 @@ cp -r ref1 extended
 run --out extended --stroke.cycles 2 > extended.log 2>&1; rc=$?
 [ $rc -eq 0 ] && grep -q "resuming" extended.log && ok "extending a finished run by a cycle resumes it" || bad "extend: rc $rc $(tail -2 extended.log)"
 same_as "  extended run equals a 2-cycle run" extended ref2
+cp -r ref1 tailed
+run --out tailed --stroke.tail 0.25 > tailed.log 2>&1 && grep -q resuming tailed.log || bad "a tail after a finished run: $(tail -2 tailed.log)"
+run --out tail_direct --stroke.tail 0.25 > tail_direct.log 2>&1
+same_as "a finished run given a tail of 0.25 T equals a run with that tail from the start" tailed tail_direct
 run --out extended --stroke.cycles 1 > fewer.log 2>&1; rc=$?
 expect_rc "asking a 2-cycle run for 1 cycle" 2 "asks for fewer" fewer.log $rc
 cp -r ref1 snaps
