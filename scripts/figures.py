@@ -121,6 +121,15 @@ class Context:
     def driver(self, name):
         return os.path.join(self.build, "examples", name)
 
+    def retardations(self, run):
+        """dt_R, dy_R after every wing reversal of a run (examples/fig06_dynamics/fig06_reversal):
+        dicts with cycle, stroke (the one that ended), t_reversal_over_T, dt_R_over_T, dy_R_over_L, found."""
+        import csv
+        import io
+        out = subprocess.run([self.driver("fig06_dynamics/fig06_reversal"), f"{run.dir}/series.h5", "--period",
+                              str(run.summary["period"])], check=True, capture_output=True, text=True).stdout
+        return list(csv.DictReader(io.StringIO(out)))
+
     def save(self, fig, number, suffix=""):
         os.makedirs(self.out, exist_ok=True)
         base = os.path.join(self.out, f"fig{number:02d}{suffix}")

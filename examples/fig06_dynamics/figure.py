@@ -6,10 +6,6 @@ displacement within that cycle vs theta. The retardations come from the C++
 driver fig06_reversal (analysis/kinematics.hpp); every case runs a tail of
 0.25 T after its last cycle (the stroke goes on), so the last closing
 stroke's retardation is measured too."""
-import csv
-import io
-import subprocess
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -28,12 +24,6 @@ def cases(ctx):
     return [ctx.sweep_case(name, 3) for name, _, _ in CASES]
 
 
-def retardations(ctx, run):
-    out = subprocess.run([ctx.driver("fig06_dynamics/fig06_reversal"), f"{run.dir}/series.h5", "--period",
-                          str(run.summary["period"])], check=True, capture_output=True, text=True).stdout
-    return list(csv.DictReader(io.StringIO(out)))
-
-
 def make(ctx, runs):
     from figures import mean_stderr  # scripts/figures.py
     fig, ax = plt.subplots(1, 3, figsize=(12, 3.6))
@@ -48,7 +38,7 @@ def make(ctx, runs):
         y0 = np.interp(k, t, y)
         line, = ax[1].plot(t[sel] - k, y[sel] - y0, label=label)
         ax[2].plot(theta[sel], y[sel] - y0, color=line.get_color(), label=label)
-        ret = retardations(ctx, r)
+        ret = ctx.retardations(r)
         for q in ret:
             if int(q["cycle"]) == k and q["found"] == "1":
                 tr = float(q["t_reversal_over_T"]) - k

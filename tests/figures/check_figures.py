@@ -90,6 +90,26 @@ def main(root, figdir):
                 dy = float(r["dy_R_over_L"])
                 if abs(dy) > 1e-3:
                     check(math.copysign(1, dy) == math.copysign(1, near[3]), f"{what}: dy_R sign {dy} vs {near[3] / L:.3g}")
+    asym_csv = os.path.join(figdir, "fig07.csv")
+    if os.path.exists(asym_csv):
+        with open(asym_csv) as f:
+            rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["medium"] != "not run"]
+        for r in rows:
+            m = summary(os.path.join(root, r["case"]))
+            if m["Tc_over_T"] >= 1:  # a retardation longer than a stroke: the two estimates need not pair the same reversals
+                continue
+            T = m["period"]
+            by = {}
+            for t_rev, ended, dt, dy in reversals_from_series(os.path.join(root, r["case"], "series.h5")):
+                by.setdefault(int(round(t_rev / T - (0.5 if ended == "opening" else 1.0))), {})[ended] = (dt / T, dy / L)
+            dys = [abs(v["closing"][1]) - abs(v["opening"][1]) for k, v in sorted(by.items()) if len(v) == 2]
+            dts = [v["closing"][0] - v["opening"][0] for k, v in sorted(by.items()) if len(v) == 2]
+            rest = lambda v: v[1:] if len(v) > 1 else v
+            if rest(dts):
+                check(abs(sum(rest(dts)) / len(rest(dts)) - float(r["dtR_asym_over_T"])) <= 0.01,
+                      f"fig07 {r['case']}: dt_R asymmetry {r['dtR_asym_over_T']} vs {sum(rest(dts)) / len(rest(dts)):.4g}")
+                check(abs(sum(rest(dys)) / len(rest(dys)) - float(r["dyR_asym_over_L"])) <= 0.01,
+                      f"fig07 {r['case']}: dy_R asymmetry {r['dyR_asym_over_L']} vs {sum(rest(dys)) / len(rest(dys)):.4g}")
     values = os.path.join(figdir, "values.csv")
     if os.path.exists(values):
         with open(values) as f:

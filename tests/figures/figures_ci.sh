@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figure pipeline end to end at the `ci` preset (figures 2, 5 and 6), its
+# The figure pipeline end to end at the `ci` preset (figures 2, 5, 6 and 7), its
 # independent checks (check_figures.py), and a deliberately wrong input (a
 # series with opening and closing swapped) that the checks must catch.
 # usage: figures_ci.sh SOURCE_DIR BUILD_DIR TELLIN_SWIMMER
@@ -9,11 +9,11 @@ work=$(mktemp -d /var/tmp/tellin_figures.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,6 --root "$work/runs" --out "$work/figures" \
+figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,6,7 --root "$work/runs" --out "$work/figures" \
              --exe "$exe" --build "$build"; }
 figs > "$work/first.log" 2>&1 || fail "figures.py: $(tail -5 "$work/first.log")"
 tail -4 "$work/first.log"
-for f in fig02.png fig02.pdf fig02.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv values.csv; do
+for f in fig02.png fig02.pdf fig02.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv fig07.png fig07.csv values.csv; do
     [ -s "$work/figures/$f" ] || fail "figures/ci/$f missing or empty"
 done
 grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "fig02.csv does not name its runs"
@@ -21,7 +21,7 @@ grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "
 # A second invocation computes nothing: every case reports itself finished.
 figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/second.log")"
 n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*/summary.toml | wc -l)
-[ "$n" -eq "$m" ] && [ "$m" -ge 10 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
+[ "$n" -eq "$m" ] && [ "$m" -ge 32 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
     || fail "fig05.csv does not list the skipped gap"
 # The checks must bite: swap opening and closing in the dynamic case's series.
