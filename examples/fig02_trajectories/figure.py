@@ -15,7 +15,7 @@ CASES = (("geom_S11", "base (mu = 0.4)"), ("geom_rods", "with mounting rods"), (
 
 
 def cases(ctx):
-    return [ctx.sweep_case(name, 3) for name, _ in CASES]
+    return [ctx.sweep_case(name, 5) for name, _ in CASES]  # 5 cycles, as figure 5 uses for the same cases
 
 
 def make(ctx, runs):
