@@ -39,6 +39,7 @@ def _load(name, path):
 
 TAIL = 0.25  # periods the stroke continues after the last cycle (the paper's swimmer never stops)
 SWEEP = _load("sweep", os.path.join(ROOT, "scenarios", "scallop", "sweep.py"))
+complete_summary = SWEEP.complete_summary  # whole summary (complete = true) or None, as the sweep decides
 
 
 def figure_modules():
@@ -50,15 +51,6 @@ def figure_modules():
             m = _load(d, path)
             mods[m.NUMBER] = m
     return mods
-
-
-def complete_summary(path):
-    try:
-        with open(path, "rb") as f:
-            m = tomllib.load(f)
-    except (OSError, tomllib.TOMLDecodeError):
-        return None
-    return m if m.get("complete") is True and "identity_digest" in m else None
 
 
 def mean_stderr(values, skip_first=True):
