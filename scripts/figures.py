@@ -24,7 +24,6 @@ import re
 import subprocess
 import sys
 import time
-import tomllib
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 L = 15e-3  # wing length (m), paper table 1
@@ -181,24 +180,16 @@ def run_cases(ctx, cases):
             per = sum(done_times) / len(done_times)
             eta = f", ETA {time.strftime('%H:%M:%S', time.gmtime(per * (len(names) - i)))} for the set"
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
-        os.makedirs(out, exist_ok=True)
         t0 = time.time()
-        with open(os.path.join(out, "log.txt"), "a") as log:
-            start = log.tell()
-            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
-        with open(os.path.join(out, "log.txt"), "rb") as log:
-            log.seek(start)
-            printed = log.read().decode(errors="replace")
+        rc, summary, last = SWEEP.run_case(cmd, out)
         if rc in (130, 143):
             print(f"[figures] stopped by a signal during {name}; rerun the same command to continue", flush=True)
             sys.exit(rc)
-        run = Run(name, out)
-        digest = re.findall(r"^identity_digest = '([^']+)'", printed, re.M)
-        if rc != 0 or run.summary is None or not digest or run.identity != digest[-1]:
+        if summary is None:
             failed.append(name)
-            tail = printed.strip().splitlines()[-1:] or ["(no output)"]
-            print(f"[figures] {name}: exit {rc}: {tail[0]} (log: {out}/log.txt)", file=sys.stderr, flush=True)
+            print(f"[figures] {name}: exit {rc}: {last} (log: {out}/log.txt)", file=sys.stderr, flush=True)
             continue
+        run = Run(name, out)
         runs[name] = run
         done_times.append(time.time() - t0)
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s", flush=True)

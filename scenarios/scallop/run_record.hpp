@@ -30,6 +30,19 @@
 
 namespace scallop {
 
+/// The pieces of `s` between separators ("" gives none): the lists the run
+/// record keeps as one text (angles, snapshot file names).
+inline std::vector<std::string> split_text(const std::string& s, char separator) {
+    std::vector<std::string> out;
+    std::size_t pos = 0;
+    while (pos < s.size()) {
+        const std::size_t end = std::min(s.find(separator, pos), s.size());
+        out.push_back(s.substr(pos, end - pos));
+        pos = end + 1;
+    }
+    return out;
+}
+
 /// The snapshots a run was asked for: wing angles (deg) in both strokes, in
 /// the last `snapshot_cycles` of `cycles` cycles.
 struct snapshot_manifest {
@@ -47,12 +60,7 @@ struct snapshot_manifest {
     }
     static std::vector<double> parse_angles_text(const std::string& s) {
         std::vector<double> out;
-        std::size_t pos = 0;
-        while (pos < s.size()) {
-            const std::size_t end = std::min(s.find(',', pos), s.size());
-            out.push_back(std::stod(s.substr(pos, end - pos)));
-            pos = end + 1;
-        }
+        for (const auto& item : split_text(s, ',')) out.push_back(std::stod(item));
         return out;
     }
 };
@@ -110,13 +118,7 @@ struct run_record {
         ar.array("run/snapshot_times", snapshot_times);
         if (ar.loading()) {
             manifest.angles_deg = snapshot_manifest::parse_angles_text(angles);
-            snapshot_files.clear();
-            std::size_t pos = 0;
-            while (pos < files.size()) {
-                const std::size_t end = std::min(files.find('\n', pos), files.size());
-                snapshot_files.push_back(files.substr(pos, end - pos));
-                pos = end + 1;
-            }
+            snapshot_files = split_text(files, '\n');
             if (snapshot_files.size() != snapshot_times.size())
                 throw tellin::io_error(fmt::format("run record: {} snapshot files but {} times", snapshot_files.size(),
                                                    snapshot_times.size()));

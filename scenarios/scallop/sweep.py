@@ -57,6 +57,26 @@ def complete_summary(path):
     return m if m.get("complete") is True and "identity_digest" in m else None
 
 
+def run_case(cmd, out):
+    """Run one tellin-swimmer case into `out`, its output appended to out/log.txt.
+    Returns (exit code, summary or None, last line printed): the summary only when
+    it is complete and carries the identity digest this process printed, the one
+    rule by which the sweep and scripts/figures.py count a case as done."""
+    os.makedirs(out, exist_ok=True)
+    with open(os.path.join(out, "log.txt"), "a") as log:
+        start = log.tell()
+        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+    with open(os.path.join(out, "log.txt"), "rb") as log:
+        log.seek(start)
+        printed = log.read().decode(errors="replace")
+    m = complete_summary(os.path.join(out, "summary.toml"))
+    digest = re.findall(r"^identity_digest = '([^']+)'", printed, re.M)
+    if rc != 0 or m is None or not digest or m["identity_digest"] != digest[-1]:
+        m = None
+    last = (printed.strip().splitlines() or ["(no output)"])[-1]
+    return rc, m, last
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", default="small")
@@ -83,23 +103,14 @@ def main():
         if a.fresh:
             cmd += ["--run.fresh", "true"]
         print("[sweep] " + " ".join(cmd), flush=True)
-        os.makedirs(out, exist_ok=True)
-        with open(os.path.join(out, "log.txt"), "a") as log:
-            log.flush()
-            start = log.tell()
-            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+        rc, m, last = run_case(cmd, out)
         if rc != 0:
             failed.append(name)
             print(f"[sweep] {name}: exit {rc}, see {out}/log.txt", file=sys.stderr)
             if rc in (130, 143):  # interrupted: the case checkpointed; stop the sweep too
                 break
             continue
-        with open(os.path.join(out, "log.txt"), "rb") as log:
-            log.seek(start)
-            printed = log.read().decode(errors="replace")
-        m = complete_summary(os.path.join(out, "summary.toml"))
-        digest = re.findall(r"^identity_digest = '([^']+)'", printed, re.M)
-        if m is None or not digest or m["identity_digest"] != digest[-1]:
+        if m is None:
             failed.append(name)
             print(f"[sweep] {name}: exit 0 but no complete summary of this run, see {out}/log.txt", file=sys.stderr)
             continue

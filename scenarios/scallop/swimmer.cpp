@@ -97,14 +97,14 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // preset's generator makes (the scene checks it again on the real bed),
     // both folders exist and are writable, and no other process works in
     // this run directory.
+    Scene s;
+    configure(s, c, p, g, st);
     {
-        Scene probe;
-        configure(probe, c, p, g, st);
         const double r_min = (0.5 - 0.12 / 2) * p.diameter;  // diameters d (1 +/- 0.12), case.hpp: prepare
         const double m_min = c.density * 4.0 / 3 * M_PI * r_min * r_min * r_min;
-        tellin::enforce(tellin::assess_time_step(probe.law, probe.config.dt, r_min, m_min,
-                                                 probe.config.characteristic_speed, probe.config.safe_fraction),
-                        probe.config.allow_unsafe_dt);
+        tellin::enforce(tellin::assess_time_step(s.law, s.config.dt, r_min, m_min, s.config.characteristic_speed,
+                                                 s.config.safe_fraction),
+                        s.config.allow_unsafe_dt);
     }
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
     if (c.out.empty() || c.beds == run_config{}.beds) fs::create_directories("runs");  // the defaults live under runs/
@@ -122,8 +122,6 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const std::string tag = "scallop/" + c.variant;
     if (c.fresh) set_aside(out, "--run.fresh");
 
-    Scene s;
-    configure(s, c, p, g, st);
     auto& body = std::get<0>(s.bodies);
     std::vector<std::string> cols{"t", "theta_deg", "opening", "y", "ydot", "Fy_total"};
     for (auto& col : force_columns(body)) cols.push_back(col);

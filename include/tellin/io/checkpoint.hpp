@@ -169,8 +169,7 @@ public:
     }
 
     void text(const std::string& name, std::string& v) {
-        if (!file_.exists("text") || !file_.has_attribute("text", name))
-            throw io_error(fmt::format("checkpoint '{}' has no text entry '{}'", path_, name));
+        if (!has_text(name)) throw io_error(fmt::format("checkpoint '{}' has no text entry '{}'", path_, name));
         v = file_.read_attribute<std::string>("text", name);
     }
     [[nodiscard]] bool has_text(const std::string& name) const {
