@@ -37,6 +37,12 @@ def _load(name, path):
 
 
 TAIL = 0.25  # periods the stroke continues after the last cycle (the paper's swimmer never stops)
+# Contact probes (scenarios/scallop/probes.hpp) every case takes, in both
+# strokes of every cycle: theta_c and theta_o for dN_c (eq. 3.1), 25/50/75 deg
+# for the force distributions of figure 11. A figure may ask a case for more
+# (figure 4's dense grid); the case then takes the union.
+PROBES = (20, 25, 50, 75, 80)
+PROBES_DENSE = tuple(range(20, 81, 5))
 SWEEP = _load("sweep", os.path.join(ROOT, "scenarios", "scallop", "sweep.py"))
 complete_summary = SWEEP.complete_summary  # whole summary (complete = true) or None, as the sweep decides
 
@@ -71,10 +77,42 @@ class Run:
         self.name, self.dir = name, out
         self.summary = complete_summary(os.path.join(out, "summary.toml"))
         self._series = None
+        self._probes = None
 
     @property
     def identity(self):
         return self.summary["identity_digest"]
+
+    def probes(self):
+        """Every probe of the run, by (cycle, stroke, theta); the static bed under key "static"."""
+        if self._probes is None:
+            import glob
+            self._probes = {}
+            for path in sorted(glob.glob(os.path.join(self.dir, "probes", "*.h5"))):
+                p = Probe(path)
+                self._probes["static" if p.static else (p.cycle, "opening" if p.opening else "closing", p.theta)] = p
+        return self._probes
+
+    def probe(self, cycle, stroke, theta):
+        return self.probes().get((cycle, stroke, float(theta)))
+
+    def delta_strong(self, f_c, threshold=None):
+        """Per cycle k: N_c(theta_c, end of closing of k) - N_c(theta_o, end of opening
+        of k) (eq. 3.1) and the same of N_c/N_ROI, for the fixed threshold f_c, or
+        for threshold(probe) evaluated on each probe (figure 12's k<F>, S^-1(q)).
+        Lists over the cycles that have both probes."""
+        dn, dfrac = [], []
+        th_c, th_o = float(self.summary.get("theta_c", 20)), float(self.summary.get("theta_o", 80))
+        for k in range(int(self.summary["cycles"])):
+            closed, opened = self.probe(k, "closing", th_c), self.probe(k, "opening", th_o)
+            if closed is None or opened is None:
+                continue
+            fc_c = f_c if threshold is None else threshold(closed)
+            fc_o = f_c if threshold is None else threshold(opened)
+            nc, no = closed.strong(fc_c), opened.strong(fc_o)
+            dn.append(nc - no)
+            dfrac.append(nc / max(1, closed.n_roi) - no / max(1, opened.n_roi))
+        return dn, dfrac
 
     def series(self):
         if self._series is None:
@@ -95,13 +133,14 @@ class Context:
         self.beds = a.beds or os.path.join(self.root, "beds")
         self.build = a.build
 
-    def sweep_case(self, name, cycles):
+    def sweep_case(self, name, cycles, probes=PROBES):
         """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
-        name, with at least `cycles` cycles: the figures and the sweep share run
-        directories when pointed at the same --root."""
+        name, with at least `cycles` cycles and contact probes at `probes` (deg):
+        the figures and the sweep share run directories when pointed at the same
+        --root."""
         for n, args in SWEEP.default_cases():
             if n == name:
-                return n, list(args) + self.cycles_at_least(cycles)
+                return n, list(args) + self.cycles_at_least(cycles) + probe_args(probes)
         raise KeyError(f"no sweep case '{name}'")
 
     def cycles_at_least(self, n):
@@ -142,6 +181,98 @@ class Context:
         return path
 
 
+def probe_args(angles):
+    return ["--analysis.probe_angles", ",".join(f"{a:g}" for a in sorted(set(angles)))]
+
+
+class Probe:
+    """One contact probe file (scenarios/scallop/probes.hpp): scalars as
+    attributes, the contact forces and ROI flags as arrays."""
+
+    def __init__(self, path):
+        import h5py
+        import numpy as np
+        with h5py.File(path, "r") as h:
+            if h.attrs.get("format", b"") not in (b"tellin-probe", "tellin-probe"):
+                raise ValueError(f"{path} is not a tellin probe")
+            self.path = path
+            self.cycle = int(h["cycle"][()])
+            self.opening = bool(h["opening"][()])
+            self.static = bool(h["static"][()])
+            self.theta = float(h["theta_deg"][()])
+            self.time = float(h["time"][()])
+            self.y, self.ydot = float(h["y"][()]), float(h["ydot"][()])
+            self.force = np.asarray(h["contacts/force"])
+            self.in_roi = np.asarray(h["contacts/in_roi"]).astype(bool)
+            self.zones = {k: float(h["zones/" + k][()]) for k in ("r_g", "z_tip", "n_tip", "z_hub", "n_hub")}
+            self.mobilised = {k: float(h["mobilised/" + k][()]) for k in ("threshold_speed", "count", "mass", "momentum")}
+
+    def strong(self, f_c):
+        """N_c: contacts in the ROI with |F| > f_c."""
+        return int((self.force[self.in_roi] > f_c).sum())
+
+    @property
+    def n_roi(self):
+        return int(self.in_roi.sum())
+
+
+def top_fraction_threshold(forces, q=1e-3):
+    """S^-1(q): the largest force outside the top fraction q, so that floor(q N)
+    forces are strictly above it (as analysis/force_statistics.hpp)."""
+    import numpy as np
+    f = np.sort(np.asarray(forces))
+    k = int(math.floor(q * len(f)))
+    return float(f[len(f) - k - 1]) if k < len(f) else 0.0
+
+
+# F_c is fixed once per medium from its base case (paper section 3.2): the
+# top 0.1 % of all particle-particle contact forces at theta = theta_c.
+BASE_OF_MEDIUM = {"mu0.4": "geom_S11", "mu0": "geom_mu0"}
+
+
+def reference_thresholds(run, q=1e-3):
+    """F_c of a base case at theta_c, at both instants the paper might mean:
+    the static start (the prepared bed) and the end of each closing stroke
+    after the first cycle (mean and standard error over cycles)."""
+    p = run.probes()
+    static = top_fraction_threshold(p["static"].force, q) if "static" in p else float("nan")
+    th_c = float(run.summary.get("theta_c", 20))
+    ends = [top_fraction_threshold(v.force, q) for k, v in p.items() if k != "static" and k[1] == "closing" and k[2] == th_c]
+    m, se = mean_stderr(ends)
+    return {"static": static, "closing": m, "closing_se": se}
+
+
+def medium_thresholds(runs):
+    """{medium: F_c} (the static start's, the one used) for the base cases among runs."""
+    return {m: reference_thresholds(runs[name])["static"] for m, name in BASE_OF_MEDIUM.items() if name in runs}
+
+
+def threshold_rows(figure, preset, runs):
+    """values.csv rows: F_c of each medium at both instants."""
+    rows = []
+    for medium, name in BASE_OF_MEDIUM.items():
+        if name not in runs:
+            continue
+        r = reference_thresholds(runs[name])
+        paper = 1.0 if medium == "mu0.4" else 0.8
+        rows.append((figure, f"F_c_{medium}_static_start", preset, r["static"] * 1e3, float("nan"), paper, "mN",
+                     f"top 0.1 % of all contacts of {name} at theta_c, the prepared bed (used for N_c)"))
+        rows.append((figure, f"F_c_{medium}_end_of_closing", preset, r["closing"] * 1e3, r["closing_se"] * 1e3, paper, "mN",
+                     f"the same at the end of each closing stroke, cycles 2..n of {name}"))
+    return rows
+
+
+def fit_through_origin(x, y):
+    """y = a x by least squares: a and its standard error."""
+    import numpy as np
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    sxx = float((x * x).sum())
+    a = float((x * y).sum()) / sxx
+    dof = len(x) - 1
+    se = math.sqrt(float(((y - a * x) ** 2).sum()) / dof / sxx) if dof > 0 else float("nan")
+    return a, se
+
+
 def fmt(v):
     if isinstance(v, float):
         return "" if math.isnan(v) else f"{v:.9g}"
@@ -149,17 +280,21 @@ def fmt(v):
 
 
 def merge_cycles(name, a, b):
-    """Two figures' arguments for one case: equal but for --stroke.cycles, of which the larger wins."""
-    def split(args):
+    """Two figures' arguments for one case: equal but for --stroke.cycles, of which
+    the larger wins, and --analysis.probe_angles, of which the union is taken."""
+    def split(args, key):
         args = list(args)
-        if "--stroke.cycles" not in args:
-            return args, 0
-        k = args.index("--stroke.cycles")
-        return args[:k] + args[k + 2:], int(args[k + 1])
-    (ra, ca), (rb, cb) = split(a), split(b)
+        if key not in args:
+            return args, None
+        k = args.index(key)
+        return args[:k] + args[k + 2:], args[k + 1]
+    (ra, ca), (rb, cb) = split(a, "--stroke.cycles"), split(b, "--stroke.cycles")
+    (ra, pa), (rb, pb) = split(ra, "--analysis.probe_angles"), split(rb, "--analysis.probe_angles")
     if ra != rb:
         sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
-    return ra + (["--stroke.cycles", str(max(ca, cb))] if max(ca, cb) else [])
+    cycles = max(int(ca or 0), int(cb or 0))
+    angles = [float(x) for x in (pa or "").split(",") + (pb or "").split(",") if x]
+    return ra + (["--stroke.cycles", str(cycles)] if cycles else []) + (probe_args(angles) if angles else [])
 
 
 def run_cases(ctx, cases):
@@ -232,6 +367,7 @@ def main():
     if missing:
         ap.error(f"figure(s) {missing} have no examples/figNN_*/figure.py yet; available: {sorted(mods)}")
     ctx = Context(a)
+    ctx.modules = mods
     cases = {}
     for n in want:
         for name, args in mods[n].cases(ctx):

@@ -4,12 +4,18 @@ frictionless medium (paper section 3.2). Gaps are the paper's in mm
 {0, 2.75, 5.5, 11, 22}; at a coarse preset S/d shrinks with them, and a gap the
 container cannot hold is skipped and listed. Error bars: the cycle-to-cycle
 spread (sample standard deviation, as the paper's) of cycles 2..n; the
-standard error is in the CSV. Panel b (dy/L against dN_c) needs the strong-
-contact counts and is not built yet."""
+standard error is in the CSV. Panel b: dy/L against dN_c (eq. 3.1: N_c at the
+end of closing minus N_c at the end of opening of the same cycle, contacts
+with |F| > F_c whose contact point lies in the 55 x 40 x 25 mm region of
+interest centred on the hubs; F_c fixed per medium as the top 0.1 % of the
+base case's prepared bed, the static start), with dy/L = alpha dN_c fitted
+through the origin over every case of panel a; inset: the base case's N_c
+against theta in both strokes (probes every 5 deg, cycles 2..n)."""
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
 
 NUMBER = 5
 TITLE = "dy/L against the gap S/d (panel a)"
@@ -19,7 +25,32 @@ OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")
 
 
 def cases(ctx):
-    return [ctx.sweep_case(name, 5) for name in GAPS + OTHERS]
+    from figures import PROBES_DENSE
+    # the base case probes every 5 deg for the inset (as figure 4 asks)
+    return [ctx.sweep_case(name, 5, PROBES_DENSE) if name == "geom_S11" else ctx.sweep_case(name, 5)
+            for name in GAPS + OTHERS]
+
+
+def medium_of(name):
+    return "mu0" if name == "geom_mu0" else "mu0.4"
+
+
+def alpha_fit(ctx, runs):
+    """alpha of dy/L = alpha dN_c through the origin over the geometry cases
+    (means over cycles 2..n), its standard error, and the points
+    [(case, dN_c, its stderr, dy/L, its stderr)]."""
+    from figures import fit_through_origin, mean_stderr, medium_thresholds
+    f_c = medium_thresholds(runs)
+    pts = []
+    for name in GAPS + OTHERS:
+        if name in runs and medium_of(name) in f_c:
+            dn, dn_se = mean_stderr(runs[name].delta_strong(f_c[medium_of(name)])[0])
+            dy, dy_se = mean_stderr(runs[name].summary["dy_over_L_per_cycle"])
+            pts.append((name, dn, dn_se, dy, dy_se))
+    if len(pts) < 2:
+        return float("nan"), float("nan"), pts
+    a, se = fit_through_origin([p[1] for p in pts], [p[3] for p in pts])
+    return a, se, pts
 
 
 def stats(dy):
@@ -31,7 +62,7 @@ def stats(dy):
 
 
 def make(ctx, runs):
-    fig, ax = plt.subplots(figsize=(5.5, 3.8))
+    fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4))
     rows, values, skipped = [], [], [n for n in GAPS + OTHERS if n not in runs]
     xs, ys, es = [], [], []
     for name in GAPS:
@@ -71,6 +102,7 @@ def make(ctx, runs):
     note = f"; skipped (container too small or failed): {', '.join(skipped)}" if skipped else ""
     ax.set_title(f"preset {ctx.preset}{note}", fontsize=7)
     ax.legend(fontsize=7)
+    panel_b(ctx, runs, bx, values)
     fig.tight_layout()
     ctx.save(fig, NUMBER)
     plt.close(fig)
@@ -78,3 +110,45 @@ def make(ctx, runs):
                   rows + [(n, "skipped", float("nan"), float("nan"), float("nan"), float("nan"), 0) for n in skipped],
                   [runs[n] for n in GAPS + OTHERS if n in runs])
     return values
+
+
+def panel_b(ctx, runs, bx, values):
+    from figures import mean_stderr, medium_thresholds, threshold_rows
+    alpha, se, pts = alpha_fit(ctx, runs)
+    for name, dn, dn_se, dy, dy_se in pts:
+        bx.errorbar([dn], [dy], xerr=[dn_se], yerr=[dy_se], fmt="s" if name == "geom_mu0" else "o", capsize=2,
+                    color="C3" if name == "geom_mu0" else "C0")
+        bx.annotate(name.replace("geom_", ""), (dn, dy), fontsize=6, xytext=(3, 3), textcoords="offset points")
+    if pts and alpha == alpha:
+        xx = np.linspace(min(0, min(p[1] for p in pts)), max(p[1] for p in pts), 20)
+        bx.plot(xx, alpha * xx, "--", color="0.4", label=f"dy/L = alpha dN_c, alpha = {alpha:.3g} +/- {se:.2g}")
+    l_over_d = float(runs["geom_S11"].summary["L_over_d"]) if "geom_S11" in runs else float("nan")
+    values.append((5, "alpha", ctx.preset, alpha, se, 8.63e-6, "", f"fit through the origin over {len(pts)} geometry cases"))
+    values.append((5, "alpha_times_L_over_d_cubed", ctx.preset, alpha * l_over_d ** 3, se * l_over_d ** 3, 0.029, "",
+                   f"alpha (L/d)^3 with L/d = {l_over_d:.3g} (paper: 8.63e-6 x 15^3 = 0.029 at L/d = 15)"))
+    for name, dn, dn_se, dy, dy_se in pts:
+        values.append((5, f"dN_c_{name}", ctx.preset, dn, dn_se, "", "", "eq. (3.1), mean over cycles 2..n"))
+    bx.axhline(0, color="0.7", lw=0.5)
+    bx.axvline(0, color="0.7", lw=0.5)
+    bx.set_xlabel("dN_c")
+    bx.set_ylabel("dy / L per cycle")
+    bx.legend(fontsize=7, loc="lower right")
+    f_c = medium_thresholds(runs)
+    if "geom_S11" in runs and "mu0.4" in f_c:  # inset: N_c(theta), base case
+        run = runs["geom_S11"]
+        probes = run.probes()
+        cycles = int(run.summary["cycles"])
+        ins = bx.inset_axes([0.08, 0.58, 0.35, 0.37])
+        angles = sorted({k[2] for k in probes if k != "static"})
+        for stroke, style in (("opening", "o-"), ("closing", "s--")):
+            th, nc = [], []
+            for a in angles:
+                v = [probes[(k, stroke, a)].strong(f_c["mu0.4"]) for k in range(1, cycles) if (k, stroke, a) in probes]
+                if v:
+                    th.append(a), nc.append(sum(v) / len(v))
+            ins.plot(th, nc, style, ms=2, lw=0.8, label=stroke)
+        ins.set_xlabel("theta (deg)", fontsize=6)
+        ins.set_ylabel("N_c", fontsize=6)
+        ins.tick_params(labelsize=5)
+        ins.legend(fontsize=5)
+    values.extend(threshold_rows(5, ctx.preset, runs))

@@ -5,8 +5,9 @@ frictional (mu = 0.4) and frictionless media (paper section 3.4): (a)
 |dy_R^c| - |dy_R^o|, (b) dt_R^c - dt_R^o. Each point is the mean over the
 cycles after the first (each case runs a 0.25 T tail, so every closing stroke
 has its retardation), error bars the cycle-to-cycle spread. T_c/T uses the
-paper's P_s L = 2.91 N/m. Panel c (dN_c against T_c/T) needs the strong-
-contact counts and is not built yet."""
+paper's P_s L = 2.91 N/m. (c) dN_c (eq. 3.1) against T_c/T, counted with each
+medium's fixed F_c (the top 0.1 % of its base case's prepared bed, so the base
+cases geom_S11 and geom_mu0 run too)."""
 import math
 
 import matplotlib
@@ -30,7 +31,9 @@ def case_names():
 
 
 def cases(ctx):
-    return [ctx.sweep_case(name, 3) for name in case_names()]
+    from figures import BASE_OF_MEDIUM
+    # at least 5 cycles at small (issue 19); the base cases fix F_c
+    return [ctx.sweep_case(name, 5) for name in case_names() + list(BASE_OF_MEDIUM.values())]
 
 
 def mean_spread(v):
@@ -57,7 +60,9 @@ def asymmetry(ret):
 
 
 def make(ctx, runs):
-    fig, ax = plt.subplots(1, 2, figsize=(10, 3.8))
+    from figures import mean_stderr, medium_thresholds
+    f_c = medium_thresholds(runs)
+    fig, ax = plt.subplots(1, 3, figsize=(15, 3.8))
     rows, values = [], []
     for tag, label, marker, color in MEDIA:
         pts = []
@@ -67,20 +72,23 @@ def make(ctx, runs):
             r = runs[name]
             dy, dt = asymmetry(ctx.retardations(r))
             (mdy, sdy), (mdt, sdt) = mean_spread(dy), mean_spread(dt)
-            pts.append((r.summary["Tc_over_T"], mdy, sdy, mdt, sdt))
-            rows.append((name, tag, r.summary["Tc_over_T"], mdy, sdy, mdt, sdt, len(dy)))
+            dn = r.delta_strong(f_c[tag])[0] if tag in f_c else []
+            mdn, sdn = mean_spread(dn)
+            pts.append((r.summary["Tc_over_T"], mdy, sdy, mdt, sdt, mdn, sdn))
+            rows.append((name, tag, r.summary["Tc_over_T"], mdy, sdy, mdt, sdt, mdn, sdn, len(dy)))
         pts.sort()
         if pts:
             x = [p[0] for p in pts]
             ax[0].errorbar(x, [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=marker, color=color, capsize=2, label=label)
             ax[1].errorbar(x, [p[3] for p in pts], yerr=[p[4] for p in pts], fmt=marker, color=color, capsize=2, label=label)
+            ax[2].errorbar(x, [p[5] for p in pts], yerr=[p[6] for p in pts], fmt=marker, color=color, capsize=2, label=label)
             hi = max(pts)
             values.append((7, f"dy_R_asymmetry_at_max_Tc_over_T_{tag}", ctx.preset, hi[1], float("nan"), "", "L",
                            f"|dy_R^c| - |dy_R^o| at T_c/T = {hi[0]:.3g}; paper: grows with T_c/T (linear for mu = 0, "
                            "saturating for mu = 0.4)"))
             values.append((7, f"dt_R_asymmetry_at_max_Tc_over_T_{tag}", ctx.preset, hi[3], float("nan"), "", "T",
                            f"dt_R^c - dt_R^o at T_c/T = {hi[0]:.3g}; paper: > 0 and growing with T_c/T"))
-    for a, yl in zip(ax, ("|dy_R^c| - |dy_R^o|  (L)", "dt_R^c - dt_R^o  (T)")):
+    for a, yl in zip(ax, ("|dy_R^c| - |dy_R^o|  (L)", "dt_R^c - dt_R^o  (T)", "dN_c (fixed F_c per medium)")):
         a.set_xscale("log")
         a.set_xlabel("T_c / T")
         a.set_ylabel(yl)
@@ -93,7 +101,8 @@ def make(ctx, runs):
     ctx.save(fig, NUMBER)
     plt.close(fig)
     ctx.write_csv(NUMBER, ["case", "medium", "Tc_over_T", "dyR_asym_over_L", "spread", "dtR_asym_over_T", "spread",
-                           "cycles"], rows + [(n, "not run", float("nan"), float("nan"), float("nan"), float("nan"),
-                                               float("nan"), 0) for n in missing],
+                           "dN_c", "spread", "cycles"],
+                  rows + [(n, "not run", float("nan"), float("nan"), float("nan"), float("nan"), float("nan"),
+                           float("nan"), float("nan"), 0) for n in missing],
                   [runs[n] for n in case_names() if n in runs])
     return values

@@ -38,6 +38,7 @@ struct run_config {
     double checkpoint_interval = 120;  // s of wall time
     std::string snapshot_angles;       // e.g. "25,50,75" (deg), both strokes
     int snapshot_cycles = 1;           // snapshots in the last N cycles
+    std::string probe_angles;          // contact probes (scallop/probes.hpp), deg, both strokes, every cycle
     std::int64_t seed = 1;
     bool fresh = false;  // move an earlier run's outputs aside and start over
     double ps_l = 2.91;  // P_s L (N/m), one value for all cases as in the paper
@@ -71,11 +72,13 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("run.fresh", c.fresh, "move the outputs of an earlier run in --out to <out>/replaced/N and start over");
     opt.add("output.snapshot_angles", c.snapshot_angles, "wing angles (deg, comma list) for snapshots in both strokes");
     opt.add("output.snapshot_cycles", c.snapshot_cycles, "take snapshots in the last N cycles", 0, 1000);
+    opt.add("analysis.probe_angles", c.probe_angles,
+            "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of every cycle");
     opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
     // Every other key changes the result and is part of the run's identity.
     using tellin::app::key_role;
     opt.role(key_role::extent, {"stroke.cycles", "stroke.tail"});
-    opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles"});
+    opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles", "analysis.probe_angles"});
     // ps_l only scales the reported T_c/T: the summary is rewritten from the
     // checkpoint at every invocation.
     opt.role(key_role::operational,
@@ -279,8 +282,8 @@ inline std::vector<double> per_cycle_displacement(const std::vector<double>& t, 
     return out;
 }
 
-/// Parse "25, 50,75" into radians.
-inline std::vector<double> parse_angles(const std::string& text) {
+/// Parse "25, 50,75" into radians; errors name `key`.
+inline std::vector<double> parse_angles(const std::string& text, const char* key = "output.snapshot_angles") {
     std::vector<double> out;
     std::size_t pos = 0;
     while (pos < text.size()) {
@@ -292,10 +295,10 @@ inline std::vector<double> parse_angles(const std::string& text) {
             try {
                 v = std::stod(item, &used);
             } catch (const std::exception&) {
-                tellin::fail("output.snapshot_angles: '{}' is not a number", item);
+                tellin::fail("{}: '{}' is not a number", key, item);
             }
-            if (item.find_first_not_of(" \t", used) != std::string::npos) tellin::fail("output.snapshot_angles: '{}' is not a number", item);
-            if (!(v >= 0 && v <= 90)) tellin::fail("output.snapshot_angles: {} deg is out of range [0, 90]", v);
+            if (item.find_first_not_of(" \t", used) != std::string::npos) tellin::fail("{}: '{}' is not a number", key, item);
+            if (!(v >= 0 && v <= 90)) tellin::fail("{}: {} deg is out of range [0, 90]", key, v);
             out.push_back(v * M_PI / 180);
         }
         if (next == std::string::npos) break;

@@ -95,6 +95,8 @@ struct run_record {
     snapshot_manifest manifest;
     std::vector<std::string> snapshot_files;  // file names in the run directory
     std::vector<double> snapshot_times;       // s from the stroke start
+    std::vector<double> probe_angles_deg;     // contact probes asked for (scallop/probes.hpp), sorted
+    std::vector<std::string> probe_files;     // probes taken, in the run directory
 
     template <class Archive>
     void serialize(Archive& ar) {
@@ -116,7 +118,19 @@ struct run_record {
         for (const auto& f : snapshot_files) files += (files.empty() ? "" : "\n") + f;
         ar.text("snapshot_files", files);
         ar.array("run/snapshot_times", snapshot_times);
+        // Probes came later: a record written before them has taken none.
+        std::string probe_angles = snapshot_manifest{probe_angles_deg, 0, 0}.angles_text();
+        std::string probes;
+        for (const auto& f : probe_files) probes += (probes.empty() ? "" : "\n") + f;
+        bool has_probes = true;
+        if constexpr (requires { ar.has_text(std::string()); }) has_probes = ar.has_text("probe_angles_deg");
+        if (has_probes) {
+            ar.text("probe_angles_deg", probe_angles);
+            ar.text("probe_files", probes);
+        }
         if (ar.loading()) {
+            probe_angles_deg = snapshot_manifest::parse_angles_text(has_probes ? probe_angles : "");
+            probe_files = split_text(has_probes ? probes : "", '\n');
             manifest.angles_deg = snapshot_manifest::parse_angles_text(angles);
             snapshot_files = split_text(files, '\n');
             if (snapshot_files.size() != snapshot_times.size())

@@ -31,6 +31,7 @@
 
 #include "scallop/case.hpp"
 #include "scallop/prepared_bed.hpp"
+#include "scallop/probes.hpp"
 #include "scallop/run_directory.hpp"
 #include "scallop/run_record.hpp"
 
@@ -128,6 +129,13 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     series_store series(cols);
     run_record rec;
     const double dt = s.config.dt;
+    // Contact probes at these angles in both strokes of every cycle, by step (scallop/probes.hpp).
+    const auto probe_angles = parse_angles(c.probe_angles, "analysis.probe_angles");
+    const auto probes = probe_schedule(probe_angles, st->theta_c, st->theta_o, st->period, dt, cycles, c.tail);
+    std::vector<double> probe_deg;
+    for (const auto& e : probes)
+        if (std::find(probe_deg.begin(), probe_deg.end(), e.theta_deg) == probe_deg.end()) probe_deg.push_back(e.theta_deg);
+    std::sort(probe_deg.begin(), probe_deg.end());
     // The stroke goes on for `tail` periods after the last cycle (the paper's
     // swimmer never stops), so that the last reversal's retardation is seen.
     const std::uint64_t steps = std::uint64_t(std::llround((cycles + c.tail) * st->period / dt));
@@ -158,18 +166,30 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
             fmt::print("note: this run was written by another build ({}); continuing with {}\n", old.build,
                        tellin::build_description());
         const auto missing = missing_snapshot_cycles(old.manifest, want, cycles_done);
-        if (!missing.empty()) {
+        std::string missing_probe;  // the first probe asked for at an instant passed without it
+        for (const auto& e : probes)
+            if (e.step <= done &&
+                std::find(old.probe_angles_deg.begin(), old.probe_angles_deg.end(), e.theta_deg) == old.probe_angles_deg.end()) {
+                missing_probe = e.file_name();
+                break;
+            }
+        if (!missing.empty() || !missing_probe.empty()) {
             std::string list;
             for (auto m : missing) list += fmt::format("{}{}", list.empty() ? "" : ", ", m);
-            set_aside(out, fmt::format("snapshots at [{}] deg are requested in cycle(s) {}, which this run has already "
-                                       "passed without them: rerunning from the prepared bed",
-                                       want.angles_text(), list));
+            set_aside(out, !missing.empty()
+                               ? fmt::format("snapshots at [{}] deg are requested in cycle(s) {}, which this run has "
+                                             "already passed without them: rerunning from the prepared bed",
+                                             want.angles_text(), list)
+                               : fmt::format("contact probes at [{}] deg are requested at instants this run has already "
+                                             "passed without them ({} first): rerunning from the prepared bed",
+                                             snapshot_manifest{probe_deg, 0, 0}.angles_text(), missing_probe));
             s = Scene{};
             configure(s, c, p, g, st);
             series = series_store(cols);
         } else {
             rec = old;
             rec.manifest = want;
+            rec.probe_angles_deg = probe_deg;
             resumed = true;
             // A finished run's last row lies off the output grid when the
             // steps are not a multiple of it; a longer run has no such row.
@@ -208,6 +228,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         rec.identity_digest = id.digest;
         rec.bed_key = id.bed_digest;
         rec.manifest = want;
+        rec.probe_angles_deg = probe_deg;
         const bed_record bed = obtain_bed(s, c, p, g, id, rec.preparation_wall_s);
         rec.phi0 = bed.phi0;
         rec.coordination = bed.coordination;
@@ -221,6 +242,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const double t_start = rec.t_start;
     st->start = t_start;
     body.free = true;
+    if (!probes.empty()) fs::create_directories(paths.file("probes"));
+    s.config.record_pair_forces = !probes.empty() && probes.front().step == 0;  // the static bed's probe
     if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
     else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
     const std::uint64_t done0 = s.step_count - rec.step_start;
@@ -233,6 +256,21 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         series.append(row);
     };
     if (!resumed) record();
+
+    // Probes after the checkpoint's step are (re)taken; those up to it are in the record.
+    std::size_t next_probe = 0;
+    while (next_probe < probes.size() && probes[next_probe].step <= done0 && !(probes[next_probe].step == 0 && !resumed))
+        ++next_probe;
+    const double zone_reach = 5 * p.diameter;  // zones I and II reach 5 d from a wing (paper section 3.2)
+    auto take_probes = [&](std::uint64_t k) {
+        for (; next_probe < probes.size() && probes[next_probe].step == k; ++next_probe) {
+            const auto& e = probes[next_probe];
+            write_probe(s, body, e, st->omega(), g.wing_length, zone_reach, s.time - t_start, id.digest,
+                        paths.file(e.file_name()));
+            rec.probe_files.push_back(e.file_name());
+        }
+    };
+    if (!resumed) take_probes(0);
 
     // Snapshots (and their contact forces) come from the last snapshot_cycles cycles.
     auto snapshot_cycle = [&](double t) { return want.takes_snapshots_in(std::int64_t(std::floor((t - t_start) / st->period))); };
@@ -270,7 +308,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // Between them the steps up to the next record run fused (scene::run:
     // one pass over the particles per step where step() makes two, with the
     // same arithmetic; the closing half kicks were 4 % of a small run).
-    auto stepwise = [&](std::uint64_t k) { return k + 1 == steps || snapshot_cycle(s.time + dt); };
+    auto probe_next = [&](std::uint64_t k) { return next_probe < probes.size() && probes[next_probe].step == k + 1; };
+    auto stepwise = [&](std::uint64_t k) { return k + 1 == steps || snapshot_cycle(s.time + dt) || probe_next(k); };
     for (std::uint64_t k = done0; k < steps;) {
         const double t_prev = s.time;
         std::uint64_t n = 1;
@@ -278,6 +317,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
             n = std::min((k / out_every + 1) * out_every, steps - 1) - k;
             // stop short of the snapshot cycles, with two steps' margin for the round-off of the time
             while (n > 1 && snapshot_cycle(s.time + double(n + 2) * dt)) --n;
+            // and short of the next probe's step, which records pair forces
+            if (next_probe < probes.size()) n = std::min(n, probes[next_probe].step - 1 - k);
         }
         if (n == 1) {
             s.config.record_pair_forces = stepwise(k);
@@ -289,6 +330,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         k += n;
         if (k % out_every == 0) record();
         if (n == 1) maybe_snapshot(t_prev);  // a fused run ends before any snapshot cycle
+        take_probes(k);
         bar.update(k, s.time - t_start, s.particles.size());
         if (const int sig = tellin::app::interrupt_requested(); sig && k < steps) {
             save("interrupted");
@@ -337,21 +379,22 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const double stroke_wall = rec.stroke_wall_s;
     auto split = [&](double t) { return session_wall > 0 && session_steps > 0 ? t / session_wall : 0.0; };
     std::string summary = fmt::format(
-        "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\ntail = {}\nmass = {}\n"
+        "variant = '{}'\npreset = '{}'\nparticles = {}\nsteps = {}\ndt = {}\nperiod = {}\ncycles = {}\ntail = {}\n"
+        "theta_c = {}\ntheta_o = {}\nmass = {}\n"
         "mu = {}\nTc_over_T = {:.4g}\nL_over_d = {:.4g}\nS_over_d = {:.4g}\nphi0 = {:.4f}\ncoordination = {:.4f}\n"
         "dy_over_L_per_cycle = [{}]\ndy_over_L_mean = {:.6g}\ndy_over_L_spread = {:.6g}\nfinal_y_over_L = {:.6g}\n"
         "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
         "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
-        "split_neighbor = {:.4f}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
+        "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
         "build = '{}'\ncomplete = true\n",
-        c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.mass,
+        c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
         Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
         rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
         rec.preparation_wall_s, s.removed_outside, omp_get_max_threads(), stroke_wall,
         stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(s.particles.size())) : 0.0,
         steps - done0, split(s.timers.pairs), split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies),
-        split(s.timers.integrate), split(s.timers.neighbor), id.digest, id.bed_digest, tellin::io::state_digest(s),
+        split(s.timers.integrate), split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, tellin::io::state_digest(s),
         series.digest(), tellin::build_description());
     tellin::io::write_text_atomic(paths.summary(), summary);
     fmt::print("\n{}", summary);

@@ -14,7 +14,13 @@ another route than the pipeline's, so a wrong pipeline fails here.
   sign (opening pushes +y), dt_R to within 1 % of T and the same stroke and
   sign of dy_R;
 - the values.csv rows of figure 2's dy/L against the summaries' per-cycle
-  values (mean of cycles 2..n).
+  values (mean of cycles 2..n);
+- every contact probe's wing angle and stroke against the series at the
+  probe's time (the probe schedule checked by the stroke as recorded);
+- figure 7's dN_c recounted from the probe files with F_c recomputed as the
+  (floor(qN)+1)-th largest force of the medium's base-case static bed, the
+  closed and open states picked by the probes' own attributes;
+- figure 11's <F> of each static bed recomputed from its probe.
 Exits 1 with the failed checks listed.
 """
 import csv
@@ -58,6 +64,50 @@ def reversals_from_series(path):
             continue
         out.append((t_rev, ended, t[j] - t_rev, np.interp(t[j], t, y) - np.interp(t_rev, t, y)))
     return out
+
+
+def probe_attrs(path):
+    with h5py.File(path, "r") as h:
+        return {k: h[k][()] for k in ("time", "theta_deg", "opening", "static", "cycle")}
+
+
+def check_probes(root):
+    """Each probe's angle and stroke against the series at its time."""
+    n = 0
+    for name in sorted(os.listdir(root)):
+        pdir = os.path.join(root, name, "probes")
+        if not os.path.isdir(pdir):
+            continue
+        with h5py.File(os.path.join(root, name, "series.h5"), "r") as h:
+            t, th, op = (np.asarray(h[k]) for k in ("t", "theta_deg", "opening"))
+        dth = np.median(np.abs(np.diff(th)))  # the stroke's rotation per output interval
+        for f in sorted(os.listdir(pdir)):
+            a = probe_attrs(os.path.join(pdir, f))
+            n += 1
+            k = int(np.argmin(np.abs(t - a["time"])))
+            what = f"{name}/probes/{f}"
+            check(abs(th[k] - a["theta_deg"]) <= 1.01 * dth + 1e-9, f"{what}: theta {a['theta_deg']} vs {th[k]:.4g} in the series")
+            # at a reversal the series row may be either stroke; elsewhere the strokes must agree
+            interior = 20 + 1e-6 < a["theta_deg"] < 80 - 1e-6
+            if interior and not a["static"]:
+                check(bool(op[k] > 0.5) == bool(a["opening"]), f"{what}: the series says {'opening' if op[k] > 0.5 else 'closing'}")
+    return n
+
+
+def recount_delta(case_dir, f_c):
+    """dN_c per cycle from the probe files: closed = closing at 20 deg, open = opening at 80 deg, same cycle."""
+    counts = {}
+    pdir = os.path.join(case_dir, "probes")
+    for f in os.listdir(pdir):
+        with h5py.File(os.path.join(pdir, f), "r") as h:
+            th, op, st, cyc = h["theta_deg"][()], h["opening"][()], h["static"][()], int(h["cycle"][()])
+            if st:
+                continue
+            state = "closed" if (not op and abs(th - 20) < 1e-6) else "open" if (op and abs(th - 80) < 1e-6) else None
+            if state:
+                force, roi = np.asarray(h["contacts/force"]), np.asarray(h["contacts/in_roi"]) > 0
+                counts.setdefault(cyc, {})[state] = int(np.count_nonzero(roi & (force > f_c)))
+    return [v["closed"] - v["open"] for k, v in sorted(counts.items()) if len(v) == 2]
 
 
 def main(root, figdir):
@@ -110,6 +160,27 @@ def main(root, figdir):
                       f"fig07 {r['case']}: dt_R asymmetry {r['dtR_asym_over_T']} vs {sum(rest(dts)) / len(rest(dts)):.4g}")
                 check(abs(sum(rest(dys)) / len(rest(dys)) - float(r["dyR_asym_over_L"])) <= 0.01,
                       f"fig07 {r['case']}: dy_R asymmetry {r['dyR_asym_over_L']} vs {sum(rest(dys)) / len(rest(dys)):.4g}")
+    probes_checked = check_probes(root)
+    check(probes_checked > 0 or not os.path.exists(os.path.join(figdir, "fig11.csv")), "no probe files to check")
+    fc = {}
+    for medium, base in (("mu0.4", "geom_S11"), ("mu0", "geom_mu0")):
+        f = os.path.join(root, base, "probes", "static.h5")
+        if os.path.exists(f):
+            with h5py.File(f, "r") as h:
+                forces = np.sort(np.asarray(h["contacts/force"]))[::-1]
+            fc[medium] = forces[int(math.floor(1e-3 * len(forces)))]
+            fc[medium + "_mean"] = forces.mean()
+    if os.path.exists(asym_csv):
+        with open(asym_csv) as f:
+            rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["medium"] != "not run"]
+        for r in rows:
+            if r["medium"] not in fc or r["dN_c"] == "":
+                continue
+            dn = recount_delta(os.path.join(root, r["case"]), fc[r["medium"]])
+            if dn:
+                rest = dn[1:] if len(dn) > 1 else dn
+                check(abs(sum(rest) / len(rest) - float(r["dN_c"])) <= 1e-6 * max(1, abs(float(r["dN_c"]))),
+                      f"fig07 {r['case']}: dN_c {r['dN_c']} vs {sum(rest) / len(rest):.6g} recounted from the probes")
     values = os.path.join(figdir, "values.csv")
     if os.path.exists(values):
         with open(values) as f:
@@ -120,6 +191,10 @@ def main(root, figdir):
                     dy = summary(os.path.join(root, case))["dy_over_L_per_cycle"]
                     rest = dy[1:] if len(dy) > 1 else dy
                     check(abs(float(r["ours"]) - sum(rest) / len(rest)) <= 1e-6, f"values.csv {r['quantity']}")
+                for medium in ("mu0.4", "mu0"):
+                    if r["figure"] == "11" and r["quantity"] == f"mean_force_{medium}_static_bed" and medium + "_mean" in fc:
+                        check(abs(float(r["ours"]) - 1e3 * fc[medium + "_mean"]) <= 1e-6 * float(r["ours"]),
+                              f"values.csv {r['quantity']} {r['ours']} vs {1e3 * fc[medium + '_mean']:.6g} mN from the probe")
     for f_ in fails:
         print("FAIL:", f_)
     print(f"{checks} checks, {len(fails)} failed")

@@ -99,6 +99,30 @@ run --out snaps --output.snapshot_angles 50 > snaps.log 2>&1; rc=$?
 if [ $rc -eq 0 ] && grep -q "rerunning from the prepared bed" snaps.log && ls snaps/snap_c0_*50deg.h5 >/dev/null 2>&1; then
     ok "a finished run lacking requested snapshots is rerun, saying so"; else bad "snapshot manifest: rc $rc $(tail -3 snaps.log)"; fi
 same_as "  and the rerun is the same run" snaps ref1
+# contact probes (scallop/probes.hpp): output only, byte-identical files however the run was interrupted
+run --out probe_ref --stroke.cycles 2 --analysis.probe_angles 20,50,80 > probe_ref.log 2>&1 || bad "probe reference: $(tail -2 probe_ref.log)"
+n_probes=$(ls probe_ref/probes/*.h5 2>/dev/null | wc -l)
+# static + per cycle: closing 20, 50 in both strokes, opening 80 = 4 per cycle
+[ "$n_probes" -eq 9 ] && grep -q "^probes = 9$" probe_ref/summary.toml && ok "probes at 20,50,80 deg over 2 cycles: 9 files (static + 4 per cycle)" \
+    || bad "probe count: $n_probes files, summary $(key probes probe_ref/summary.toml)"
+same_as "  probes do not change the run" probe_ref ref2
+cp -r ref2 probed
+run --out probed --stroke.cycles 2 --analysis.probe_angles 20,50,80 > probed.log 2>&1; rc=$?
+[ $rc -eq 0 ] && grep -q "contact probes at \[20,50,80\] deg are requested" probed.log && ok "a finished run lacking requested probes is rerun, saying so" \
+    || bad "probe manifest: rc $rc $(tail -3 probed.log)"
+same_probes() {  # same_probes NAME DIR
+    local diffs=0 f
+    for f in probe_ref/probes/*.h5; do cmp -s "$f" "$2/probes/$(basename "$f")" || diffs=$((diffs + 1)); done
+    [ "$(ls "$2"/probes/*.h5 | wc -l)" -eq "$n_probes" ] && [ $diffs -eq 0 ] && ok "$1: all $n_probes probe files byte-identical" \
+        || bad "$1: $diffs probe files differ, $(ls "$2"/probes | wc -l) files"
+}
+same_probes "  the rerun's probes" probed
+rm -rf pterm; signal_run pterm pterm/run.h5 TERM --run.checkpoint_interval 1000 --stroke.cycles 2 --analysis.probe_angles 20,50,80
+run --out pterm --stroke.cycles 2 --analysis.probe_angles 20,50,80 > pterm.resume.log 2>&1 || bad "resume with probes: $(tail -2 pterm.resume.log)"
+same_as "  SIGTERM with probes, resumed" pterm probe_ref
+same_probes "  SIGTERM with probes, resumed" pterm
+run --out bad_probe --analysis.probe_angles 85 > bad_probe.log 2>&1; rc=$?
+expect_rc "a probe angle outside the stroke" 2 "analysis.probe_angles: 85 deg is outside the stroke \[theta_c, theta_o\] = \[20, 80\] deg" bad_probe.log $rc
 
 # --- prepared beds: the key covers every parameter that shapes them ----------
 base_bed=$(run --print-identity | grep '^bed = ')

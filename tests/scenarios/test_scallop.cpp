@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 
 #include "scallop/case.hpp"
+#include "scallop/probes.hpp"
 
 using namespace scallop;
 
@@ -100,6 +101,34 @@ TEST_CASE("stroke: theta between theta_c and theta_o at constant omega, opening 
     CHECK_FALSE(st.opening(2.2));
     CHECK(st.omega() == doctest::Approx(2 * 60 * M_PI / 180 / 2));
     CHECK(st.rate(2.2) == doctest::Approx(-st.omega()));
+}
+
+TEST_CASE("probe schedule: each probe at the step where the stroke reaches its angle, theta_c once per reversal") {
+    stroke st;
+    st.period = 0.5;
+    const double dt = 2e-5, deg = M_PI / 180;
+    const auto ev = probe_schedule({20 * deg, 50 * deg, 80 * deg}, st.theta_c, st.theta_o, st.period, dt, 3, 0.25);
+    // static; per cycle opening 50, 80, closing 50, 20; the tail (0.25 T) reaches 50 deg opening of cycle 3
+    REQUIRE(ev.size() == 1 + 3 * 4 + 1);
+    CHECK(ev.front().is_static);
+    CHECK(ev.front().step == 0);
+    CHECK(ev.front().file_name() == "probes/static.h5");
+    CHECK(ev.back().cycle == 3);
+    CHECK(ev.back().opening);
+    CHECK(ev.back().theta_deg == 50);
+    for (std::size_t k = 0; k < ev.size(); ++k) {
+        const double t = double(ev[k].step) * dt;
+        // the stroke (scenes.hpp, tested above) at the probe's step is within one step's rotation of its angle
+        CHECK(std::abs(st.theta(t) - ev[k].theta_deg * deg) <= st.omega() * dt);
+        if (!ev[k].is_static && t > 0) CHECK(st.opening(t - dt / 2) == ev[k].opening);
+        if (k > 0) CHECK(ev[k].step > ev[k - 1].step);  // sorted, and no instant probed twice
+    }
+    CHECK(ev[4].file_name() == "probes/c000_closing_20deg.h5");
+    CHECK(ev[4].step == 25000);  // the end of cycle 0: T / dt
+    CHECK_THROWS_WITH_AS(probe_schedule({85 * deg}, st.theta_c, st.theta_o, st.period, dt, 1, 0),
+                         "analysis.probe_angles: 85 deg is outside the stroke [theta_c, theta_o] = [20, 80] deg",
+                         tellin::error);
+    CHECK(probe_schedule({}, st.theta_c, st.theta_o, st.period, dt, 3, 0).empty());
 }
 
 TEST_CASE("wing geometry: tips at (S/2 + L sin theta, L cos theta) and mirrored") {

@@ -203,6 +203,15 @@ class hdf5_file {
 public:
     hdf5_file() = default;
 
+    /// File creation properties: no object times, the root group's included
+    /// (see untimed).
+    static h5_handle untimed_file_plist() {
+        const hid_t p = H5Pcreate(H5P_FILE_CREATE);
+        if (p < 0 || H5Pset_obj_track_times(p, false) < 0)
+            throw io_error("cannot make an HDF5 file creation property list");
+        return h5_plist_handle(p);
+    }
+
     /// Create (truncating any existing file).
     static hdf5_file create(const std::string& path) {
         detail::quiet_hdf5();
@@ -211,7 +220,7 @@ public:
         // checkpoints are refused instead of misread), and every reader
         // since 2008 opens it (MATLAB, h5py, ParaView).
         H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V18, H5F_LIBVER_V18);
-        const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+        const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, untimed_file_plist().get(), fapl.get());
         if (id < 0) throw io_error(fmt::format("cannot create HDF5 file '{}'{}", path, reason_suffix()));
         return hdf5_file(path, h5_file_handle(id));
     }
@@ -230,7 +239,7 @@ public:
         if (H5Pset_fapl_core(fapl.get(), std::size_t(1) << 20, /*backing_store=*/0) < 0)
             throw io_error(fmt::format("cannot set up an in-memory HDF5 file for '{}'{}", path, reason_suffix()));
         // The core driver needs a name; any name unique to this file will do.
-        const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get());
+        const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, untimed_file_plist().get(), fapl.get());
         if (id < 0) throw io_error(fmt::format("cannot create HDF5 file '{}'{}", path, reason_suffix()));
         hdf5_file f(path, h5_file_handle(id));
         f.in_memory_ = true;
@@ -323,7 +332,8 @@ public:
             const htri_t e = H5Lexists(id(), prefix.c_str(), H5P_DEFAULT);
             if (e < 0) fail(fmt::format("cannot look up group '{}'", prefix));
             const hid_t gid = e > 0 ? H5Gopen2(id(), prefix.c_str(), H5P_DEFAULT)
-                                    : H5Gcreate2(id(), prefix.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+                                    : H5Gcreate2(id(), prefix.c_str(), H5P_DEFAULT, untimed(H5P_GROUP_CREATE).get(),
+                                                 H5P_DEFAULT);
             if (gid < 0) fail(fmt::format("cannot create or open group '{}'", prefix));
             g = h5_group_handle(gid);
         }
@@ -522,9 +532,19 @@ public:
         if (slash != std::string::npos) require_group(name.substr(0, slash));
         if (exists(name) && H5Ldelete(id(), name.c_str(), H5P_DEFAULT) < 0)
             fail(fmt::format("cannot replace dataset '{}'", name));
-        const hid_t d = H5Dcreate2(id(), name.c_str(), type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+        const h5_handle plist = untimed(H5P_DATASET_CREATE, dcpl);
+        const hid_t d = H5Dcreate2(id(), name.c_str(), type, space, H5P_DEFAULT, plist.get(), H5P_DEFAULT);
         if (d < 0) fail(fmt::format("cannot create dataset '{}'", name));
         return h5_dataset_handle(d);
+    }
+
+    /// A creation property list (a copy of `base` if given) that stores no
+    /// object times, so that the same data always gives the same bytes
+    /// (outputs compare with cmp and digest like the state they hold).
+    h5_handle untimed(hid_t plist_class, hid_t base = H5P_DEFAULT) const {
+        const hid_t p = base == H5P_DEFAULT ? H5Pcreate(plist_class) : H5Pcopy(base);
+        if (p < 0 || H5Pset_obj_track_times(p, false) < 0) fail("cannot make an object creation property list");
+        return h5_plist_handle(p);
     }
 
     [[nodiscard]] std::vector<hsize_t> dataset_dims(const h5_handle& d, const std::string& name) const {

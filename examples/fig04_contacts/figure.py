@@ -1,0 +1,85 @@
+"""Figure 4 (panels c, d, e): the base case's contact structure over a cycle
+(paper section 3.2). (c, d) the coordination number Z in zones I and II
+(within 5 d of a wing over its full height, split at the gyration distance
+r_g = |ydot| sin(theta) / omega from the hub; Z counts particle-particle and
+particle-boundary contacts; r_g uses the instantaneous ydot), from contact
+probes every 5 deg in both strokes, averaged over the cycles after the
+first; (e) the y-force on each kind of wing face (inner, outer, hub end, tip
+end; both wings summed) from the time series, binned every 2.5 deg.
+Panel a (3D force chains and fast particles) is a rendering, not built yet."""
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+NUMBER = 4
+TITLE = "coordination in zones I and II and face forces against theta (panels c-e)"
+CASE = "geom_S11"
+
+
+def cases(ctx):
+    from figures import PROBES_DENSE
+    return [ctx.sweep_case(CASE, 5, PROBES_DENSE)]
+
+
+def make(ctx, runs):
+    from figures import mean_stderr
+    run = runs[CASE]
+    probes = run.probes()
+    cycles = int(run.summary["cycles"])
+    fig, ax = plt.subplots(1, 3, figsize=(13, 3.8))
+    rows, values = [], []
+    angles = sorted({k[2] for k in probes if k != "static"})
+    for stroke, style in (("opening", "o-"), ("closing", "s--")):
+        for zone, key, panel in (("I", "z_tip", 0), ("II", "z_hub", 1)):
+            th, mean, err = [], [], []
+            for a in angles:
+                vals = [probes[(k, stroke, a)].zones[key] for k in range(cycles) if (k, stroke, a) in probes]
+                vals = [v for v in vals if not math.isnan(v)]
+                if not vals:
+                    continue
+                m, se = mean_stderr(vals)
+                th.append(a), mean.append(m), err.append(0 if math.isnan(se) else se)
+                rows.append(("Z", zone, stroke, a, m, se, len(vals)))
+            ax[panel].errorbar(th, mean, yerr=err, fmt=style, ms=3, capsize=2, label=stroke)
+            if zone == "I" and stroke == "opening" and mean:
+                values.append((4, "Z_I_plateau_opening", ctx.preset, max(mean), float("nan"), 6.0, "",
+                               "largest cycle-averaged Z in zone I during opening (paper: plateau ~6, relaxing to ~5.7)"))
+            if zone == "II" and stroke == "closing" and mean:
+                k = int(np.argmax(mean))
+                values.append((4, "Z_II_peak_closing", ctx.preset, mean[k], err[k], 6.5, "",
+                               f"largest cycle-averaged Z in zone II during closing, at theta = {th[k]:g} deg (paper: ~6.5 near the end of closing)"))
+    for panel, zone in ((0, "I"), (1, "II")):
+        ax[panel].set_xlabel("theta (deg)")
+        ax[panel].set_ylabel(f"Z, zone {zone}")
+        ax[panel].legend(fontsize=7)
+    # (e) face forces from the series, phase-binned
+    s = run.series()
+    T = float(run.summary["period"])
+    keep = s["t"] >= T  # cycles after the first
+    edges = np.arange(20, 80.0 + 1e-9, 2.5)
+    for face, color in (("inner", "C0"), ("outer", "C1"), ("hub", "C2"), ("tip", "C3")):
+        fy = sum(s[c] for c in s if c.startswith("Fy_") and c.endswith("_wing_" + face))
+        for stroke, ls in (("opening", "-"), ("closing", "--")):
+            sel = keep & ((s["opening"] > 0.5) == (stroke == "opening"))
+            idx = np.digitize(s["theta_deg"][sel], edges) - 1
+            centre, mean = [], []
+            for b in range(len(edges) - 1):
+                v = fy[sel][idx == b]
+                if len(v):
+                    centre.append(0.5 * (edges[b] + edges[b + 1])), mean.append(v.mean())
+                    rows.append(("Fy", face, stroke, centre[-1], mean[-1], float("nan"), len(v)))
+            ax[2].plot(centre, np.array(mean) * 1e3, ls, color=color, label=f"{face}, {stroke}")
+    ax[2].axhline(0, color="0.7", lw=0.5)
+    ax[2].set_xlabel("theta (deg)")
+    ax[2].set_ylabel("F_y on the face (mN), both wings")
+    ax[2].legend(fontsize=6, ncol=2)
+    fig.suptitle(f"figure 4 c-e, base case, preset {ctx.preset}, cycles 2..{cycles}", fontsize=9)
+    fig.tight_layout()
+    ctx.save(fig, NUMBER)
+    plt.close(fig)
+    ctx.write_csv(NUMBER, ["quantity", "zone_or_face", "stroke", "theta_deg", "mean", "stderr", "samples"], rows, [run])
+    return values

@@ -1,0 +1,78 @@
+"""Figure 8 (panels b-e): the frictionless medium at T_c/T = 5.16e-5 (m_s =
+0.60 g, T = 2 s) and 0.33 (2.38 g, 0.05 s), paper section 3.4. (b) y/L vs t/T;
+(c) the mobilised mass (particles faster than 0.33 omega L) and (d) their
+momentum sum m |v| against theta in both strokes, from contact probes every
+5 deg, averaged over the cycles after the first; (e) the swimmer's F_y
+against theta from the time series, binned every 2.5 deg. Panel a (force and
+velocity renderings at t/T = k, k + 0.02, k + 0.5, k + 0.52) is not built yet."""
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+NUMBER = 8
+TITLE = "frictionless medium, quasi-static vs dynamic: mobilised mass, momentum, F_y (panels b-e)"
+CASES = (("inertia_mu0_m0.60_T2", "T_c/T = 5.2e-5 (0.60 g, T = 2 s)", "C0"),
+         ("inertia_mu0_m2.38_T0.05", "T_c/T = 0.33 (2.38 g, T = 0.05 s)", "C3"))
+L = 15e-3
+
+
+def cases(ctx):
+    from figures import PROBES_DENSE
+    return [ctx.sweep_case(name, 5, PROBES_DENSE) for name, _, _ in CASES]
+
+
+def make(ctx, runs):
+    from figures import mean_stderr
+    fig, ax = plt.subplots(1, 4, figsize=(16, 3.8))
+    rows, values = [], []
+    for name, label, color in CASES:
+        run = runs[name]
+        s = run.series()
+        T = float(run.summary["period"])
+        ax[0].plot(s["t"] / T, (s["y"] - s["y"][0]) / L, color=color, label=label)
+        probes = run.probes()
+        cycles = int(run.summary["cycles"])
+        angles = sorted({k[2] for k in probes if k != "static"})
+        peaks = {}
+        for stroke, ls in (("opening", "-o"), ("closing", "--s")):
+            for col, key in ((1, "mass"), (2, "momentum")):
+                th, mean = [], []
+                for a in angles:
+                    v = [probes[(k, stroke, a)].mobilised[key] for k in range(1, cycles) if (k, stroke, a) in probes]
+                    if v:
+                        m, se = mean_stderr(v, skip_first=False)
+                        th.append(a), mean.append(m)
+                        rows.append((name, key, stroke, a, m, se, len(v)))
+                ax[col].plot(th, mean, ls, color=color, ms=3, label=f"{label}, {stroke}")
+                if mean:
+                    peaks[(key, stroke)] = max(mean)
+            sel = (s["t"] >= T) & ((s["opening"] > 0.5) == (stroke == "opening"))
+            edges = np.arange(20, 80.0 + 1e-9, 2.5)
+            idx = np.digitize(s["theta_deg"][sel], edges) - 1
+            c, m = [], []
+            for b in range(len(edges) - 1):
+                v = s["Fy_total"][sel][idx == b]
+                if len(v):
+                    c.append(0.5 * (edges[b] + edges[b + 1])), m.append(v.mean())
+                    rows.append((name, "Fy_total", stroke, c[-1], m[-1], float("nan"), len(v)))
+            ax[3].plot(c, np.array(m) * 1e3, ls[:-1] if len(ls) > 2 else ls, color=color, label=f"{label}, {stroke}")
+        for key in ("mass", "momentum"):
+            if (key, "opening") in peaks and (key, "closing") in peaks:
+                values.append((8, f"mobilised_{key}_peak_opening_over_closing_{name}", ctx.preset,
+                               peaks[(key, "opening")] / max(1e-30, peaks[(key, "closing")]), float("nan"), "", "",
+                               "largest cycle-averaged value in the opening stroke / in the closing stroke "
+                               "(paper, dynamic case: peaks after each reversal, larger after opening)"))
+    ax[0].set_xlabel("t / T"), ax[0].set_ylabel("y / L")
+    for col, yl in ((1, "mobilised mass (kg)"), (2, "sum m |v| (kg m/s)"), (3, "swimmer F_y (mN)")):
+        ax[col].set_xlabel("theta (deg)"), ax[col].set_ylabel(yl)
+    for a in ax:
+        a.legend(fontsize=6)
+    fig.suptitle(f"figure 8 b-e, mu = 0, preset {ctx.preset}", fontsize=9)
+    fig.tight_layout()
+    ctx.save(fig, NUMBER)
+    plt.close(fig)
+    ctx.write_csv(NUMBER, ["case", "quantity", "stroke", "theta_deg", "mean", "stderr", "samples"], rows,
+                  [runs[n] for n, _, _ in CASES])
+    return values
