@@ -133,14 +133,18 @@ class Context:
         self.beds = a.beds or os.path.join(self.root, "beds")
         self.build = a.build
 
-    def sweep_case(self, name, cycles, probes=PROBES):
+    def sweep_case(self, name, cycles, probes=PROBES, snapshots=(), snapshot_cycles=1):
         """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
-        name, with at least `cycles` cycles and contact probes at `probes` (deg):
-        the figures and the sweep share run directories when pointed at the same
-        --root."""
+        name, with at least `cycles` cycles, contact probes at `probes` (deg) and
+        full snapshots at `snapshots` (deg, both strokes) in the last
+        `snapshot_cycles` cycles: the figures and the sweep share run directories
+        when pointed at the same --root."""
         for n, args in SWEEP.default_cases():
             if n == name:
-                return n, list(args) + self.cycles_at_least(cycles) + probe_args(probes)
+                extra = list(args) + self.cycles_at_least(cycles) + probe_args(probes)
+                if snapshots:
+                    extra += ["--output.snapshot_angles", angle_list(snapshots), "--output.snapshot_cycles", str(snapshot_cycles)]
+                return n, extra
         raise KeyError(f"no sweep case '{name}'")
 
     def cycles_at_least(self, n):
@@ -181,8 +185,12 @@ class Context:
         return path
 
 
+def angle_list(angles):
+    return ",".join(f"{a:g}" for a in sorted(set(float(a) for a in angles)))
+
+
 def probe_args(angles):
-    return ["--analysis.probe_angles", ",".join(f"{a:g}" for a in sorted(set(angles)))]
+    return ["--analysis.probe_angles", angle_list(angles)]
 
 
 class Probe:
@@ -279,22 +287,35 @@ def fmt(v):
     return str(v)
 
 
+# How two figures' values of an "at least" option of one case combine.
+MERGED = {"--stroke.cycles": "max", "--output.snapshot_cycles": "max",
+          "--analysis.probe_angles": "union", "--output.snapshot_angles": "union"}
+
+
 def merge_cycles(name, a, b):
-    """Two figures' arguments for one case: equal but for --stroke.cycles, of which
-    the larger wins, and --analysis.probe_angles, of which the union is taken."""
-    def split(args, key):
-        args = list(args)
-        if key not in args:
-            return args, None
-        k = args.index(key)
-        return args[:k] + args[k + 2:], args[k + 1]
-    (ra, ca), (rb, cb) = split(a, "--stroke.cycles"), split(b, "--stroke.cycles")
-    (ra, pa), (rb, pb) = split(ra, "--analysis.probe_angles"), split(rb, "--analysis.probe_angles")
+    """Two figures' arguments for one case: equal but for the options of MERGED
+    (the larger number of cycles, the union of the angle lists)."""
+    def split(args):
+        args, found = list(args), {}
+        for key in MERGED:
+            if key in args:
+                k = args.index(key)
+                found[key] = args[k + 1]
+                args = args[:k] + args[k + 2:]
+        return args, found
+    (ra, fa), (rb, fb) = split(a), split(b)
     if ra != rb:
         sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
-    cycles = max(int(ca or 0), int(cb or 0))
-    angles = [float(x) for x in (pa or "").split(",") + (pb or "").split(",") if x]
-    return ra + (["--stroke.cycles", str(cycles)] if cycles else []) + (probe_args(angles) if angles else [])
+    out = ra
+    for key, rule in MERGED.items():
+        va, vb = fa.get(key), fb.get(key)
+        if va is None and vb is None:
+            continue
+        if rule == "max":
+            out += [key, str(max(int(va or 0), int(vb or 0)))]
+        else:
+            out += [key, angle_list([x for x in (va or "").split(",") + (vb or "").split(",") if x])]
+    return out
 
 
 def run_cases(ctx, cases):
@@ -311,9 +332,10 @@ def run_cases(ctx, cases):
             args[k] = str(max(int(args[k]), int(done["cycles"])))
         cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
         eta = ""
-        if done_times:
-            per = sum(done_times) / len(done_times)
-            eta = f", ETA {time.strftime('%H:%M:%S', time.gmtime(per * (len(names) - i)))} for the set"
+        worked = [t for t in done_times if t > 5]  # cases that computed something (others were finished)
+        if worked:
+            per = sum(worked) / len(worked)
+            eta = f", ETA {time.strftime('%H:%M:%S', time.gmtime(per * (len(names) - i)))} for the set (mean of {len(worked)} cases computed)"
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
         t0 = time.time()
         rc, summary, last = SWEEP.run_case(cmd, out)
@@ -358,6 +380,7 @@ def main():
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "scenarios", "tellin-swimmer"))
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
+    ap.add_argument("--runs-only", action="store_true", help="run (or resume) the cases and exit without drawing")
     a = ap.parse_args()
     if a.seeds != 1:
         ap.error("--seeds other than 1 is not built yet (issue 19)")
@@ -384,6 +407,8 @@ def main():
     if not_built:
         print(f"[figures] not built yet: figures {not_built}", flush=True)
     runs, failed = run_cases(ctx, cases)
+    if a.runs_only:
+        return 1 if failed else 0
     rows, made = [], []
     for n in want:
         need = [name for name, _ in mods[n].cases(ctx)]

@@ -14,8 +14,15 @@ L = 15e-3
 CASES = (("geom_S11", "base (mu = 0.4)"), ("geom_rods", "with mounting rods"), ("geom_mu0", "mu = 0"))
 
 
+# panels b-e: the increment of wing rotation ending at 75 deg opening and at
+# 25 deg closing, in the last cycle (snapshots before and after it)
+INCREMENT = 5
+OPENING_END, CLOSING_END = 75, 25
+
+
 def cases(ctx):
-    return [ctx.sweep_case(name, 5) for name, _ in CASES]  # 5 cycles, as figure 5 uses for the same cases
+    snaps = (OPENING_END - INCREMENT, OPENING_END, CLOSING_END, CLOSING_END + INCREMENT)
+    return [ctx.sweep_case(name, 5, snapshots=snaps) for name, _ in CASES]  # 5 cycles, as figure 5 uses for the same cases
 
 
 def make(ctx, runs):

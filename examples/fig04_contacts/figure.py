@@ -18,11 +18,12 @@ import numpy as np  # noqa: E402
 NUMBER = 4
 TITLE = "coordination in zones I and II and face forces against theta (panels c-e)"
 CASE = "geom_S11"
+PANEL_A_ANGLES = (20, 35, 50, 65, 80)  # five theta per stroke, the last cycle
 
 
 def cases(ctx):
     from figures import PROBES_DENSE
-    return [ctx.sweep_case(CASE, 5, PROBES_DENSE)]
+    return [ctx.sweep_case(CASE, 5, PROBES_DENSE, snapshots=PANEL_A_ANGLES)]
 
 
 def make(ctx, runs):

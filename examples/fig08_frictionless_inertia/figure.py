@@ -16,11 +16,14 @@ TITLE = "frictionless medium, quasi-static vs dynamic: mobilised mass, momentum,
 CASES = (("inertia_mu0_m0.60_T2", "T_c/T = 5.2e-5 (0.60 g, T = 2 s)", "C0"),
          ("inertia_mu0_m2.38_T0.05", "T_c/T = 0.33 (2.38 g, T = 0.05 s)", "C3"))
 L = 15e-3
+# theta at t/T = k + 0.02 and k + 0.52: theta_c + 0.04 (theta_o - theta_c), theta_o - 0.04 (theta_o - theta_c)
+PANEL_A_ANGLES = (20, 22.4, 77.6, 80)
 
 
 def cases(ctx):
     from figures import PROBES_DENSE
-    return [ctx.sweep_case(name, 5, PROBES_DENSE) for name, _, _ in CASES]
+    # panel a: t/T = k (theta_c), k + 0.02, k + 0.5 (theta_o), k + 0.52 for k = cycles - 1
+    return [ctx.sweep_case(name, 5, PROBES_DENSE, snapshots=PANEL_A_ANGLES, snapshot_cycles=2) for name, _, _ in CASES]
 
 
 def make(ctx, runs):

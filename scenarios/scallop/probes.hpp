@@ -57,15 +57,16 @@ struct probe_event {
 };
 
 /// Every probe of a run of `cycles` cycles and a tail of `tail` periods, at
-/// the wing angles `angles_rad` (each in [theta_c, theta_o]), sorted by step.
+/// the wing angles `angles_rad` (each in [theta_c, theta_o]; errors name
+/// `key`), sorted by step. Snapshots use the same schedule.
 inline std::vector<probe_event> probe_schedule(const std::vector<double>& angles_rad, double theta_c, double theta_o,
-                                               double period, double dt, int cycles, double tail) {
+                                               double period, double dt, int cycles, double tail,
+                                               const char* key = "analysis.probe_angles") {
     std::vector<probe_event> out;
     if (angles_rad.empty()) return out;
     for (double a : angles_rad)
         if (a < theta_c - 1e-9 || a > theta_o + 1e-9)
-            tellin::fail("analysis.probe_angles: {:g} deg is outside the stroke [theta_c, theta_o] = [{:g}, {:g}] deg",
-                         a * 180 / M_PI, theta_c * 180 / M_PI, theta_o * 180 / M_PI);
+            tellin::fail("{}: {:g} deg is outside the stroke [theta_c, theta_o] = [{:g}, {:g}] deg", key, a * 180 / M_PI, theta_c * 180 / M_PI, theta_o * 180 / M_PI);
     const double end = (cycles + tail) * period;
     for (const auto& e : tellin::analysis::angle_schedule(theta_c, theta_o, period, 0, cycles + 1, angles_rad)) {
         if (e.time > end + dt / 2) continue;

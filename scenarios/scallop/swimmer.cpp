@@ -132,6 +132,11 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // Contact probes at these angles in both strokes of every cycle, by step (scallop/probes.hpp).
     const auto probe_angles = parse_angles(c.probe_angles, "analysis.probe_angles");
     const auto probes = probe_schedule(probe_angles, st->theta_c, st->theta_o, st->period, dt, cycles, c.tail);
+    // Snapshots: the same schedule at the snapshot angles, in the manifest's cycles.
+    std::vector<probe_event> snapshots;
+    for (const auto& e : probe_schedule(snapshot_angles, st->theta_c, st->theta_o, st->period, dt, cycles, 0,
+                                        "output.snapshot_angles"))
+        if (want.takes_snapshots_in(e.cycle)) snapshots.push_back(e);
     std::vector<double> probe_deg;
     for (const auto& e : probes)
         if (std::find(probe_deg.begin(), probe_deg.end(), e.theta_deg) == probe_deg.end()) probe_deg.push_back(e.theta_deg);
@@ -243,7 +248,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     st->start = t_start;
     body.free = true;
     if (!probes.empty()) fs::create_directories(paths.file("probes"));
-    s.config.record_pair_forces = !probes.empty() && probes.front().step == 0;  // the static bed's probe
+    s.config.record_pair_forces = true;  // the static bed's snapshot start.h5 and probe
     if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
     else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
     const std::uint64_t done0 = s.step_count - rec.step_start;
@@ -272,23 +277,26 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     };
     if (!resumed) take_probes(0);
 
-    // Snapshots (and their contact forces) come from the last snapshot_cycles cycles.
-    auto snapshot_cycle = [&](double t) { return want.takes_snapshots_in(std::int64_t(std::floor((t - t_start) / st->period))); };
-    auto maybe_snapshot = [&](double t_prev) {
-        if (!snapshot_cycle(s.time)) return;
-        const int cycle = int(std::floor((s.time - t_start) / st->period));
-        const double a = st->theta(t_prev), b = st->theta(s.time);
-        for (double target : snapshot_angles) {
-            const bool open_hit = st->opening(s.time) && a < target && target <= b;
-            const bool close_hit = !st->opening(s.time) && a > target && target >= b;
-            if (!open_hit && !close_hit) continue;
-            const std::string name = fmt::format("snap_c{}_{}_{:.0f}deg.h5", cycle, open_hit ? "opening" : "closing",
-                                                 target * 180 / M_PI);
+    // Snapshots (particles, contact forces, the walls and the swimmer's parts)
+    // in the last snapshot_cycles cycles, at the steps of their schedule.
+    std::size_t next_snapshot = 0;
+    while (next_snapshot < snapshots.size() && snapshots[next_snapshot].step <= done0 &&
+           !(snapshots[next_snapshot].step == 0 && !resumed))
+        ++next_snapshot;
+    auto take_snapshots = [&](std::uint64_t k) {
+        for (; next_snapshot < snapshots.size() && snapshots[next_snapshot].step == k; ++next_snapshot) {
+            const auto& e = snapshots[next_snapshot];
+            const std::string name = fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
             tellin::io::write_snapshot(s, paths.file(name));
             rec.snapshot_files.push_back(name);
             rec.snapshot_times.push_back(s.time - t_start);
         }
     };
+    if (!resumed) {
+        // the prepared, static bed with its contact forces, the walls and the swimmer (figures 1 and 11)
+        tellin::io::write_snapshot(s, paths.file("start.h5"));
+        take_snapshots(0);
+    }
 
     s.timers = {};
     tellin::app::progress bar(c.variant + "/" + p.name, steps);
@@ -303,22 +311,24 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         write_run_record(paths, id, status, cycles_done(), cycles);
     };
     if (!resumed) save("running");
-    // Step by step where a snapshot may follow a step (the snapshot cycles)
-    // and for the last step: those record pair forces (they cost ~5 %).
-    // Between them the steps up to the next record run fused (scene::run:
-    // one pass over the particles per step where step() makes two, with the
-    // same arithmetic; the closing half kicks were 4 % of a small run).
-    auto probe_next = [&](std::uint64_t k) { return next_probe < probes.size() && probes[next_probe].step == k + 1; };
-    auto stepwise = [&](std::uint64_t k) { return k + 1 == steps || snapshot_cycle(s.time + dt) || probe_next(k); };
+    // Single steps where a probe or snapshot follows and for the last step:
+    // those record pair forces (they cost ~5 %). Between them the steps up to
+    // the next output row run fused (scene::run: one pass over the particles
+    // per step where step() makes two, with the same arithmetic; the closing
+    // half kicks were 4 % of a small run).
+    auto next_event = [&] {
+        std::uint64_t e = steps;
+        if (next_probe < probes.size()) e = std::min(e, probes[next_probe].step);
+        if (next_snapshot < snapshots.size()) e = std::min(e, snapshots[next_snapshot].step);
+        return e;
+    };
+    auto stepwise = [&](std::uint64_t k) { return k + 1 == steps || next_event() == k + 1; };
     for (std::uint64_t k = done0; k < steps;) {
-        const double t_prev = s.time;
         std::uint64_t n = 1;
         if (!stepwise(k)) {
             n = std::min((k / out_every + 1) * out_every, steps - 1) - k;
-            // stop short of the snapshot cycles, with two steps' margin for the round-off of the time
-            while (n > 1 && snapshot_cycle(s.time + double(n + 2) * dt)) --n;
-            // and short of the next probe's step, which records pair forces
-            if (next_probe < probes.size()) n = std::min(n, probes[next_probe].step - 1 - k);
+            // and short of the next probe's or snapshot's step, which records pair forces
+            n = std::min(n, next_event() - 1 - k);
         }
         if (n == 1) {
             s.config.record_pair_forces = stepwise(k);
@@ -329,8 +339,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         }
         k += n;
         if (k % out_every == 0) record();
-        if (n == 1) maybe_snapshot(t_prev);  // a fused run ends before any snapshot cycle
         take_probes(k);
+        take_snapshots(k);
         bar.update(k, s.time - t_start, s.particles.size());
         if (const int sig = tellin::app::interrupt_requested(); sig && k < steps) {
             save("interrupted");

@@ -1,6 +1,7 @@
 // Exact sphere-box overlap volume against an independent quadrature, and the
 // coarse-grained fields built on it (tellin/analysis/sphere_box.hpp,
 // tellin/analysis/coarse_grain.hpp).
+#include <tellin/analysis/box_overlap.hpp>
 #include <tellin/analysis/coarse_grain.hpp>
 #include <tellin/analysis/coarse_grain_io.hpp>
 #include <tellin/analysis/sphere_box.hpp>
@@ -460,6 +461,18 @@ TEST_CASE("coarse-grained output: HDF5 + XDMF readable back, CSV slice") {
     const std::size_t b = L.g.index(4, 3, 2);
     CHECK(vel[3 * b] == F.velocity[b].x());
     CHECK(vel[3 * b + 2] == F.velocity[b].z());
+    // and the reader gives the fields back as written
+    double t = 0;
+    const auto back = analysis::read_fields(h5, &t);
+    CHECK(t == 1.5);
+    CHECK(back.frames == F.frames);
+    CHECK(back.grid.n == F.grid.n);
+    CHECK(back.grid.origin.y() == doctest::Approx(L.g.origin.y() + 0.01));
+    CHECK(back.phi == F.phi);
+    CHECK(back.velocity == F.velocity);
+    CHECK(back.gamma_dot == F.gamma_dot);
+    CHECK(back.valid == F.valid);
+    CHECK_THROWS_AS(analysis::read_fields((dir / "fields.xdmf").string()), io_error);
 
     // Every dataset the sidecar names exists, with the shape it declares.
     std::ifstream in(dir / "fields.xdmf");
@@ -524,4 +537,51 @@ TEST_CASE("coarse-grained output: HDF5 + XDMF readable back, CSV slice") {
     CHECK(sx.find("sub/fields_b.h5:/fields/phi") != std::string::npos);
     CHECK_THROWS_AS(analysis::write_fields_series({csv}, {}, series), io_error);  // not HDF5
     fs::remove_all(dir);
+}
+
+TEST_CASE("box overlap: the separating-axis test against named cases and sampled points") {
+    using analysis::oriented_box;
+    const vec3 lo(0, 0, 0), hi(1, 1, 1);
+    oriented_box b;
+    b.half = vec3(0.5, 0.5, 0.5);
+    b.centre = vec3(1.9, 0.5, 0.5);
+    CHECK_FALSE(analysis::intersects(b, lo, hi));  // 0.4 apart along x
+    b.centre = vec3(1.4, 0.5, 0.5);
+    CHECK(analysis::intersects(b, lo, hi));
+    // a square turned 45 deg about z near the bin's corner: its bounding box
+    // overlaps the bin, the square does not (separated along its own diagonal axis)
+    b.axes = Eigen::AngleAxis<double>(M_PI / 4, vec3::UnitZ()).toRotationMatrix();
+    b.half = vec3(0.5, 0.5, 0.5);
+    b.centre = vec3(1.0, 1.0, 0.5) + vec3(1, 1, 0).normalized() * (0.5 + 0.05);  // its face 0.05 short of the corner
+    CHECK_FALSE(analysis::intersects(b, lo, hi));
+    b.centre = vec3(1.0, 1.0, 0.5) + vec3(1, 1, 0).normalized() * (0.5 - 0.02);  // its face 0.02 past the corner
+    CHECK(analysis::intersects(b, lo, hi));
+    // the box rebuilt from its own corners
+    const auto c = b.corners();
+    std::vector<vec3> pts(c.begin(), c.end());
+    pts.insert(pts.end(), c.begin(), c.end());  // duplicates, as in a triangle mesh
+    const auto r = analysis::box_from_corners(pts);
+    CHECK((r.centre - b.centre).norm() < 1e-12);
+    CHECK((r.half - b.half).norm() < 1e-12);
+    // random thin plates: a sampled point of the plate inside the bin means they intersect
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-1, 2);
+    int agreed = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        oriented_box p;
+        p.centre = vec3(u(rng), u(rng), u(rng));
+        p.axes = Eigen::AngleAxis<double>(u(rng) * 3, vec3(u(rng), u(rng), u(rng)).normalized()).toRotationMatrix();
+        p.half = vec3(0.05, 0.6, 0.6);
+        bool sampled_inside = false;
+        for (int i = -4; i <= 4 && !sampled_inside; ++i)
+            for (int j = -10; j <= 10 && !sampled_inside; ++j)
+                for (int k = -10; k <= 10 && !sampled_inside; ++k) {
+                    const vec3 q = p.centre + p.axes * vec3(p.half.x() * i / 4, p.half.y() * j / 10, p.half.z() * k / 10);
+                    sampled_inside = (q.array() >= lo.array()).all() && (q.array() <= hi.array()).all();
+                }
+        const bool sat = analysis::intersects(p, lo, hi);
+        if (sampled_inside) CHECK(sat);
+        agreed += sat == sampled_inside;
+    }
+    CHECK(agreed > 270);  // the rest: thin overlaps the sampling misses
 }

@@ -181,6 +181,40 @@ inline void write_fields(const coarse_fields& f, const std::string& h5_path, con
                                       io::detail::xdmf_document(detail::fields_grid_xml("    ", h5, origin, g.bin, g.n, time)));
 }
 
+/// Read a fields file written by write_fields back: the grid (placed where
+/// it was written, shift included), the fields, the frame count. Refuses a
+/// file of another format or with arrays of another shape than its grid.
+inline coarse_fields read_fields(const std::string& h5_path, double* time = nullptr) {
+    const io::hdf5_file h = io::hdf5_file::open(h5_path);
+    if (!h.has_attribute("/", "format") || h.read_attribute<std::string>("/", "format") != fields_format_name)
+        throw io_error(fmt::format("'{}' is not a tellin fields file (no format = '{}')", h5_path, fields_format_name));
+    const auto o = h.read<double>("grid/origin"), b = h.read<double>("grid/bin");
+    const auto n = h.read<std::int32_t>("grid/counts");
+    if (o.size() != 3 || b.size() != 3 || n.size() != 3) h.fail("grid/origin, bin, counts must have 3 entries");
+    coarse_fields f;
+    f.grid.origin = vec3(o[0], o[1], o[2]);
+    f.grid.bin = vec3(b[0], b[1], b[2]);
+    f.grid.n = {n[0], n[1], n[2]};
+    f.frames = std::size_t(h.read_attribute<std::uint64_t>("/", "frames"));
+    if (time) *time = h.read_attribute<double>("/", "time");
+    const std::size_t cells = f.grid.size();
+    auto block = [&](const char* name, hid_t type, void* out, std::vector<hsize_t> want) {
+        if (h.dims(name) != want) h.fail(fmt::format("'{}' does not have the grid's shape", name));
+        auto d = h.open_dataset(name);
+        if (H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) h.fail(fmt::format("cannot read '{}'", name));
+    };
+    const std::vector<hsize_t> dims{hsize_t(n[2]), hsize_t(n[1]), hsize_t(n[0])};
+    f.phi.resize(cells);
+    f.velocity.resize(cells);
+    f.gamma_dot.resize(cells);
+    f.valid.resize(cells);
+    block("fields/phi", H5T_NATIVE_DOUBLE, f.phi.data(), dims);
+    block("fields/velocity", H5T_NATIVE_DOUBLE, f.velocity.data(), {dims[0], dims[1], dims[2], 3});
+    block("fields/gamma_dot", H5T_NATIVE_DOUBLE, f.gamma_dot.data(), dims);
+    block("fields/valid", H5T_NATIVE_UINT8, f.valid.data(), dims);
+    return f;
+}
+
 /// One XDMF temporal collection over several fields files (e.g. one per
 /// wing angle, to step through a stroke in ParaView). With `times` empty,
 /// each file's stored time is used. Paths are relative to `xdmf_path`.

@@ -18,9 +18,17 @@
 //   /contacts/boundary/particle_id  B  uint64
 //   /contacts/boundary/boundary     B  int32  walls 0..W-1, then body parts
 //   /contacts/boundary/force        B x 3  on the particle
+//   /boundaries/vertex      K x 3        the walls (clipped to the domain) and
+//   /boundaries/triangle    3T  int32    body parts as one triangle mesh
+//   /boundaries/boundary    T   int32    (io/boundary_mesh.hpp), with the
+//                                        boundary index of the contacts;
+//                                        attribute "names": one per index
+//   /bodies/frame_origin    NB x 3       rigid bodies' frame origin (m),
+//   /bodies/s, /bodies/s_dot NB          their free coordinate and its rate
 //
 // The sidecar (same path, extension .xdmf) holds a Polyvertex grid of the
-// particles and, when there are pair contacts, one of the contact points.
+// particles, when there are pair contacts one of the contact points, and a
+// Triangle grid of the boundaries (colour it by "boundary").
 // It names the .h5 by a path relative to itself, so a moved or copied output
 // folder still opens. write_xdmf_series() makes one temporal collection over
 // many snapshot files (File > Open in ParaView, then play).
@@ -30,6 +38,7 @@
 // frequent, and losing the last one to a power cut costs nothing).
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
+#include <tellin/io/boundary_mesh.hpp>
 #include <tellin/io/hdf5_file.hpp>
 #include <tellin/io/text_file.hpp>
 
@@ -53,6 +62,7 @@ struct snapshot_layout {
     std::uint64_t particles = 0;
     std::uint64_t pair_contacts = 0;
     std::uint64_t boundary_contacts = 0;
+    std::uint64_t boundary_vertices = 0, boundary_triangles = 0;
     bool angular_velocity = false;
     double time = 0;
     std::uint64_t step = 0;
@@ -69,6 +79,10 @@ inline snapshot_layout read_snapshot_layout(const std::string& h5_path) {
     l.pair_contacts = f.dims("contacts/pair/point").at(0);
     l.boundary_contacts = f.dims("contacts/boundary/force").at(0);
     l.angular_velocity = f.exists("particles/angular_velocity");
+    if (f.exists("boundaries/vertex")) {  // snapshots written before the boundary mesh have none
+        l.boundary_vertices = f.dims("boundaries/vertex").at(0);
+        l.boundary_triangles = f.dims("boundaries/boundary").at(0);
+    }
     l.time = f.read_scalar<double>("time");
     l.step = f.read_scalar<std::uint64_t>("step");
     return l;
@@ -164,6 +178,21 @@ inline std::string xdmf_contact_grid(const std::string& ind, const snapshot_layo
     return xdmf_point_grid(ind, "contacts", l.time, m, h5, "contacts/pair/point", "contacts/pair/vertex", attrs);
 }
 
+/// The walls and body parts: a Triangle grid with the boundary index per cell.
+inline std::string xdmf_boundary_grid(const std::string& ind, const snapshot_layout& l, const std::string& h5) {
+    std::string g = fmt::format("{}<Grid Name=\"boundaries\" GridType=\"Uniform\">\n", ind);
+    g += fmt::format("{}  <Time Value=\"{}\"/>\n", ind, l.time);
+    g += fmt::format("{}  <Topology TopologyType=\"Triangle\" NumberOfElements=\"{}\">\n", ind, l.boundary_triangles);
+    g += xdmf_item(ind + "    ", h5, "boundaries/triangle", 3 * l.boundary_triangles, 0, "Int", 4);
+    g += fmt::format("{}  </Topology>\n{}  <Geometry GeometryType=\"XYZ\">\n", ind, ind);
+    g += xdmf_item(ind + "    ", h5, "boundaries/vertex", l.boundary_vertices, 3, "Float", 8);
+    g += fmt::format("{}  </Geometry>\n", ind);
+    g += fmt::format("{}  <Attribute Name=\"boundary\" AttributeType=\"Scalar\" Center=\"Cell\">\n", ind);
+    g += xdmf_item(ind + "    ", h5, "boundaries/boundary", l.boundary_triangles, 0, "Int", 4);
+    g += fmt::format("{}  </Attribute>\n{}</Grid>\n", ind, ind);
+    return g;
+}
+
 /// 0, 1, ..., n-1: the Polyvertex connectivity (one vertex cell per point).
 inline std::vector<index_t> vertex_list(std::size_t n) {
     std::vector<index_t> v(n);
@@ -194,6 +223,7 @@ inline void write_xdmf(const snapshot_layout& l, const std::string& h5_path, con
     // A zero-sized grid is left out: ParaView's legacy Xdmf2 reader fails on
     // empty arrays, and a single frame gains nothing from it.
     if (l.pair_contacts > 0) body += detail::xdmf_contact_grid("    ", l, h5);
+    if (l.boundary_triangles > 0) body += detail::xdmf_boundary_grid("    ", l, h5);
     detail::write_text_atomically(xdmf_path, detail::xdmf_document(body));
 }
 
@@ -236,6 +266,9 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
     });
     l.pair_contacts = id1.size();
     l.boundary_contacts = b_particle.size();
+    const triangle_mesh mesh = boundary_mesh(s);
+    l.boundary_vertices = mesh.vertex.size();
+    l.boundary_triangles = mesh.triangles();
 
     detail::atomic_output out(h5_path);
     {
@@ -259,6 +292,33 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
         f.write("contacts/boundary/particle_id", b_particle);
         f.write("contacts/boundary/boundary", b_index);
         f.write("contacts/boundary/force", b_force);
+        // rigid bodies' pose: the frame origin and the free coordinate along its axis
+        std::vector<vec3> body_origin;
+        std::vector<double> body_s, body_s_dot;
+        if constexpr (requires { s.bodies; }) std::apply([&](const auto&... b) {
+            ((
+                 [&] {
+                     if constexpr (requires { b.s; b.s_dot; b.frame_origin(); }) {
+                         body_origin.push_back(b.frame_origin());
+                         body_s.push_back(double(b.s));
+                         body_s_dot.push_back(double(b.s_dot));
+                     }
+                 }()),
+             ...);
+        }, s.bodies);
+        if (!body_s.empty()) {
+            f.write("bodies/frame_origin", body_origin);
+            f.write("bodies/s", body_s);
+            f.write("bodies/s_dot", body_s_dot);
+        }
+        if (mesh.triangles() > 0) {
+            f.write("boundaries/vertex", mesh.vertex);
+            f.write("boundaries/triangle", mesh.triangle);
+            f.write("boundaries/boundary", mesh.boundary);
+            std::string names;
+            for (const auto& n : mesh.names) names += (names.empty() ? "" : ",") + n;
+            f.write_attribute("boundaries", "names", names);
+        }
         f.close();
     }
     out.commit(/*durable=*/false);
@@ -276,8 +336,8 @@ inline void write_xdmf_series(const std::vector<std::string>& h5_files, const st
                               const std::string& xdmf_path) {
     if (!times.empty() && h5_files.size() != times.size())
         fail("write_xdmf_series: {} snapshot files but {} times", h5_files.size(), times.size());
-    std::string particles, contacts;
-    bool any_contacts = false;
+    std::string particles, contacts, boundaries;
+    bool any_contacts = false, any_boundaries = false;
     for (std::size_t k = 0; k < h5_files.size(); ++k) {
         snapshot_layout l = read_snapshot_layout(h5_files[k]);
         if (!times.empty()) l.time = times[k];
@@ -285,11 +345,16 @@ inline void write_xdmf_series(const std::vector<std::string>& h5_files, const st
         particles += detail::xdmf_particle_grid("      ", l, h5);
         contacts += detail::xdmf_contact_grid("      ", l, h5);
         any_contacts = any_contacts || l.pair_contacts > 0;
+        if (l.boundary_triangles > 0) boundaries += detail::xdmf_boundary_grid("      ", l, h5);
+        any_boundaries = any_boundaries || l.boundary_triangles > 0;
     }
     std::string body = "    <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" +
                        particles + "    </Grid>\n";
     if (any_contacts)
         body += "    <Grid Name=\"contacts\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" + contacts +
+                "    </Grid>\n";
+    if (any_boundaries)
+        body += "    <Grid Name=\"boundaries\" GridType=\"Collection\" CollectionType=\"Temporal\">\n" + boundaries +
                 "    </Grid>\n";
     detail::write_text_atomically(xdmf_path, detail::xdmf_document(body));
 }
