@@ -9,7 +9,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/swimmer_analysis.cpp)
   add_subdirectory(analysis)
 endif()
 # Figure drivers that need the analysis headers (scripts/figures.sh runs them).
-foreach(fig fig06_dynamics)
+foreach(fig fig03_flow fig06_dynamics)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${fig}/CMakeLists.txt)
     add_subdirectory(${fig})
   endif()

@@ -270,6 +270,48 @@ def threshold_rows(figure, preset, runs):
     return rows
 
 
+def read_snapshot(path):
+    """A snapshot file (io/snapshot.hpp) as numpy arrays: particle ids,
+    positions, velocities, radii; contacts as particle rows and |F|; the
+    swimmer's frame origin and s."""
+    import h5py
+    import numpy as np
+    with h5py.File(path, "r") as h:
+        ids = np.asarray(h["particles/id"]).astype(np.int64)
+        out = {"id": ids, "x": np.asarray(h["particles/position"]), "v": np.asarray(h["particles/velocity"]),
+               "r": np.asarray(h["particles/radius"]), "time": float(h["time"][()])}
+        row = np.empty(ids.max() + 1, dtype=np.int64)
+        row[ids] = np.arange(len(ids))
+        out["i"], out["j"] = row[np.asarray(h["contacts/pair/id1"])], row[np.asarray(h["contacts/pair/id2"])]
+        out["f"] = np.linalg.norm(np.asarray(h["contacts/pair/normal_force"]) + np.asarray(h["contacts/pair/tangential_force"]),
+                                  axis=1)
+        out["origin"] = np.asarray(h["bodies/frame_origin"])[0] if "bodies" in h else np.zeros(3)
+        out["s"] = float(np.asarray(h["bodies/s"])[0]) if "bodies" in h else 0.0
+    return out
+
+
+def draw_network(ax, snap, omega_l, top=1e-3, fast=0.33):
+    """Figure 4a / 8a in 3D: the top fraction `top` of the contact forces as
+    segments between the particle centres (colour and width by |F|) and the
+    particles faster than fast * omega L, around the swimmer (mm, relative to
+    its frame origin). Returns (threshold force, strong count, fast count)."""
+    import numpy as np
+    from mpl_toolkits.mplot3d.art3d import Line3DCollection
+    f_top = top_fraction_threshold(snap["f"], top)
+    strong = snap["f"] > f_top
+    o = snap["origin"]
+    seg = np.stack([snap["x"][snap["i"][strong]], snap["x"][snap["j"][strong]]], axis=1) - o
+    lw = 0.5 + 2.5 * (snap["f"][strong] - f_top) / max(1e-30, snap["f"][strong].max() - f_top) if strong.any() else []
+    ax.add_collection3d(Line3DCollection(seg * 1e3, colors="C3", linewidths=lw))
+    speed = np.linalg.norm(snap["v"], axis=1)
+    quick = speed > fast * omega_l
+    ax.scatter(*((snap["x"][quick] - o).T * 1e3), s=1, c="C0", alpha=0.5)
+    lim = np.array([30, 30, 20])
+    ax.set_xlim(-lim[0], lim[0]), ax.set_ylim(-lim[1], lim[1]), ax.set_zlim(-lim[2], lim[2])
+    ax.set_box_aspect(lim)
+    return f_top, int(strong.sum()), int(quick.sum())
+
+
 def fit_through_origin(x, y):
     """y = a x by least squares: a and its standard error."""
     import numpy as np

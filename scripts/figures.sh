@@ -11,5 +11,5 @@ if [ ! -f build/CMakeCache.txt ]; then
   scripts/install-deps.sh
   cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
 fi
-cmake --build build -j"$(nproc)" --target tellin-swimmer fig06_reversal > /dev/null
+cmake --build build -j"$(nproc)" --target tellin-swimmer fig06_reversal fig03_coarse_grain > /dev/null
 exec /usr/bin/python3 scripts/figures.py "$@"

@@ -47,14 +47,18 @@ def make(ctx, runs):
     ax = fig.add_subplot(1, 2, 1, projection="3d")
     keep = x[:, 1] > o[1]  # behind the swimmer's mid-plane (y > y_hub): the wings stay visible
     sub = np.nonzero(keep)[0][:: max(1, keep.sum() // 15000)]
-    ax.scatter(x[sub, 0] * 1e3, x[sub, 1] * 1e3, x[sub, 2] * 1e3, s=2, c=x[sub, 2], cmap="copper", alpha=0.35, lw=0)
-    for ids, face, alpha in ((walls, "0.85", 0.08), (parts, "C0", 0.9)):
-        tri = [s["v"][t] * 1e3 for t, b in zip(s["t"], s["b"]) if b in ids and s["names"][b] != "top"]
+    ax.scatter(x[sub, 0] * 1e3, x[sub, 1] * 1e3, x[sub, 2] * 1e3, s=max(1.0, 2e5 / len(x)), c=x[sub, 2], cmap="copper",
+               alpha=0.35, lw=0)
+    # the container: where its walls stand (x_lo, x_hi, y_lo, y_hi, bottom), up to the free surface
+    def wall_at(name, axis):
+        b = s["names"].index(name)
+        return float(s["v"][np.unique(s["t"][s["b"] == b])][:, axis].mean()) * 1e3
+    lo = np.array([wall_at("x_lo", 0), wall_at("y_lo", 1), wall_at("bottom", 2)])
+    hi = np.array([wall_at("x_hi", 0), wall_at("y_hi", 1), (x[:, 2] + r).max() * 1e3])
+    for ids, face, alpha in ((walls, "0.85", 0.12), (parts, "C0", 0.95)):
+        tri = [np.clip(s["v"][t] * 1e3, lo, hi) for t, b in zip(s["t"], s["b"]) if b in ids]
         if tri:
-            ax.add_collection3d(Poly3DCollection(tri, facecolor=face, edgecolor="0.5" if alpha < 0.5 else "none",
-                                                 lw=0.2, alpha=alpha))
-    lo, hi = s["v"].min(axis=0) * 1e3, s["v"].max(axis=0) * 1e3
-    hi[2] = min(hi[2], x[:, 2].max() * 1e3 * 1.3)
+            ax.add_collection3d(Poly3DCollection(tri, facecolor=face, edgecolor="none", alpha=alpha))
     ax.set_xlim(lo[0], hi[0]), ax.set_ylim(lo[1], hi[1]), ax.set_zlim(lo[2], hi[2])
     ax.set_box_aspect(hi - lo)
     ax.set_xlabel("x (mm)"), ax.set_ylabel("y (mm)"), ax.set_zlabel("z (mm)")

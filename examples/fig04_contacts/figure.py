@@ -6,7 +6,9 @@ particle-boundary contacts; r_g uses the instantaneous ydot), from contact
 probes every 5 deg in both strokes, averaged over the cycles after the
 first; (e) the y-force on each kind of wing face (inner, outer, hub end, tip
 end; both wings summed) from the time series, binned every 2.5 deg.
-Panel a (3D force chains and fast particles) is a rendering, not built yet."""
+Panel a (fig04_a.png): the top 0.1 % of the contact forces (segments between
+particle centres) and the particles faster than 0.33 omega L, in 3D around
+the swimmer, at five theta per stroke of the last cycle (snapshots)."""
 import math
 
 import matplotlib
@@ -16,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 NUMBER = 4
-TITLE = "coordination in zones I and II and face forces against theta (panels c-e)"
+TITLE = "force chains and fast particles (a), Z in zones I and II and face forces against theta (c-e)"
 CASE = "geom_S11"
 PANEL_A_ANGLES = (20, 35, 50, 65, 80)  # five theta per stroke, the last cycle
 
@@ -83,4 +85,36 @@ def make(ctx, runs):
     ctx.save(fig, NUMBER)
     plt.close(fig)
     ctx.write_csv(NUMBER, ["quantity", "zone_or_face", "stroke", "theta_deg", "mean", "stderr", "samples"], rows, [run])
+    return values + panel_a(ctx, run)
+
+
+def panel_a(ctx, run):
+    import os
+    from figures import draw_network, read_snapshot
+    cycles = int(run.summary["cycles"])
+    T = float(run.summary["period"])
+    omega_l = 2 * math.radians(float(run.summary.get("theta_o", 80)) - float(run.summary.get("theta_c", 20))) / T * 15e-3
+    fig = plt.figure(figsize=(17, 7))
+    values, rows = [], []
+    for r, stroke in enumerate(("opening", "closing")):
+        for c, a in enumerate(PANEL_A_ANGLES):
+            path = os.path.join(run.dir, f"snap_c{cycles - 1}_{stroke}_{a}deg.h5")
+            if stroke == "opening" and a == 20:  # theta_c opens cycle k: the same instant as the end of closing of k - 1
+                path = os.path.join(run.dir, f"snap_c{cycles - 2}_closing_{a}deg.h5")
+            if stroke == "closing" and a == 80:  # theta_o is reached once, at the end of opening
+                path = os.path.join(run.dir, f"snap_c{cycles - 1}_opening_{a}deg.h5")
+            ax = fig.add_subplot(2, 5, 5 * r + c + 1, projection="3d")
+            if not os.path.exists(path):
+                ax.set_title(f"{stroke} {a} deg: no snapshot", fontsize=7)
+                continue
+            f_top, n_strong, n_fast = draw_network(ax, read_snapshot(path), omega_l)
+            ax.set_title(f"{stroke} {a} deg: {n_strong} > {f_top * 1e3:.2f} mN, {n_fast} fast", fontsize=7)
+            ax.view_init(elev=25, azim=-70)
+            rows.append((stroke, a, f_top, n_strong, n_fast))
+    fig.suptitle(f"figure 4a, base case, preset {ctx.preset}, last cycle: top 0.1 % contact forces (red) and particles "
+                 f"faster than 0.33 omega L (blue), mm from the hub centre", fontsize=9)
+    fig.tight_layout()
+    ctx.save(fig, NUMBER, "_a")
+    plt.close(fig)
+    ctx.write_csv(NUMBER, ["stroke", "theta_deg", "top_0.1pct_force_N", "strong_contacts", "fast_particles"], rows, [run], "_a")
     return values

@@ -18,7 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 NUMBER = 5
-TITLE = "dy/L against the gap S/d (panel a)"
+TITLE = "dy/L against the gap S/d (a) and against dN_c (b)"
 TOLERATES_MISSING = True  # a gap the preset's container cannot hold is skipped
 GAPS = ("geom_S0", "geom_S2.75", "geom_S5.5", "geom_S11", "geom_S22")
 OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")

@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 NUMBER = 7
-TITLE = "retardation asymmetry against T_c/T (panels a, b)"
+TITLE = "retardation asymmetry and dN_c against T_c/T (a-c)"
 TOLERATES_MISSING = True
 MEDIA = (("mu0.4", "mu = 0.4", "o", "C0"), ("mu0", "mu = 0", "^", "C3"))
 

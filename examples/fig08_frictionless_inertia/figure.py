@@ -3,8 +3,9 @@
 (c) the mobilised mass (particles faster than 0.33 omega L) and (d) their
 momentum sum m |v| against theta in both strokes, from contact probes every
 5 deg, averaged over the cycles after the first; (e) the swimmer's F_y
-against theta from the time series, binned every 2.5 deg. Panel a (force and
-velocity renderings at t/T = k, k + 0.02, k + 0.5, k + 0.52) is not built yet."""
+against theta from the time series, binned every 2.5 deg. Panel a
+(fig08_a.png): the top 0.1 % contact forces and the particles faster than
+0.33 omega L at t/T = k, k + 0.02, k + 0.5, k + 0.52 for k = cycles - 1."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -12,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 NUMBER = 8
-TITLE = "frictionless medium, quasi-static vs dynamic: mobilised mass, momentum, F_y (panels b-e)"
+TITLE = "frictionless medium, quasi-static vs dynamic: renderings, mobilised mass, momentum, F_y (a-e)"
 CASES = (("inertia_mu0_m0.60_T2", "T_c/T = 5.2e-5 (0.60 g, T = 2 s)", "C0"),
          ("inertia_mu0_m2.38_T0.05", "T_c/T = 0.33 (2.38 g, T = 0.05 s)", "C3"))
 L = 15e-3
@@ -78,4 +79,36 @@ def make(ctx, runs):
     plt.close(fig)
     ctx.write_csv(NUMBER, ["case", "quantity", "stroke", "theta_deg", "mean", "stderr", "samples"], rows,
                   [runs[n] for n, _, _ in CASES])
-    return values
+    return values + panel_a(ctx, runs)
+
+
+def panel_a(ctx, runs):
+    import math
+    import os
+    from figures import draw_network, read_snapshot
+    fig = plt.figure(figsize=(15, 7))
+    rows = []
+    for r, (name, label, _) in enumerate(CASES):
+        run = runs[name]
+        k = int(run.summary["cycles"]) - 1
+        T = float(run.summary["period"])
+        omega_l = 2 * math.radians(60) / T * L
+        # t/T = k: theta_c, the end of closing of cycle k - 1; k + 0.02: 22.4 deg opening; k + 0.5: theta_o; k + 0.52: 77.6 closing
+        for c, (fname, when) in enumerate(((f"snap_c{k - 1}_closing_20deg.h5", "k"), (f"snap_c{k}_opening_22.4deg.h5", "k + 0.02"),
+                                           (f"snap_c{k}_opening_80deg.h5", "k + 0.5"), (f"snap_c{k}_closing_77.6deg.h5", "k + 0.52"))):
+            ax = fig.add_subplot(2, 4, 4 * r + c + 1, projection="3d")
+            path = os.path.join(run.dir, fname)
+            if not os.path.exists(path):
+                ax.set_title(f"{fname}: missing", fontsize=7)
+                continue
+            f_top, n_strong, n_fast = draw_network(ax, read_snapshot(path), omega_l)
+            ax.set_title(f"{label}\nt/T = {when}: {n_fast} fast, {n_strong} > {f_top * 1e3:.2f} mN", fontsize=7)
+            rows.append((name, when, f_top, n_strong, n_fast))
+    fig.suptitle(f"figure 8a, mu = 0, preset {ctx.preset}: top 0.1 % forces (red), particles faster than 0.33 omega L (blue)",
+                 fontsize=9)
+    fig.tight_layout()
+    ctx.save(fig, NUMBER, "_a")
+    plt.close(fig)
+    ctx.write_csv(NUMBER, ["case", "t_over_T", "top_0.1pct_force_N", "strong_contacts", "fast_particles"], rows,
+                  [runs[n] for n, _, _ in CASES], "_a")
+    return []

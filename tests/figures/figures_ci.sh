@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The figure pipeline end to end at the `ci` preset (every figure built: 2, 4-9, 11, 12), its
+# The figure pipeline end to end at the `ci` preset (all twelve figures), its
 # independent checks (check_figures.py), and a deliberately wrong input (a
 # series with opening and closing swapped) that the checks must catch.
 # usage: figures_ci.sh SOURCE_DIR BUILD_DIR TELLIN_SWIMMER
@@ -9,11 +9,11 @@ work=$(mktemp -d /var/tmp/tellin_figures.XXXXXX)
 trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,4,5,6,7,8,9,11,12 --root "$work/runs" --out "$work/figures" \
+figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 1,2,3,4,5,6,7,8,9,10,11,12 --root "$work/runs" --out "$work/figures" \
              --exe "$exe" --build "$build"; }
 figs > "$work/first.log" 2>&1 || fail "figures.py: $(tail -5 "$work/first.log")"
 tail -4 "$work/first.log"
-for f in fig02.png fig02.pdf fig02.csv fig04.png fig04.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv fig07.png fig07.csv fig08.png fig08.csv fig09.png fig09.csv fig11.png fig11.pdf fig11.csv fig12.png fig12.csv values.csv; do
+for f in fig01.png fig01.csv fig02.png fig02.pdf fig02.csv fig02_be.png fig02_be.csv fig03.png fig03.csv fig04_a.png fig04.png fig04.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv fig07.png fig07.csv fig08.png fig08.csv fig08_a.png fig09.png fig09.csv fig10.png fig10.csv fig11.png fig11.pdf fig11.csv fig12.png fig12.csv values.csv; do
     [ -s "$work/figures/$f" ] || fail "figures/ci/$f missing or empty"
 done
 grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "fig02.csv does not name its runs"

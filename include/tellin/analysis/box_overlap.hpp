@@ -8,6 +8,8 @@
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

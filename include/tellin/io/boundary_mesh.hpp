@@ -12,6 +12,8 @@
 // (/contacts/boundary/boundary): walls 0..W-1, then the body parts in order.
 #include <tellin/core/types.hpp>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -1,0 +1,2 @@
+add_executable(fig03_coarse_grain fig03_coarse_grain.cpp)
+target_link_libraries(fig03_coarse_grain PRIVATE tellin::app tellin_project_flags)
