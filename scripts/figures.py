@@ -141,11 +141,17 @@ class Context:
         when pointed at the same --root."""
         for n, args in SWEEP.default_cases():
             if n == name:
-                extra = list(args) + self.cycles_at_least(cycles) + probe_args(probes)
-                if snapshots:
-                    extra += ["--output.snapshot_angles", angle_list(snapshots), "--output.snapshot_cycles", str(snapshot_cycles)]
-                return n, extra
+                return self.case(n, args, cycles, probes, snapshots, snapshot_cycles)
         raise KeyError(f"no sweep case '{name}'")
+
+    def case(self, name, args, cycles, probes=PROBES, snapshots=(), snapshot_cycles=1):
+        """A case that is not in the sweep's list (e.g. a gap at fixed S/d): its
+        tellin-swimmer arguments, with cycles, tail, probes and snapshots as
+        sweep_case adds them."""
+        extra = list(args) + self.cycles_at_least(cycles) + probe_args(probes)
+        if snapshots:
+            extra += ["--output.snapshot_angles", angle_list(snapshots), "--output.snapshot_cycles", str(snapshot_cycles)]
+        return name, extra
 
     def cycles_at_least(self, n):
         """--stroke.cycles for a case that needs n cycles (or --cycles, if more), and
