@@ -318,6 +318,23 @@ def draw_network(ax, snap, omega_l, top=1e-3, fast=0.33):
     return f_top, int(strong.sum()), int(quick.sum())
 
 
+SEED_SEP = "__seed"  # case "geom_S11__seed2": geom_S11 on the bed of particles.seed 2
+
+
+def seed_runs(runs, name):
+    """The runs of a case on every seed that finished (seed 1 first)."""
+    return [runs[n] for n in [name] + sorted(r for r in runs if r.startswith(name + SEED_SEP)) if n in runs]
+
+
+def pooled_stats(per_run):
+    """Mean, standard error, cycle-to-cycle spread (sample standard deviation)
+    and count of the cycles after the first of every seed's list."""
+    v = [x for vals in per_run for x in (vals[1:] if len(vals) > 1 else vals)]
+    mean, se = mean_stderr(v, skip_first=False)
+    spread = math.sqrt(sum((x - mean) ** 2 for x in v) / (len(v) - 1)) if len(v) > 1 else float("nan")
+    return mean, se, spread, len(v)
+
+
 def fit_through_origin(x, y):
     """y = a x by least squares: a and its standard error."""
     import numpy as np
@@ -421,7 +438,8 @@ def main():
     ap.add_argument("--preset", default="small")
     ap.add_argument("--only", default=None, help="comma list of figure numbers, e.g. 2,6")
     ap.add_argument("--cycles", type=int, default=None, help="at least this many cycles in every case")
-    ap.add_argument("--seeds", type=int, default=1, help="independent beds per case (only 1 so far)")
+    ap.add_argument("--seeds", type=int, default=1,
+                    help="independent beds (particles.seed 1..K) for the cases of the figures that pool seeds (5, 9)")
     ap.add_argument("--root", default=None, help="run directories (default runs/figures_<preset>)")
     ap.add_argument("--beds", default=None, help="prepared beds (default <root>/beds)")
     ap.add_argument("--out", default=None, help="figures folder (default figures/<preset>)")
@@ -430,8 +448,8 @@ def main():
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
     ap.add_argument("--runs-only", action="store_true", help="run (or resume) the cases and exit without drawing")
     a = ap.parse_args()
-    if a.seeds != 1:
-        ap.error("--seeds other than 1 is not built yet (issue 19)")
+    if a.seeds < 1:
+        ap.error("--seeds must be at least 1")
     mods = figure_modules()
     want = sorted(int(x) for x in a.only.split(",")) if a.only else sorted(mods)
     missing = [n for n in want if n not in mods]
@@ -445,6 +463,11 @@ def main():
             if name in cases:  # shared: the most cycles any figure needs
                 args = merge_cycles(name, cases[name], args)
             cases[name] = args
+    for n in want:  # the other seeds of the figures that pool them: the same case on another bed
+        if getattr(mods[n], "SEEDED", False):
+            for name, _ in mods[n].cases(ctx):
+                for k in range(2, a.seeds + 1):
+                    cases[f"{name}{SEED_SEP}{k}"] = cases[name] + ["--particles.seed", str(k)]
     if a.list:
         for n in want:
             print(f"figure {n}: {mods[n].TITLE}")
@@ -460,6 +483,7 @@ def main():
     rows, made = [], []
     for n in want:
         need = [name for name, _ in mods[n].cases(ctx)]
+        need += [r for name in need for r in runs if r.startswith(name + SEED_SEP)]
         lacking = [name for name in need if name not in runs]
         if lacking and not getattr(mods[n], "TOLERATES_MISSING", False):
             print(f"[figures] figure {n}: skipped, cases {lacking} did not finish", file=sys.stderr)

@@ -20,6 +20,7 @@ import numpy as np  # noqa: E402
 NUMBER = 5
 TITLE = "dy/L against the gap S/d (a) and against dN_c (b)"
 TOLERATES_MISSING = True  # a gap the preset's container cannot hold is skipped
+SEEDED = True  # --seeds K: every case on K beds, pooled
 GAPS = ("geom_S0", "geom_S2.75", "geom_S5.5", "geom_S11", "geom_S22")
 OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")
 
@@ -63,13 +64,14 @@ def alpha_fit(ctx, runs):
     """alpha of dy/L = alpha dN_c through the origin over the geometry cases
     (means over cycles 2..n), its standard error, and the points
     [(case, dN_c, its stderr, dy/L, its stderr)]."""
-    from figures import fit_through_origin, mean_stderr, medium_thresholds
+    from figures import fit_through_origin, medium_thresholds, pooled_stats, seed_runs
     f_c = medium_thresholds(runs)
     pts = []
     for name in GAPS + OTHERS:
         if name in runs and medium_of(name) in f_c:
-            dn, dn_se = mean_stderr(runs[name].delta_strong(f_c[medium_of(name)])[0])
-            dy, dy_se = mean_stderr(runs[name].summary["dy_over_L_per_cycle"])
+            seeds = seed_runs(runs, name)
+            dn, dn_se, _, _ = pooled_stats([r.delta_strong(f_c[medium_of(name)])[0] for r in seeds])
+            dy, dy_se, _, _ = pooled_stats([r.summary["dy_over_L_per_cycle"] for r in seeds])
             pts.append((name, dn, dn_se, dy, dy_se))
     if len(pts) < 2:
         return float("nan"), float("nan"), pts
@@ -77,12 +79,11 @@ def alpha_fit(ctx, runs):
     return a, se, pts
 
 
-def stats(dy):
-    from figures import mean_stderr  # scripts/figures.py
-    rest = dy[1:] if len(dy) > 1 else dy
-    mean, se = mean_stderr(dy)
-    spread = (sum((x - mean) ** 2 for x in rest) / (len(rest) - 1)) ** 0.5 if len(rest) > 1 else float("nan")
-    return mean, se, spread
+def case_stats(runs, name):
+    """dy/L of a case over the cycles after the first of every seed: mean,
+    standard error, cycle-to-cycle spread, number of cycles."""
+    from figures import pooled_stats, seed_runs  # scripts/figures.py
+    return pooled_stats([r.summary["dy_over_L_per_cycle"] for r in seed_runs(runs, name)])
 
 
 def make(ctx, runs):
@@ -92,9 +93,9 @@ def make(ctx, runs):
     for name in GAPS:
         if name in runs:
             m = runs[name].summary
-            mean, se, spread = stats(m["dy_over_L_per_cycle"])
+            mean, se, spread, n = case_stats(runs, name)
             xs.append(m["S_over_d"]), ys.append(mean), es.append(spread)
-            rows.append((name, m["variant"], m["S_over_d"], mean, se, spread, len(m["dy_over_L_per_cycle"])))
+            rows.append((name, m["variant"], m["S_over_d"], mean, se, spread, n))
     ax.errorbar(xs, ys, yerr=es, fmt="o-", capsize=3, label="two wings, mu = 0.4, the paper's S in mm")
     fx, fy, fe, fixed_skipped = [], [], [], []
     for k, name, _ in fixed_ratio_cases(ctx):
@@ -102,9 +103,9 @@ def make(ctx, runs):
             fixed_skipped.append(f"S/d = {k:g} ({name})")
             continue
         m = runs[name].summary
-        mean, se, spread = stats(m["dy_over_L_per_cycle"])
+        mean, se, spread, n = case_stats(runs, name)
         fx.append(m["S_over_d"]), fy.append(mean), fe.append(spread)
-        rows.append((name + " (fixed S/d)", m["variant"], m["S_over_d"], mean, se, spread, len(m["dy_over_L_per_cycle"])))
+        rows.append((name + " (fixed S/d)", m["variant"], m["S_over_d"], mean, se, spread, n))
     if fx:
         ax.errorbar(fx, fy, yerr=fe, fmt="x--", color="C4", capsize=3, label="the paper's S/d (S = k d)")
     skipped += [s for s in fixed_skipped if s not in skipped]
@@ -114,15 +115,14 @@ def make(ctx, runs):
         if name not in runs:
             continue
         m = runs[name].summary
-        mean, se, spread = stats(m["dy_over_L_per_cycle"])
+        mean, se, spread, n = case_stats(runs, name)
         label, color = styles[name]
         if name == "geom_one_wing":
             ax.axhline(mean, color=color, ls="--", label=label)
             ax.axhspan(mean - spread, mean + spread, color=color, alpha=0.15)
         else:
             ax.errorbar([m["S_over_d"]], [mean], yerr=[spread], fmt="s", color=color, capsize=3, label=label)
-        rows.append((name, m["variant"], m["S_over_d"] if name != "geom_one_wing" else float("inf"), mean, se, spread,
-                     len(m["dy_over_L_per_cycle"])))
+        rows.append((name, m["variant"], m["S_over_d"] if name != "geom_one_wing" else float("inf"), mean, se, spread, n))
     if ys:
         peak = max(range(len(ys)), key=lambda i: ys[i])
         values.append((5, "S_over_d_of_peak", ctx.preset, xs[peak], float("nan"), 6, "",
@@ -130,7 +130,7 @@ def make(ctx, runs):
     for name, q in (("geom_mid_body", "dy_over_L_mid_body"), ("geom_one_wing", "dy_over_L_one_wing"),
                     ("geom_mu0", "dy_over_L_frictionless_gap")):
         if name in runs:
-            mean, se, _ = stats(runs[name].summary["dy_over_L_per_cycle"])
+            mean, se, _, _ = case_stats(runs, name)
             values.append((5, q, ctx.preset, mean, se, "", "", "paper: the mid-body raises dy/L, mu = 0 gives about 0"))
     ax.axhline(0, color="0.7", lw=0.5)
     ax.set_xlabel("S / d")
@@ -144,7 +144,7 @@ def make(ctx, runs):
     plt.close(fig)
     ctx.write_csv(NUMBER, ["case", "variant", "S_over_d", "dy_over_L_mean", "stderr", "spread", "cycles"],
                   rows + [(n, "skipped", float("nan"), float("nan"), float("nan"), float("nan"), 0) for n in skipped],
-                  [runs[n] for n in GAPS + OTHERS if n in runs])
+                  list(runs.values()))
     return values
 
 

@@ -18,6 +18,7 @@ import numpy as np  # noqa: E402
 NUMBER = 9
 TITLE = "dy/L against T_c/T, and eq. (3.3) fitted after the jamming term"
 TOLERATES_MISSING = True
+SEEDED = True  # --seeds K: every case on K beds, pooled
 MEDIA = (("mu0.4", "mu = 0.4", "o", "C0"), ("mu0", "mu = 0", "^", "C3"))
 PLATEAU_END = 4e-3  # the paper's transition (section 3.5)
 RHO, G, L = 1050.0, 9.81, 15e-3
@@ -46,7 +47,7 @@ def fit_eq33(x, y):
 
 
 def make(ctx, runs):
-    from figures import mean_stderr, medium_thresholds
+    from figures import medium_thresholds, pooled_stats, seed_runs
     alpha, alpha_se, _ = ctx.modules[5].alpha_fit(ctx, runs)
     f_c = medium_thresholds(runs)
     depth = {"small": 26e-3, "tiny": 22.5e-3, "medium": 32.5e-3, "full": 32.5e-3, "ci": 18e-3}.get(ctx.preset, float("nan"))
@@ -58,10 +59,9 @@ def make(ctx, runs):
             if not n.startswith(f"inertia_{tag}_") or n not in runs:
                 continue
             m = runs[n].summary
-            dy, se = mean_stderr(m["dy_over_L_per_cycle"])
-            rest = m["dy_over_L_per_cycle"][1:]
-            spread = float(np.std(rest, ddof=1)) if len(rest) > 1 else float("nan")
-            dn = mean_stderr(runs[n].delta_strong(f_c[tag])[0])[0] if tag in f_c else float("nan")
+            seeds = seed_runs(runs, n)
+            dy, se, spread, _ = pooled_stats([r.summary["dy_over_L_per_cycle"] for r in seeds])
+            dn = pooled_stats([r.delta_strong(f_c[tag])[0] for r in seeds])[0] if tag in f_c else float("nan")
             x = float(m["Tc_over_T"])
             x_bed = x * 2.91 / (RHO * float(m["phi0"]) * G * depth * L)
             z = dy - alpha * dn if not math.isnan(alpha) else float("nan")
@@ -94,5 +94,5 @@ def make(ctx, runs):
     ctx.save(fig, NUMBER)
     plt.close(fig)
     ctx.write_csv(NUMBER, ["case", "medium", "Tc_over_T", "Tc_over_T_bed_Ps", "dy_over_L", "stderr", "spread", "dN_c",
-                           "dy_over_L_minus_alpha_dN_c"], rows, [runs[r[0]] for r in rows])
+                           "dy_over_L_minus_alpha_dN_c"], rows, list(runs.values()))
     return values
