@@ -433,6 +433,30 @@ def write_values(path, rows, figures_made):
     os.replace(path + ".tmp", path)
 
 
+def write_costs(path, mods, want, ctx, runs):
+    """costs.csv: per figure, its cases and the wall time they took (bed
+    preparation included, every session summed; a case shared by figures
+    counts in each), from the summaries."""
+    kept = {}
+    if os.path.exists(path):  # the other figures' rows stay
+        with open(path) as f:
+            for line in f.read().splitlines()[1:]:
+                if line and int(line.split(",", 1)[0]) not in want:
+                    kept[int(line.split(",", 1)[0])] = line
+    lines = ["figure,cases,finished,wall_time_s,particle_steps"]
+    for n in want:
+        names = [name for name, _ in mods[n].cases(ctx)]
+        names += [r for name in names for r in runs if r.startswith(name + SEED_SEP)]
+        done = [runs[x].summary for x in names if x in runs]
+        wall = sum(float(m["wall_time_s"]) for m in done)
+        steps = sum(float(m["steps"]) * float(m["particles"]) for m in done)
+        kept[n] = f"{n},{len(names)},{len(done)},{wall:.0f},{steps:.4g}"
+    lines += [kept[k] for k in sorted(kept)]
+    with open(path + ".tmp", "w") as f:
+        f.write("\n".join(lines) + "\n")
+    os.replace(path + ".tmp", path)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", default="small")
@@ -493,6 +517,7 @@ def main():
         print(f"[figures] figure {n} ({mods[n].TITLE}) -> {ctx.out}/fig{n:02d}.png", flush=True)
     os.makedirs(ctx.out, exist_ok=True)
     write_values(os.path.join(ctx.out, "values.csv"), rows, set(made))
+    write_costs(os.path.join(ctx.out, "costs.csv"), mods, want, ctx, runs)
     print(f"[figures] {ctx.out}/values.csv: {len(rows)} rows from figures {made}; failed cases: {failed or 'none'}")
     tolerated = {name for n in made if getattr(mods[n], "TOLERATES_MISSING", False) for name, _ in mods[n].cases(ctx)}
     return 1 if set(failed) - tolerated or len(made) != len(want) else 0
