@@ -30,7 +30,8 @@ def cases(ctx):
 
 
 def fields(ctx, run, layers=3):
-    out = os.path.join(ctx.out, f"fig{NUMBER:02d}_fields" if layers == 3 else "fig10_fields")
+    # the 3D fields files (HDF5 + XDMF for ParaView) stay beside the runs, not in the figures folder
+    out = os.path.join(ctx.root, "fields", f"fig{NUMBER:02d}" if layers == 3 else "fig10")
     cmd = [ctx.driver("fig03_flow/fig03_coarse_grain"), run.dir, "--angles", ",".join(map(str, ANGLES)), "--out", out,
            "--layers", str(layers)]
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout

@@ -53,7 +53,7 @@ def make(ctx, runs):
     from figures import medium_thresholds
     run = runs[CASE]
     f_c = medium_thresholds(runs).get("mu0.4")
-    out = os.path.join(ctx.out, "fig10_fields")
+    out = os.path.join(ctx.root, "fields", "fig10")  # HDF5 + XDMF for ParaView, beside the runs
     subprocess.run([ctx.driver("fig03_flow/fig03_coarse_grain"), run.dir, "--angles", ",".join(map(str, ANGLES)), "--out",
                     out, "--layers", "0", "--bin-diameters", "4"], check=True, capture_output=True, text=True)
     cycles = int(run.summary["cycles"])

@@ -83,6 +83,15 @@ inline std::vector<probe_event> probe_schedule(const std::vector<double>& angles
     return out;
 }
 
+/// The first event of a schedule still to take: a fresh run takes all of
+/// them (the stroke start's too); a run resumed at step `done` has taken
+/// those up to it, before that checkpoint was written.
+inline std::size_t first_to_take(const std::vector<probe_event>& events, std::uint64_t done, bool resumed) {
+    std::size_t k = 0;
+    while (k < events.size() && (resumed ? events[k].step <= done : events[k].step < done)) ++k;
+    return k;
+}
+
 /// Take the probe `e` of the live scene (whose last step recorded its pair
 /// forces) into `path`. reach: the zones' distance from a wing (5 d).
 template <class Scene, class Body>

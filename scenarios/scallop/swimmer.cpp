@@ -263,9 +263,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     if (!resumed) record();
 
     // Probes after the checkpoint's step are (re)taken; those up to it are in the record.
-    std::size_t next_probe = 0;
-    while (next_probe < probes.size() && probes[next_probe].step <= done0 && !(probes[next_probe].step == 0 && !resumed))
-        ++next_probe;
+    std::size_t next_probe = first_to_take(probes, done0, resumed);
     const double zone_reach = 5 * p.diameter;  // zones I and II reach 5 d from a wing (paper section 3.2)
     auto take_probes = [&](std::uint64_t k) {
         for (; next_probe < probes.size() && probes[next_probe].step == k; ++next_probe) {
@@ -279,10 +277,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
 
     // Snapshots (particles, contact forces, the walls and the swimmer's parts)
     // in the last snapshot_cycles cycles, at the steps of their schedule.
-    std::size_t next_snapshot = 0;
-    while (next_snapshot < snapshots.size() && snapshots[next_snapshot].step <= done0 &&
-           !(snapshots[next_snapshot].step == 0 && !resumed))
-        ++next_snapshot;
+    std::size_t next_snapshot = first_to_take(snapshots, done0, resumed);
     auto take_snapshots = [&](std::uint64_t k) {
         for (; next_snapshot < snapshots.size() && snapshots[next_snapshot].step == k; ++next_snapshot) {
             const auto& e = snapshots[next_snapshot];
