@@ -1,8 +1,8 @@
 """Figure 11: contact-force distributions of the static bed and of the
 swimming states at theta = 25, 50, 75 deg in each stroke, mu = 0.4 and mu = 0
 (paper appendix): P(F), P(F/<F>), S(F) = P(X >= F) and S(F/<F>), over every
-particle-particle contact of the system. A swimming state pools its probes of
-the cycles after the first. The departure force is where the swimming
+particle-particle contact of the system, from F = <F>/100 up (the static bed's
+<F>). A swimming state pools its probes of the cycles after the first. The departure force is where the swimming
 states' S(F), pooled over the six states, first exceeds the static bed's by
 half (S_swim / S_static > 1.5) above <F>, with at least 20 static contacts
 beyond it: the paper reads about 1 mN, about 5 <F>, the top 0.1 %."""
@@ -57,7 +57,8 @@ def make(ctx, runs):
         run = runs[name]
         static = run.probes()["static"].force
         states = [("static bed", static)] + [(f"{th} deg {st}", pooled(run, th, st)) for th, st in STATES]
-        lo = max(1e-9, min(f[f > 0].min() for _, f in states if len(f)))
+        # from a hundredth of <F> up: below it are contacts just touching, which stretch the axis and say nothing
+        lo = 1e-2 * float(static.mean())
         hi = max(f.max() for _, f in states if len(f))
         edges = np.geomspace(lo, hi * 1.0001, 41)
         for i, (state, f) in enumerate(states):
@@ -92,6 +93,8 @@ def make(ctx, runs):
                            5.0 if medium == "mu0.4" else "", "", "departure force / <F> of the static bed (paper: ~5)"))
             values.append((11, f"departure_survival_{medium}", ctx.preset, s_dep, float("nan"),
                            1e-3 if medium == "mu0.4" else "", "", "fraction of swimming-state contacts above the departure force (paper: top 0.1 %)"))
+        for col in (2, 3):
+            ax[r, col].set_xlim(lo / (1.0 if col == 2 else float(static.mean())), None)
         for col, xl in enumerate(("F (N)", "F / <F>", "F (N)", "F / <F>")):
             ax[r, col].set_xlabel(xl)
             ax[r, col].set_ylabel(("P", "P", "S", "S")[col])
