@@ -89,11 +89,11 @@ def panels_be(ctx, run):
         mid = np.abs(x[:, 2] - o[2]) < r
         bx = fig.add_subplot(2, 2, c + 3)
         q = bx.quiver((x[mid, 0] - o[0]) * 1e3, (x[mid, 1] - o[1]) * 1e3, d[mid, 0] * 1e3, d[mid, 1] * 1e3,
-                      np.hypot(d[mid, 0], d[mid, 1]) * 1e3, cmap="viridis", angles="xy", scale_units="xy", scale=0.05)
+                      np.hypot(d[mid, 0], d[mid, 1]) * 1e3, cmap="viridis", angles="xy", scale_units="xy", scale=0.2)
         fig.colorbar(q, ax=bx, label="in-plane displacement (mm)", shrink=0.8)
         bx.set_aspect("equal")
         bx.set_xlabel("x (mm)"), bx.set_ylabel("y - y_s (mm)")
-        bx.set_title(f"({'de'[c]}) mid-plane, {stroke} {start} -> {end} deg ({mid.sum()} particles; arrows x 20)", fontsize=8)
+        bx.set_title(f"({'de'[c]}) mid-plane, {stroke} {start} -> {end} deg ({mid.sum()} particles; arrows x 5)", fontsize=8)
         values.append((2, f"fraction_moved_over_5x_mean_{stroke}", ctx.preset, float(big.mean()), float("nan"), "", "",
                        f"base case, last cycle, increment {start} -> {end} deg"))
         values.append((2, f"mean_displacement_over_d_{stroke}", ctx.preset, float(mag.mean() / (2 * r.mean())), float("nan"),
