@@ -383,10 +383,26 @@ def merge_cycles(name, a, b):
     return out
 
 
+PRESET_PERIOD = {"ci": 0.2, "tiny": 0.5, "small": 0.5, "medium": 1.0, "full": 2.0}  # scenarios/scallop/presets.hpp
+
+
+def simulated_time(preset, args):
+    """The stroke time a case simulates, (cycles + tail) T: what its cost is
+    proportional to at one preset (same particles and time step)."""
+    def value(key, default):
+        return float(args[args.index(key) + 1]) if key in args else default
+    T = value("--stroke.period", 0) or PRESET_PERIOD.get(preset, 1.0)
+    return (value("--stroke.cycles", 1) + value("--stroke.tail", 0)) * T
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     names = list(cases)
-    started, done_times, runs, failed = time.time(), [], {}, []
+    started, runs, failed = time.time(), {}, []
+    # The ETA weighs the cases still to run by the stroke time they simulate,
+    # at the wall time per simulated second of the cases computed so far.
+    sim = {n: simulated_time(ctx.preset, cases[n]) for n in names}
+    computed_wall = computed_sim = 0.0
     for i, name in enumerate(names):
         out = os.path.join(ctx.root, name)
         args = list(cases[name])
@@ -397,10 +413,10 @@ def run_cases(ctx, cases):
             args[k] = str(max(int(args[k]), int(done["cycles"])))
         cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
         eta = ""
-        worked = [t for t in done_times if t > 5]  # cases that computed something (others were finished)
-        if worked:
-            per = sum(worked) / len(worked)
-            eta = f", ETA {time.strftime('%H:%M:%S', time.gmtime(per * (len(names) - i)))} for the set (mean of {len(worked)} cases computed)"
+        if computed_sim > 0:
+            left = sum(sim[n] for n in names[i:] if not complete_summary(os.path.join(ctx.root, n, "summary.toml")))
+            eta = (f", ETA {time.strftime('%H:%M:%S', time.gmtime(computed_wall / computed_sim * left))} for the set "
+                   f"({left:.3g} s of stroke left at {computed_wall / computed_sim:.0f} s of wall time per simulated s)")
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
         t0 = time.time()
         rc, summary, last = SWEEP.run_case(cmd, out)
@@ -413,7 +429,10 @@ def run_cases(ctx, cases):
             continue
         run = Run(name, out)
         runs[name] = run
-        done_times.append(time.time() - t0)
+        wall = time.time() - t0
+        if wall > 5:  # it computed (a finished case reports itself in a moment)
+            computed_wall += wall
+            computed_sim += sim[name]
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s", flush=True)
     return runs, failed
 
