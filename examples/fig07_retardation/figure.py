@@ -75,7 +75,10 @@ def make(ctx, runs):
             dn = r.delta_strong(f_c[tag])[0] if tag in f_c else []
             mdn, sdn = mean_spread(dn)
             pts.append((r.summary["Tc_over_T"], mdy, sdy, mdt, sdt, mdn, sdn))
-            rows.append((name, tag, r.summary["Tc_over_T"], mdy, sdy, mdt, sdt, mdn, sdn, len(dy)))
+            se = lambda spread, n: spread / math.sqrt(n) if n > 1 else float("nan")  # noqa: E731
+            n_dy, n_dn = max(0, len(dy) - 1), max(0, len(dn) - 1)
+            rows.append((name, tag, r.summary["Tc_over_T"], mdy, se(sdy, n_dy), sdy, mdt, se(sdt, n_dy), sdt, mdn,
+                         se(sdn, n_dn), sdn, len(dy)))
         pts.sort()
         if pts:
             x = [p[0] for p in pts]
@@ -100,9 +103,8 @@ def make(ctx, runs):
     fig.tight_layout()
     ctx.save(fig, NUMBER)
     plt.close(fig)
-    ctx.write_csv(NUMBER, ["case", "medium", "Tc_over_T", "dyR_asym_over_L", "spread", "dtR_asym_over_T", "spread",
-                           "dN_c", "spread", "cycles"],
-                  rows + [(n, "not run", float("nan"), float("nan"), float("nan"), float("nan"), float("nan"),
-                           float("nan"), float("nan"), 0) for n in missing],
+    ctx.write_csv(NUMBER, ["case", "medium", "Tc_over_T", "dyR_asym_over_L", "dyR_stderr", "dyR_spread", "dtR_asym_over_T",
+                           "dtR_stderr", "dtR_spread", "dN_c", "dN_c_stderr", "dN_c_spread", "cycles"],
+                  rows + [(n, "not run") + (float("nan"),) * 10 + (0,) for n in missing],
                   [runs[n] for n in case_names() if n in runs])
     return values
