@@ -357,21 +357,47 @@ MERGED = {"--stroke.cycles": "max", "--output.snapshot_cycles": "max",
           "--analysis.probe_angles": "union", "--output.snapshot_angles": "union"}
 
 
-def merge_cycles(name, a, b):
-    """Two figures' arguments for one case: equal but for the options of MERGED
-    (the larger number of cycles, the union of the angle lists)."""
-    def split(args):
-        args, found = list(args), {}
-        for key in MERGED:
-            if key in args:
-                k = args.index(key)
-                found[key] = args[k + 1]
-                args = args[:k] + args[k + 2:]
-        return args, found
-    (ra, fa), (rb, fb) = split(a), split(b)
-    if ra != rb:
-        sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
-    out = ra
+def identity_of(ctx, args):
+    """The run identity tellin-swimmer gives these arguments (None if it refuses them)."""
+    out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
+                         capture_output=True, text=True)
+    m = re.search(r"^identity_digest = '([^']+)'", out.stdout, re.M)
+    return m.group(1) if out.returncode == 0 and m else None
+
+
+def share_identical(ctx, cases):
+    """Cases that are one run (the same identity: e.g. geom_S11 and
+    inertia_mu0.4_m0.60_T0.5 at a preset whose T is 0.5 s) run once, in the
+    first one's directory, which takes the others' outputs (cycles, probes,
+    snapshots). Returns {alias: the case that runs}; the aliases leave `cases`."""
+    first, alias = {}, {}
+    for name in list(cases):
+        digest = identity_of(ctx, cases[name])
+        if digest is None:  # refused arguments: its own directory says why
+            continue
+        if digest in first:
+            runner = first[digest]
+            alias[name] = runner
+            cases[runner] = merge_outputs(cases[runner], cases.pop(name))
+            print(f"[figures] {name} is the same run as {runner} ({digest}): it runs once, as {runner}", flush=True)
+        else:
+            first[digest] = name
+    return alias
+
+
+def split_merged(args):
+    """The arguments without the MERGED options, and those options' values."""
+    args, found = list(args), {}
+    for key in MERGED:
+        if key in args:
+            k = args.index(key)
+            found[key] = args[k + 1]
+            args = args[:k] + args[k + 2:]
+    return args, found
+
+
+def combine_merged(fa, fb):
+    out = []
     for key, rule in MERGED.items():
         va, vb = fa.get(key), fb.get(key)
         if va is None and vb is None:
@@ -381,6 +407,21 @@ def merge_cycles(name, a, b):
         else:
             out += [key, angle_list([x for x in (va or "").split(",") + (vb or "").split(",") if x])]
     return out
+
+
+def merge_outputs(a, b):
+    """The arguments of `a` with the MERGED options of `a` and `b` combined."""
+    (ra, fa), (_, fb) = split_merged(a), split_merged(b)
+    return ra + combine_merged(fa, fb)
+
+
+def merge_cycles(name, a, b):
+    """Two figures' arguments for one case: equal but for the options of MERGED
+    (the larger number of cycles, the union of the angle lists)."""
+    (ra, fa), (rb, fb) = split_merged(a), split_merged(b)
+    if ra != rb:
+        sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
+    return ra + combine_merged(fa, fb)
 
 
 PRESET_PERIOD = {"ci": 0.2, "tiny": 0.5, "small": 0.5, "medium": 1.0, "full": 2.0}  # scenarios/scallop/presets.hpp
@@ -520,7 +561,13 @@ def main():
     not_built = sorted(set(range(1, 13)) - set(mods))
     if not_built:
         print(f"[figures] not built yet: figures {not_built}", flush=True)
+    alias = share_identical(ctx, cases)
     runs, failed = run_cases(ctx, cases)
+    for name, runner in alias.items():  # the same run under the other case's name
+        if runner in runs:
+            runs[name] = Run(name, runs[runner].dir)
+        elif runner in failed:
+            failed.append(name)
     if a.runs_only:
         return 1 if failed else 0
     rows, made = [], []

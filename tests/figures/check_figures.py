@@ -66,6 +66,33 @@ def reversals_from_series(path):
     return out
 
 
+_dirs = {}
+
+
+def case_dir(root, figdir, name):
+    """A case's run directory: its own, or, for a case that is the same run as
+    another (figures.py runs such cases once), the directory whose summary has
+    the identity the figures' CSV comment lines name for it."""
+    if os.path.isdir(os.path.join(root, name)):
+        return os.path.join(root, name)
+    if not _dirs:
+        import re
+        named = {}
+        for f in os.listdir(figdir):
+            if f.endswith(".csv"):
+                with open(os.path.join(figdir, f)) as fh:
+                    for line in fh:
+                        m = re.match(r"# run (\S+): identity (\S+),", line)
+                        if m:
+                            named[m.group(1)] = m.group(2)
+        by_identity = {}
+        for d in os.listdir(root):
+            if os.path.exists(os.path.join(root, d, "summary.toml")):
+                by_identity[summary(os.path.join(root, d)).get("identity_digest")] = os.path.join(root, d)
+        _dirs.update({n: by_identity[i] for n, i in named.items() if i in by_identity})
+    return _dirs[name]
+
+
 def probe_attrs(path):
     with h5py.File(path, "r") as h:
         return {k: h[k][()] for k in ("time", "theta_deg", "opening", "static", "cycle")}
@@ -125,8 +152,8 @@ def main(root, figdir):
         with open(ret_csv) as f:
             rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
         for case in sorted({r["case"] for r in rows}):
-            T = summary(os.path.join(root, case))["period"]
-            indep = reversals_from_series(os.path.join(root, case, "series.h5"))
+            T = summary(case_dir(root, figdir, case))["period"]
+            indep = reversals_from_series(os.path.join(case_dir(root, figdir, case), "series.h5"))
             for r in (r for r in rows if r["case"] == case and r["found"] == "1"):
                 tr = float(r["t_reversal_over_T"]) * T
                 near = min(indep, key=lambda q: abs(q[0] - tr), default=None)
@@ -145,12 +172,12 @@ def main(root, figdir):
         with open(asym_csv) as f:
             rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["medium"] != "not run"]
         for r in rows:
-            m = summary(os.path.join(root, r["case"]))
+            m = summary(case_dir(root, figdir, r["case"]))
             if m["Tc_over_T"] >= 1:  # a retardation longer than a stroke: the two estimates need not pair the same reversals
                 continue
             T = m["period"]
             by = {}
-            for t_rev, ended, dt, dy in reversals_from_series(os.path.join(root, r["case"], "series.h5")):
+            for t_rev, ended, dt, dy in reversals_from_series(os.path.join(case_dir(root, figdir, r["case"]), "series.h5")):
                 by.setdefault(int(round(t_rev / T - (0.5 if ended == "opening" else 1.0))), {})[ended] = (dt / T, dy / L)
             dys = [abs(v["closing"][1]) - abs(v["opening"][1]) for k, v in sorted(by.items()) if len(v) == 2]
             dts = [v["closing"][0] - v["opening"][0] for k, v in sorted(by.items()) if len(v) == 2]
@@ -164,7 +191,10 @@ def main(root, figdir):
     check(probes_checked > 0 or not os.path.exists(os.path.join(figdir, "fig11.csv")), "no probe files to check")
     fc = {}
     for medium, base in (("mu0.4", "geom_S11"), ("mu0", "geom_mu0")):
-        f = os.path.join(root, base, "probes", "static.h5")
+        try:
+            f = os.path.join(case_dir(root, figdir, base), "probes", "static.h5")
+        except KeyError:  # the base case did not run
+            continue
         if os.path.exists(f):
             with h5py.File(f, "r") as h:
                 forces = np.sort(np.asarray(h["contacts/force"]))[::-1]
@@ -176,7 +206,7 @@ def main(root, figdir):
         for r in rows:
             if r["medium"] not in fc or r["dN_c"] == "":
                 continue
-            dn = recount_delta(os.path.join(root, r["case"]), fc[r["medium"]])
+            dn = recount_delta(case_dir(root, figdir, r["case"]), fc[r["medium"]])
             if dn:
                 rest = dn[1:] if len(dn) > 1 else dn
                 check(abs(sum(rest) / len(rest) - float(r["dN_c"])) <= 1e-6 * max(1, abs(float(r["dN_c"]))),
@@ -188,7 +218,7 @@ def main(root, figdir):
                 if r["figure"] == "2" and r["quantity"].startswith("dy_over_L_"):
                     variant = r["quantity"][len("dy_over_L_"):]
                     case = {"base": "geom_S11", "rods": "geom_rods", "frictionless": "geom_mu0"}[variant]
-                    dy = summary(os.path.join(root, case))["dy_over_L_per_cycle"]
+                    dy = summary(case_dir(root, figdir, case))["dy_over_L_per_cycle"]
                     rest = dy[1:] if len(dy) > 1 else dy
                     check(abs(float(r["ours"]) - sum(rest) / len(rest)) <= 1e-6, f"values.csv {r['quantity']}")
                 for medium in ("mu0.4", "mu0"):

@@ -20,8 +20,10 @@ grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/figures" || fail "independent checks"
 # A second invocation computes nothing: every case reports itself finished.
 figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/second.log")"
+# (30: the 33 cases less the gap the ci container cannot hold and the two inertia cases that are the
+# base cases of their medium at the ci period, which run once under the base case's name)
 n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*/summary.toml | wc -l)
-[ "$n" -eq "$m" ] && [ "$m" -ge 32 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
+[ "$n" -eq "$m" ] && [ "$m" -ge 30 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
     || fail "fig05.csv does not list the skipped gap"
 # The checks must bite: swap opening and closing in the dynamic case's series.
