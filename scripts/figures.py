@@ -471,9 +471,10 @@ def run_cases(ctx, cases):
         run = Run(name, out)
         runs[name] = run
         wall = time.time() - t0
-        if wall > 5:  # it computed (a finished case reports itself in a moment)
+        session_sim = float(summary.get("session_steps", 0)) * float(summary.get("dt", 0))  # this process's part
+        if wall > 5 and session_sim > 0:  # it computed (a finished case reports itself in a moment)
             computed_wall += wall
-            computed_sim += sim[name]
+            computed_sim += session_sim
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s", flush=True)
     return runs, failed
 
