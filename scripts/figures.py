@@ -453,6 +453,13 @@ def run_cases(ctx, cases):
             k = args.index("--stroke.cycles") + 1
             args[k] = str(max(int(args[k]), int(done["cycles"])))
         cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
+        if ctx.draw_only:
+            if done and done.get("identity_digest") == identity_of(ctx, args) and \
+                    int(done["cycles"]) >= int(args[args.index("--stroke.cycles") + 1]):
+                runs[name] = Run(name, out)
+            else:
+                failed.append(name)
+            continue
         eta = ""
         if computed_sim > 0:
             left = sum(sim[n] for n in names[i:] if not complete_summary(os.path.join(ctx.root, n, "summary.toml")))
@@ -532,6 +539,9 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
     ap.add_argument("--runs-only", action="store_true", help="run (or resume) the cases and exit without drawing")
+    ap.add_argument("--draw-only", action="store_true",
+                    help="run nothing: draw from the cases that are finished with these parameters (e.g. while a "
+                         "--runs-only job is still going), the others count as missing")
     a = ap.parse_args()
     if a.seeds < 1:
         ap.error("--seeds must be at least 1")
@@ -542,6 +552,7 @@ def main():
         ap.error(f"figure(s) {missing} have no examples/figNN_*/figure.py yet; available: {sorted(mods)}")
     ctx = Context(a)
     ctx.modules = mods
+    ctx.draw_only = a.draw_only
     cases = {}
     for n in want:
         for name, args in mods[n].cases(ctx):
