@@ -376,10 +376,19 @@ def share_identical(ctx, cases):
         if digest is None:  # refused arguments: its own directory says why
             continue
         if digest in first:
-            runner = first[digest]
-            alias[name] = runner
-            cases[runner] = merge_outputs(cases[runner], cases.pop(name))
-            print(f"[figures] {name} is the same run as {runner} ({digest}): it runs once, as {runner}", flush=True)
+            runner, other = first[digest], name
+            # the one whose directory already holds this run keeps running it
+            held = complete_summary(os.path.join(ctx.root, other, "summary.toml"))
+            if held and held.get("identity_digest") == digest and not complete_summary(
+                    os.path.join(ctx.root, runner, "summary.toml")):
+                runner, other = other, runner
+                first[digest] = runner
+                for k, v in alias.items():
+                    if v == other:
+                        alias[k] = runner
+            alias[other] = runner
+            cases[runner] = merge_outputs(cases[runner], cases.pop(other))
+            print(f"[figures] {other} is the same run as {runner} ({digest}): it runs once, as {runner}", flush=True)
         else:
             first[digest] = name
     return alias

@@ -82,9 +82,10 @@ def make(ctx, runs):
         pts.sort()
         if pts:
             x = [p[0] for p in pts]
-            ax[0].errorbar(x, [p[1] for p in pts], yerr=[p[2] for p in pts], fmt=marker, color=color, capsize=2, label=label)
-            ax[1].errorbar(x, [p[3] for p in pts], yerr=[p[4] for p in pts], fmt=marker, color=color, capsize=2, label=label)
-            ax[2].errorbar(x, [p[5] for p in pts], yerr=[p[6] for p in pts], fmt=marker, color=color, capsize=2, label=label)
+            bar = lambda k: [0.0 if math.isnan(p[k]) else p[k] for p in pts]  # noqa: E731  (no spread from one cycle)
+            ax[0].errorbar(x, [p[1] for p in pts], yerr=bar(2), fmt=marker, color=color, capsize=2, label=label)
+            ax[1].errorbar(x, [p[3] for p in pts], yerr=bar(4), fmt=marker, color=color, capsize=2, label=label)
+            ax[2].errorbar(x, [p[5] for p in pts], yerr=bar(6), fmt=marker, color=color, capsize=2, label=label)
             hi = max(pts)
             values.append((7, f"dy_R_asymmetry_at_max_Tc_over_T_{tag}", ctx.preset, hi[1], float("nan"), "", "L",
                            f"|dy_R^c| - |dy_R^o| at T_c/T = {hi[0]:.3g}; paper: grows with T_c/T (linear for mu = 0, "

@@ -67,8 +67,11 @@ def make(ctx, runs):
             z = dy - alpha * dn if not math.isnan(alpha) else float("nan")
             xs.append(x), ys.append(dy), es.append(spread), zs.append(z)
             rows.append((n, tag, x, x_bed, dy, se, spread, dn, z))
-        ax[0].errorbar(xs, ys, yerr=es, fmt=marker, color=color, capsize=2, label=label)
-        ax[1].plot(xs, np.abs(zs), marker, color=color, label=label + " (|value|)")
+        ax[0].errorbar(xs, ys, yerr=[0.0 if math.isnan(e) else e for e in es], fmt=marker, color=color, capsize=2,
+                       label=label)
+        shown = [(x, abs(z)) for x, z in zip(xs, zs) if np.isfinite(z) and z != 0]
+        if shown:
+            ax[1].plot([p[0] for p in shown], [p[1] for p in shown], marker, color=color, label=label + " (|value|)")
         xs_all += xs
         ys_all += zs
     ok = [(x, y) for x, y in zip(xs_all, ys_all) if not math.isnan(y)]
@@ -87,7 +90,8 @@ def make(ctx, runs):
     ax[0].axhline(0, color="0.7", lw=0.5)
     ax[0].axvline(PLATEAU_END, color="0.8", lw=0.5, ls=":")
     ax[0].set_ylabel("dy / L per cycle")
-    ax[1].set_yscale("log")
+    if ax[1].lines:
+        ax[1].set_yscale("log")
     ax[1].set_ylabel(f"|dy/L - alpha dN_c|, alpha = {alpha:.3g}")
     fig.suptitle(f"figure 9, preset {ctx.preset}", fontsize=9)
     fig.tight_layout()
