@@ -29,11 +29,13 @@ def cases(ctx):
     return [ctx.sweep_case(CASE, 5, snapshots=ANGLES, snapshot_cycles=5)]
 
 
-def fields(ctx, run, layers=3):
-    # the 3D fields files (HDF5 + XDMF for ParaView) stay beside the runs, not in the figures folder
-    out = os.path.join(ctx.root, "fields", f"fig{NUMBER:02d}" if layers == 3 else "fig10")
+def fields(ctx, run, name="fig03", layers=3, bin_diameters=2):
+    """Run fig03_coarse_grain on the run's snapshots at ANGLES (figure 10 calls
+    it for its 3D grid). The fields files (HDF5 + XDMF for ParaView) stay beside
+    the runs, under <root>/fields/<name>, not in the figures folder."""
+    out = os.path.join(ctx.root, "fields", name)
     cmd = [ctx.driver("fig03_flow/fig03_coarse_grain"), run.dir, "--angles", ",".join(map(str, ANGLES)), "--out", out,
-           "--layers", str(layers)]
+           "--layers", str(layers), "--bin-diameters", str(bin_diameters)]
     log = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return out, log
 

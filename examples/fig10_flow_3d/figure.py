@@ -8,7 +8,6 @@ cycle's snapshot. values.csv: the mean vertical velocity within one wing
 length of the hubs (paper: strong upward flow at 29 deg closing, downward at
 29 deg opening)."""
 import os
-import subprocess
 
 import matplotlib
 
@@ -18,14 +17,12 @@ import numpy as np  # noqa: E402
 
 NUMBER = 10
 TITLE = "3D coarse-grained velocity and strong contacts"
-CASE = "geom_S11"
-ANGLES = (29, 50, 71)
 L = 15e-3
 ROI = np.array([55e-3, 40e-3, 25e-3])
 
 
 def cases(ctx):
-    return [ctx.sweep_case(CASE, 5, snapshots=ANGLES, snapshot_cycles=5)]
+    return ctx.modules[3].cases(ctx)  # figure 3's case, angles and snapshots
 
 
 def read_fields(path):
@@ -51,17 +48,16 @@ def strong_contacts(path, f_c):
 
 def make(ctx, runs):
     from figures import medium_thresholds
-    run = runs[CASE]
+    fig3 = ctx.modules[3]
+    run = runs[fig3.CASE]
     f_c = medium_thresholds(runs).get("mu0.4")
-    out = os.path.join(ctx.root, "fields", "fig10")  # HDF5 + XDMF for ParaView, beside the runs
-    subprocess.run([ctx.driver("fig03_flow/fig03_coarse_grain"), run.dir, "--angles", ",".join(map(str, ANGLES)), "--out",
-                    out, "--layers", "0", "--bin-diameters", "4"], check=True, capture_output=True, text=True)
+    out, _ = fig3.fields(ctx, run, name="fig10", layers=0, bin_diameters=4)  # the whole height, bins of 4 d
     cycles = int(run.summary["cycles"])
     fig = plt.figure(figsize=(15, 9))
     rows, values = [], []
     hub0 = None
     for r, stroke in enumerate(("opening", "closing")):
-        for c, a in enumerate(ANGLES):
+        for c, a in enumerate(fig3.ANGLES):
             ax = fig.add_subplot(2, 3, 3 * r + c + 1, projection="3d")
             x, u = read_fields(os.path.join(out, f"fields_{stroke}_{a}deg.h5"))
             snap = os.path.join(run.dir, f"snap_c{cycles - 1}_{stroke}_{a}deg.h5")
