@@ -2,15 +2,9 @@
 # plot in figure.py, a C++ driver where it needs the analysis headers, run by
 # scripts/figures.sh); examples/verification holds the verification studies,
 # examples/analysis the in-situ analysis of a swimmer run.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
-  add_subdirectory(verification)
-endif()
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/analysis/swimmer_analysis.cpp)
-  add_subdirectory(analysis)
-endif()
+add_subdirectory(verification)
+add_subdirectory(analysis)
 # Figure drivers that need the analysis headers (scripts/figures.sh runs them).
 foreach(fig fig03_flow fig06_dynamics)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${fig}/CMakeLists.txt)
-    add_subdirectory(${fig})
-  endif()
+  add_subdirectory(${fig})
 endforeach()

@@ -17,9 +17,21 @@ tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.
 tellin_test(test_contact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
 tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp unit/test_pair_kernel.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/unit/io/test_io.cpp)
-  tellin_test(test_io unit/io/test_io.cpp)
+tellin_test(test_response unit/contact/test_response.cpp)
+# The contact kernels vectorise (GCC's report, native builds): a scalar kernel
+# gives the same results 2 times slower, which no other test would notice.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_NATIVE)
+  set(_vec_report ${CMAKE_CURRENT_BINARY_DIR}/vectorised_kernels.txt)
+  add_library(tellin_vectorised_kernels OBJECT unit/contact/vectorised_kernels.cpp)
+  target_link_libraries(tellin_vectorised_kernels PRIVATE tellin::tellin tellin_project_flags)
+  target_compile_options(tellin_vectorised_kernels PRIVATE -fopt-info-vec-optimized=${_vec_report})
+  # GCC appends to the report: start it afresh at every compile
+  set_target_properties(tellin_vectorised_kernels PROPERTIES CXX_COMPILER_LAUNCHER
+                        "sh;-c;rm -f ${_vec_report} && exec \"$@\";launcher")
+  add_test(NAME kernels_vectorised COMMAND ${CMAKE_COMMAND} -DREPORT=${_vec_report}
+                                           -P ${CMAKE_CURRENT_SOURCE_DIR}/unit/contact/check_vectorised.cmake)
 endif()
+tellin_test(test_io unit/io/test_io.cpp)
 
 # Every public header compiles on its own (Hana's habit).
 file(GLOB_RECURSE _headers RELATIVE ${PROJECT_SOURCE_DIR}
@@ -46,9 +58,7 @@ tellin_test(test_scallop scenarios/test_scallop.cpp)
 target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 
 add_subdirectory(analysis)  # defines test_analysis from tests/analysis/test_*.cpp
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/verification/CMakeLists.txt)
-  add_subdirectory(verification)  # defines more tests with tellin_test()
-endif()
+add_subdirectory(verification)  # defines more tests with tellin_test()
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
   add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
 endif()

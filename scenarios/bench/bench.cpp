@@ -18,6 +18,7 @@
 #include <tellin/app/options.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
+#include <tellin/io/checkpoint.hpp>
 #include <tellin/particles/generator.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
@@ -48,6 +49,7 @@ struct config {
     std::string lammps_data;
     std::string table;  // append a row to this CSV
     std::string write_data;  // write the settled bed here (LAMMPS data format)
+    bool state_digest = false;  // print the digest of the state after the timed steps
 };
 
 /// Read positions, radii (diameter / 2) and velocities of an `atom_style sphere`
@@ -194,6 +196,9 @@ int run(const config& c) {
                100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
                s.bytes_per_particle());
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
+    // the whole dynamic state (io::state_digest): a change of the engine that
+    // should not change any result must leave it as it was, on any thread count
+    if (c.state_digest) fmt::print("state_digest={}\n", io::state_digest(s));
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
     if (!c.table.empty()) {
         if (fresh_table) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
@@ -221,6 +226,7 @@ int main(int argc, char** argv) {
     opt.add("lammps-data", c.lammps_data, "read the bed from this LAMMPS data file instead");
     opt.add("table", c.table, "append a CSV row to this file");
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
+    opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);

@@ -121,7 +121,4 @@ void build_swimmer(Scene& s, const geometry& g, std::shared_ptr<const stroke> st
     std::apply([&](auto&... p) { (place(p), ...); }, body.parts);
 }
 
-/// Names of the scene variants, for the command line.
-inline constexpr const char* variant_names[] = {"base", "frictionless", "one_wing", "mid_body", "rods"};
-
 }  // namespace scallop

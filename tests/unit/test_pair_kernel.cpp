@@ -1,4 +1,4 @@
-// The vectorised pair kernel (scene::pair_block_kernel) against an
+// The vectorised pair kernel (contact/pair_kernel.hpp) in a scene against an
 // independent per-pair evaluation written here with Eigen, on a jittered
 // overlapping lattice with random velocities and spins: geometry, masks of
 // non-touching and padding lanes, the relative velocity at the contact

@@ -181,7 +181,7 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
     CHECK(weight_on_plate > 0);
 }
 
-// The walls' vectorised kernel (wall_block_kernel) against boundary_contact,
+// The walls' vectorised kernel (boundary/wall_kernel.hpp) against boundary_contact,
 // the scalar path the scene takes when it tracks the energy budget: spinning
 // particles pressed into walls, one of them sliding along its plane.
 TEST_CASE("vectorised wall contacts agree with the scalar boundary_contact") {

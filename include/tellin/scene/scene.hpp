@@ -22,21 +22,47 @@
 // Within run(n) one step's end and the next one's begin are one pass; in
 // scenes without bodies the pair pass does it tile by tile (close_tile),
 // with the same arithmetic.
+//
+// Where the parts are:
+//   contact/response.hpp      the one contact response (law + friction + torque arms)
+//   contact/pair_kernel.hpp   a block of list entries through it (vectorised)
+//   boundary/wall_kernel.hpp  a block of a wall's candidates through it
+//   integrate/kick_drift.hpp  the opening kick-drift pass
+//   scene/packed_rows.hpp     the kernels' packed copy of x, r, v, m, w
+//   scene/packed_state.hpp    where x, v, w live during a run (rows or store)
+//   scene/tiles.hpp           the pair pass's tiles and crossing loads
+//   scene/rebuild.hpp         when and how lists and candidates are rebuilt
+//   scene/energy.hpp          the energy budget
+//   scene/observe.hpp         energies and contact visitors (s.kinetic_energy(), ...)
+//   io/scene_state.hpp        the state as a checkpoint archive sees it (s.serialize(ar))
+// This file keeps the composition, settings, state and the step: advance,
+// compute_forces, the tiled pair pass, walls, bodies.
 #include <tellin/body/compound.hpp>
 #include <tellin/boundary/plane.hpp>
+#include <tellin/boundary/wall_kernel.hpp>
 #include <tellin/contact/boundary_contacts.hpp>
 #include <tellin/contact/concepts.hpp>
 #include <tellin/contact/history.hpp>
+#include <tellin/contact/pair_kernel.hpp>
+#include <tellin/contact/response.hpp>
 #include <tellin/contact/time_step.hpp>
 #include <tellin/core/packed.hpp>
 #include <tellin/core/parallel.hpp>
 #include <tellin/friction/frictionless.hpp>
+#include <tellin/integrate/kick_drift.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
 #include <tellin/neighbor/morton.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
+#include <tellin/scene/energy.hpp>
+#include <tellin/io/scene_state.hpp>
 #include <tellin/scene/fields.hpp>
+#include <tellin/scene/rebuild.hpp>
+#include <tellin/scene/observe.hpp>
+#include <tellin/scene/packed_rows.hpp>
+#include <tellin/scene/packed_state.hpp>
+#include <tellin/scene/tiles.hpp>
 
 #include <omp.h>
 
@@ -69,9 +95,18 @@ struct step_timers {
 
 template <class Model, integrate::Integrator Int = integrate::velocity_verlet, class Field = field::gravity,
           class... Bodies>
-class scene {
+class scene : public scene_observers<scene<Model, Int, Field, Bodies...>>,
+              public scene_state_io<scene<Model, Int, Field, Bodies...>>,
+              public scene_rebuild<scene<Model, Int, Field, Bodies...>> {
     static_assert((body::is_compound_body<Bodies>::value && ...),
                   "tellin::scene: every body type must be a tellin::body::compound_body<Parts...>");
+
+    friend class scene_observers<scene>;
+    friend class scene_state_io<scene>;
+    friend class scene_rebuild<scene>;
+    using rebuilder = scene_rebuild<scene>;
+    using rebuilder::needs_rebuild, rebuilder::parts_moved, rebuilder::rebuild, rebuilder::rebuild_from,
+        rebuilder::reselect_parts, rebuilder::save_histories;
 
 public:
     using model_type = Model;
@@ -107,18 +142,7 @@ public:
         bool record_pair_forces = false;
     };
 
-    /// Energy budget (J), accumulated each step when config.track_energy:
-    ///   kinetic (particles and free bodies) + potential + normal elastic +
-    ///   tangential elastic + dissipated (normal, tangential) - work of the
-    ///   prescribed boundary motions = constant, to round-off plus the
-    ///   integrator's error (powers use the velocities of the force evaluation).
-    struct energy_budget {
-        real dissipated_normal = 0;      // sum of (F_n - F_el) xi_dot dt: viscous term and clamp
-        real dissipated_tangential = 0;  // -F_t . v_t dt not stored in the tangential springs (damping, slip)
-        real tangential_stored = 0;      // sum of k_t |delta|^2 / 2 over open contacts
-        real prescribed_work = 0;        // sum of F . v_prescribed dt done by moving walls and prescribed parts
-        real tangential_work = 0;        // sum of -F_t . v_t dt (kept to split the tangential terms)
-    };
+    using energy_budget = tellin::energy_budget;  // scene/energy.hpp
     energy_budget energy{};
 
     law_type law{};
@@ -202,128 +226,10 @@ public:
     /// Mark the particle set as changed (after adding particles directly).
     void particles_changed() { ready_ = false; }
 
-    // ---- observables --------------------------------------------------
-    [[nodiscard]] real kinetic_energy() const {
-        real e = 0;
-        for (std::size_t i = 0; i < particles.local_count(); ++i) {
-            e += real(0.5) * particles.mass[i] * particles.v[i].squaredNorm();
-            if constexpr (has_rotation)
-                e += real(0.5) * particles.rot.w[i].squaredNorm() / particles.rot.inv_inertia[i];
-        }
-        return e;
-    }
-    /// Potential energy in the field, -m g . x (zero without a field).
-    [[nodiscard]] real potential_energy() const {
-        real e = 0;
-        if constexpr (Field::active)
-            for (std::size_t i = 0; i < particles.local_count(); ++i)
-                e -= particles.mass[i] * field.acceleration().dot(particles.x[i]);
-        return e;
-    }
-    /// Normal elastic energy stored in all contacts.
-    [[nodiscard]] real elastic_energy() const {
-        real e = 0;
-        const auto& x = particles.x;
-        const auto& r = particles.radius;
-        const auto& m = particles.mass;
-        for (std::size_t k = 0; k < list_.size(); ++k) {
-            const auto i = list_.first()[k], j = list_.second()[k];
-            const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
-            if (xi > 0) e += law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
-        }
-        for (std::size_t w = 0; w < walls.size(); ++w)
-            for (auto i : wall_contacts_[w].particle) {
-                const real xi = r[i] - walls[w].distance(x[i]);
-                if (xi > 0) e += law.elastic_energy(xi, r[i], m[i]);
-            }
-        for_each_part([&](auto& part, auto& bc, auto&) {
-            for (auto i : bc.particle) {
-                const real xi = r[i] - part.shape.closest(part.rotation.transpose() * (x[i] - part.origin)).distance;
-                if (xi > 0) e += law.elastic_energy(xi, r[i], m[i]);
-            }
-        });
-        return e;
-    }
-    /// Kinetic energy of the free coordinates of the bodies.
-    [[nodiscard]] real body_kinetic_energy() const {
-        real e = 0;
-        std::apply([&](const auto&... b) { ((e += b.free ? real(0.5) * b.mass * b.s_dot * b.s_dot : real(0)), ...); }, bodies);
-        return e;
-    }
-    /// The conserved sum of the energy budget (see energy_budget).
-    [[nodiscard]] real energy_balance() const {
-        return kinetic_energy() + body_kinetic_energy() + potential_energy() + elastic_energy() + energy.tangential_stored +
-               energy.dissipated_normal + energy.dissipated_tangential - energy.prescribed_work;
-    }
-
-    /// Number of touching particle pairs.
-    [[nodiscard]] std::size_t pair_contact_count() const {
-        std::size_t c = 0;
-        for (std::size_t k = 0; k < list_.size(); ++k) c += touching(k);
-        return c;
-    }
-
-    /// Visit every touching particle pair: f(i, j, contact_point, normal_force, tangential_force).
-    /// normal_force is along n (from j to i); forces are those on i, as the
-    /// last step applied them. That step must have recorded them
-    /// (config.record_pair_forces); throws tellin::error otherwise.
-    template <class F>
-    void for_each_pair_contact(F&& f) const {
-        if (!pair_forces_recorded_)
-            throw error("for_each_pair_contact: the last step did not record pair forces; set "
-                        "config.record_pair_forces = true before the step whose contacts you want");
-        for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t k, const vec3& n, real xi) {
-            const vec3 fn = pair_force_[k].dot(n) * n;
-            f(i, j, vec3(particles.x[i] - (particles.radius[i] - xi / 2) * n), fn, vec3(pair_force_[k] - fn));
-        });
-    }
-    /// Visit every touching particle pair by geometry alone (no forces needed):
-    /// f(i, j, list_entry, n from j to i, overlap).
-    template <class F>
-    void for_each_touching_pair(F&& f) const {
-        const auto& x = particles.x;
-        const auto& r = particles.radius;
-        for (std::size_t k = 0; k < list_.size(); ++k) {
-            const auto i = list_.first()[k], j = list_.second()[k];
-            const vec3 d = x[i] - x[j];
-            const real dist = d.norm();
-            const real xi = r[i] + r[j] - dist;
-            if (xi <= 0) continue;
-            f(std::size_t(i), std::size_t(j), k, vec3(d / dist), xi);
-        }
-    }
-    /// Whether the last step kept its pair forces (config.record_pair_forces).
-    [[nodiscard]] bool pair_forces_recorded() const { return pair_forces_recorded_; }
-    /// Visit every particle-boundary contact: f(i, boundary_index, force_on_particle).
-    /// Walls are numbered 0..walls.size()-1, then body parts in order.
-    template <class F>
-    void for_each_boundary_contact(F&& f) const {
-        std::size_t b = 0;
-        for (const auto& bc : wall_contacts_) {
-            for (std::size_t k = 0; k < bc.size(); ++k)
-                if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
-            ++b;
-        }
-        std::apply([&](const auto&... per_body) {
-            (std::apply([&](const auto&... bcs) {
-                 ((
-                      [&] {
-                          for (std::size_t k = 0; k < bcs.size(); ++k)
-                              if (bcs.force[k].squaredNorm() > 0) f(std::size_t(bcs.particle[k]), b, bcs.force[k]);
-                          ++b;
-                      }()),
-                  ...);
-             }, per_body),
-             ...);
-        }, body_contacts_);
-    }
-
     [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
     /// List entries whose second particle lies in a later tile of the pair
     /// pass (their loads go through memory; see pair_pass_blocks).
-    [[nodiscard]] std::size_t cross_tile_entries() const { return cross_dest_.size(); }
-    /// Re-selections of body-part candidates without a pair-list rebuild.
-    [[nodiscard]] std::size_t part_selections() const { return part_selections_; }
+    [[nodiscard]] std::size_t cross_tile_entries() const { return crossing_.size(); }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
     [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const { return wall_contacts_; }
 
@@ -332,98 +238,16 @@ public:
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
-                        (pair_force_.size() + cross_force_.size() + cross_torque_.size()) * sizeof(vec3) +
-                        (cross_slot_.size() + cross_tile_start_.size() + cross_entry_.size()) * sizeof(index_t) +
-                        (cross_row_.size() + cross_dest_.size() + cross_particles_.size()) * sizeof(index_t) +
+                        pair_force_.size() * sizeof(vec3) + crossing_.bytes() +
                         kernel_particles_.size() * sizeof(quad);
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         // the rebuild's buffers, kept so that a rebuild does not allocate
         b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
              morton_.perm.capacity() * sizeof(std::size_t) + history_sort_.bytes() +
-             cross_tile_particles_.capacity() * sizeof(index_t) + flags_.capacity();
+             flags_.capacity();
         for (const auto& w : saved_.walls) b += w.bytes();
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
-    }
-
-    /// Save or load the complete dynamic state. Archive provides
-    /// loading(), value(name, scalar&) and array(name, std::vector<T>&).
-    template <class Archive>
-    void serialize(Archive& ar) {
-        ar.value("time", time);
-        ar.value("step", step_count);
-        ar.value("removed_outside", removed_outside);
-        ar.value("energy/dissipated_normal", energy.dissipated_normal);
-        ar.value("energy/dissipated_tangential", energy.dissipated_tangential);
-        ar.value("energy/tangential_stored", energy.tangential_stored);
-        ar.value("energy/prescribed_work", energy.prescribed_work);
-        ar.value("energy/tangential_work", energy.tangential_work);
-        particle_id next = particles.next_id();
-        ar.value("next_id", next);
-        std::uint64_t n_local = particles.local_count();
-        ar.value("particle_count", n_local);
-        if (ar.loading()) particles.resize_local(n_local);
-        particles.set_next_id(next);
-        particles.for_each_field([&](const char* name, auto& a) { ar.array(std::string("particles/") + name, a); });
-        std::uint64_t ready = ready_;
-        ar.value("ready", ready);  // a scene saved before its first step has no lists yet
-        std::vector<index_t> first = list_.first(), second = list_.second();
-        std::vector<vec3> xref = list_.reference_positions();
-        ar.array("list/first", first);
-        ar.array("list/second", second);
-        ar.array("list/reference_positions", xref);
-        if constexpr (!is_empty_state_v<pair_history_type>) ar.array("list/history", pair_history_.values);
-        std::uint64_t nw = walls.size();
-        ar.value("wall_count", nw);
-        if (ar.loading() && nw != walls.size())
-            throw io_error(fmt::format("checkpoint has {} walls, the scene {}", nw, walls.size()));
-        wall_contacts_.resize(walls.size());
-        wall_ref_.resize(walls.size());
-        for (std::size_t w = 0; w < walls.size(); ++w) {
-            const std::string p = "walls/" + std::to_string(w) + "/";
-            std::vector<vec3> pt{walls[w].point, wall_ref_[w]};
-            ar.array(p + "point", pt);
-            walls[w].point = pt.at(0);
-            wall_ref_[w] = pt.at(1);
-            serialize_contacts(ar, p, wall_contacts_[w], false);
-        }
-        std::size_t bi = 0;
-        std::apply([&](auto&... b) {
-            (([&] {
-                 const std::string p = "bodies/" + std::to_string(bi++) + "/";
-                 ar.value(p + "s", b.s);
-                 ar.value(p + "s_dot", b.s_dot);
-                 ar.value(p + "axial_force", b.axial_force);
-                 ar.value(p + "free", b.free);  // a prescribed body would be moved back to its s(t)
-             }()),
-             ...);
-        }, bodies);
-        std::size_t pi = 0;
-        for_each_part([&](auto&, auto& bc, auto& ref) {
-            const std::string p = "parts/" + std::to_string(pi++) + "/";
-            std::vector<vec3> o{ref.origin};
-            std::vector<real> rot(ref.rotation.data(), ref.rotation.data() + 9);
-            ar.array(p + "reference_origin", o);
-            ar.array(p + "reference_rotation", rot);
-            ref.origin = o.at(0);
-            ref.rotation = Eigen::Map<const mat3>(rot.data());
-            serialize_contacts(ar, p, bc, true);
-        });
-        if (ar.loading() && !ready) {
-            ready_ = false;  // step() will initialize()
-            return;
-        }
-        if (ar.loading()) {
-            if (first.size() != second.size() || xref.size() != particles.size())
-                throw io_error("checkpoint neighbour list does not match its particles");
-            list_.skin = config.skin;
-            list_.restore(std::move(first), std::move(second), std::move(xref));
-            if constexpr (!is_empty_state_v<pair_history_type>)
-                if (pair_history_.values.size() != list_.size()) throw io_error("checkpoint pair history size mismatch");
-            resize_pair_loads();  // pair forces are not kept: the next step records them if asked
-            place_boundaries();
-            ready_ = true;
-        }
     }
 
 private:
@@ -462,20 +286,6 @@ private:
         }(std::make_index_sequence<std::remove_reference_t<decltype(body)>::part_count>{});
     }
 
-    template <class Archive, class BC>
-    void serialize_contacts(Archive& ar, const std::string& p, BC& bc, bool with_faces) {
-        ar.array(p + "particles", bc.particle);
-        using H = decltype(bc.history);
-        if constexpr (!std::is_same_v<H, contact_history<empty>>) ar.array(p + "history", bc.history.values);
-        ar.array(p + "force", bc.force);
-        if (with_faces) {
-            ar.array(p + "moment", bc.moment);
-            ar.array(p + "face", bc.face);
-        }
-        if (ar.loading() && (bc.force.size() != bc.size() || (with_faces && bc.face.size() != bc.size())))
-            throw io_error(fmt::format("checkpoint boundary contacts '{}' are inconsistent", p));
-    }
-
     [[nodiscard]] bool touching(std::size_t k) const {
         const auto i = list_.first()[k], j = list_.second()[k];
         const real rs = particles.radius[i] + particles.radius[j];
@@ -512,86 +322,15 @@ private:
         const double t0 = omp_get_wtime();
         sync_store();
         integrate_end(config.dt);
-        packed_state_ = false;  // the closing kick changed v in the store only
+        packed_.closing_kick_done();
         timers.integrate += omp_get_wtime() - t0;
     }
 
-    // The opening kick-drift of particle i (with the previous step's
-    // closing kick first when Fuse), as one pass over the particles or, in
-    // a pair pass that integrates ahead, tile by tile: the pointers are
-    // hoisted here because through the vectors the compiler must assume
-    // each store may move their data and reloads them every particle (it
-    // made this pass 16 % of a 32k-particle step). Returns whether i moved
-    // more than skin/2 since the list was built (or is not finite).
-    struct kick_drift {
-        real* __restrict x;
-        real* __restrict v;
-        const real* __restrict f;
-        const real* __restrict inv_m;
-        const real* __restrict x0;
-        const real* __restrict r;
-        const real* __restrict m;
-        real* __restrict w;
-        const real* __restrict tq;
-        const real* __restrict inv_i;
-        quad* packed;
-        real dt, lim2;
-
-        TELLIN_INLINE static v3 load(const real* a, std::size_t i) { return v3{a[3 * i], a[3 * i + 1], a[3 * i + 2]}; }
-        TELLIN_INLINE static void store(real* a, std::size_t i, const v3& u) {
-            a[3 * i] = u.x_;
-            a[3 * i + 1] = u.y_;
-            a[3 * i + 2] = u.z_;
-        }
-        template <bool Fuse, bool Pack, bool FromPacked>
-        TELLIN_INLINE bool operator()(std::size_t i) const {
-            const v3 a = load(f, i) * inv_m[i];
-            v3 vi, xi;
-            if constexpr (FromPacked) {
-                xi = packed_position(packed, i);
-                vi = packed_velocity(packed, i);
-            } else {
-                vi = load(v, i);
-                xi = load(x, i);
-            }
-            if constexpr (Fuse) Int::end(vi, a, dt);
-            Int::begin(xi, vi, a, dt);
-            if constexpr (!FromPacked) {
-                store(v, i, vi);
-                store(x, i, xi);
-            }
-            const bool moved = !((xi - load(x0, i)).squaredNorm() <= lim2);  // NaN counts as moved
-            [[maybe_unused]] v3 wi{};
-            if constexpr (has_rotation) {
-                const v3 alpha = load(tq, i) * inv_i[i];
-                if constexpr (FromPacked) wi = packed_spin(packed, i);
-                else wi = load(w, i);
-                if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
-                Int::begin_spin(wi, alpha, dt);
-                if constexpr (!FromPacked) store(w, i, wi);
-            }
-            if constexpr (Pack) {
-                // Claim the packed row ahead of its store: the pair pass of
-                // the thread with the neighbouring particles has read it,
-                // and a store to a line that another core holds waits for
-                // that copy's invalidation (+3-5 % on 2 threads).
-                // (an address, not a pointer into the array: near the end it lies past it)
-                const auto ahead = reinterpret_cast<std::uintptr_t>(packed) + (i + pack_claim_ahead) * kernel_groups * sizeof(quad);
-                __builtin_prefetch(reinterpret_cast<const void*>(ahead), 1, 3);
-                __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64), 1, 3);
-                pack_particle(packed, i, xi, vi, wi, r[i], m[i]);
-            }
-            return moved;
-        }
-        // Particles [b, e); whether any of them moved.
-        template <bool Fuse, bool Pack, bool FromPacked>
-        TELLIN_INLINE bool over(std::size_t b, std::size_t e) const {
-            const kick_drift k = *this;  // a local copy: the stores cannot change its pointers
-            bool mv = false;
-            for (std::size_t i = b; i < e; ++i) mv |= k.template operator()<Fuse, Pack, FromPacked>(i);
-            return mv;
-        }
-    };
+    // Pairs exert torques only when their friction does (frictional walls
+    // or bodies alone rotate particles through the boundary contacts).
+    static constexpr bool pair_torques = pp_friction::has_friction;
+    using rows = packed_rows<pair_torques>;
+    using kick_drift = integrate::kick_drift<Int, has_rotation, rows>;
     [[nodiscard]] kick_drift make_kick_drift(real dt) {
         auto& P = particles;
         kick_drift k{P.x.data()->data(), P.v.data()->data(), P.f.data()->data(), P.inv_mass.data(),
@@ -610,23 +349,22 @@ private:
     bool integrate_begin(real dt, bool fuse_previous_end) {
         auto& P = particles;
         const std::size_t n = P.local_count();
-        if (!integrated_ahead_ && list_.reference_positions().size() != P.size()) return true;
+        if (!packed_.integrated_ahead() && list_.reference_positions().size() != P.size()) return true;
         // the pair kernel's packed copy, written here while x, v and w are in
         // registers, when the contact laws see exactly these values
         const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
         if (pack) kernel_particles_.resize(n * kernel_groups);
         // Steps after the first of a run read and write x, v and w in the
-        // packed rows alone (see packed_state_).
-        const bool from_packed = packed_state_ && pack;
+        // packed rows alone (scene/packed_state.hpp).
+        const bool from_packed = packed_.holds_state() && pack;
         std::atomic<bool> moved{false};
         const kick_drift kd = make_kick_drift(dt);
         auto pass = [&]<bool Fuse, bool Pack, bool FromPacked>(std::size_t b, std::size_t e) {
             if (kd.template over<Fuse, Pack, FromPacked>(b, e)) moved.store(true, std::memory_order_relaxed);
         };
-        if (integrated_ahead_) {
+        if (packed_.integrated_ahead()) {
             // the previous pair pass did this step's particles (can_integrate_in_pair_pass)
-            integrated_ahead_ = false;
-            moved.store(moved_ahead_);
+            moved.store(packed_.take_integrated_ahead());
         } else {
             for_tiles(n, [&](std::size_t b, std::size_t e) {
                 if constexpr (rows_hold_state) {
@@ -649,9 +387,7 @@ private:
              }()),
              ...);
         }, bodies);
-        packed_current_ = pack;
-        store_lags_ = store_lags_ || from_packed;
-        packed_state_ = pack && packed_can_hold_state();
+        packed_.kick_drift_done(pack, from_packed, packed_can_hold_state());
         return moved.load();
     }
 
@@ -660,28 +396,25 @@ private:
     // and the energy budget reads the store's velocities.
     [[nodiscard]] bool packed_can_hold_state() const { return rows_hold_state && !config.track_energy; }
 
-    // Within a run, each step after the first reads and writes x, v and w
-    // of the owned particles in the packed rows alone, and the store's copy
-    // lags (store_lags_): the pass moves 72 bytes per particle less through
-    // memory. Everything that reads the store in a step (rebuild, part
+    // Within a run the store's x, v and w may lag behind the packed rows
+    // (scene/packed_state.hpp). Everything that reads the store in a step (rebuild, part
     // re-selection, the closing kick) copies the rows back first, and walls
     // and body parts read the rows (contact_position, contact_velocity,
     // contact_spin). Outside step() and run() the store is always current.
     void sync_store() {
-        if (!store_lags_) return;
-        store_lags_ = false;
+        if (!packed_.store_lags()) return;
+        packed_.store_synced();
         auto& P = particles;
         const quad* q = kernel_particles_.data();
         const std::size_t n = P.local_count();
         for_tiles(n, [&](std::size_t b, std::size_t e) {
             for (std::size_t i = b; i < e; ++i) {
-                store_v3(P.x.data(), i, packed_position(q, i));
-                store_v3(P.v.data(), i, packed_velocity(q, i));
-                if constexpr (pair_torques) store_v3(P.rot.w.data(), i, packed_spin(q, i));
+                store_v3(P.x.data(), i, rows::position(q, i));
+                store_v3(P.v.data(), i, rows::velocity(q, i));
+                if constexpr (pair_torques) store_v3(P.rot.w.data(), i, rows::spin(q, i));
             }
         });
     }
-    static constexpr std::size_t pack_claim_ahead = 32;  // particles; 8 gained less, 64 the same
 
     void integrate_end(real dt) {
         auto& P = particles;
@@ -700,187 +433,18 @@ private:
                    bodies);
     }
 
-    // Walls and ghosts; owned particles are checked by integrate_begin, body
-    // parts by parts_moved().
-    [[nodiscard]] bool needs_rebuild() {
-        if (list_.needs_rebuild(particles.x, particles.local_count())) return true;
-        const real half = real(0.5) * config.skin;
-        for (std::size_t w = 0; w < walls.size(); ++w)
-            if ((walls[w].point - wall_ref_[w]).norm() > half) return true;
-        return false;
-    }
-
     struct saved_histories {
         typename contact_history<pair_history_type>::saved_set pairs;
         std::vector<typename contact_history<wall_history_type>::saved_set> walls;
         std::vector<typename contact_history<body_history_type>::saved_set> parts;
     };
 
-    // Into saved_, whose buffers every rebuild reuses.
-    const saved_histories& save_histories() {
-        saved_histories& s = saved_;
-        const auto& id = particles.id;
-        const auto& fi = list_.first();
-        const auto& se = list_.second();
-        const std::size_t bound = id_bound();
-        pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, history_sort_, bound);
-        s.walls.resize(wall_contacts_.size());
-        for (std::size_t w = 0; w < wall_contacts_.size(); ++w)
-            wall_contacts_[w].history.save_into(boundary_keys(wall_contacts_[w]), s.walls[w], history_sort_, bound);
-        s.parts = save_part_histories();
-        return s;
-    }
-
-    // A particle-boundary contact's history is keyed by the particle's id.
-    template <class BC>
-    [[nodiscard]] auto boundary_keys(const BC& bc) const {
-        return [&id = particles.id, &bc](std::size_t k) {
-            const particle_id p = id[bc.particle[k]];
-            return std::pair{p, p};
-        };
-    }
-
-    [[nodiscard]] std::vector<typename contact_history<body_history_type>::saved_set> save_part_histories() {
-        std::vector<typename contact_history<body_history_type>::saved_set> saved;
-        const std::size_t bound = id_bound();
-        for_each_part([&](auto&, auto& bc, auto&) {
-            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), history_sort_, bound);
-        });
-        return saved;
-    }
-
-    // An upper bound of the ids in the contact keys for save_into (0: none
-    // known): owned particles' ids lie below next_id, ghosts' come from
-    // other processes.
-    [[nodiscard]] std::size_t id_bound() const {
-        return particles.ghost_count() == 0 ? std::size_t(particles.next_id()) : 0;
-    }
-
-    void rebuild() { rebuild_from(save_histories()); }
-
-    // Say which particles are about to be removed for leaving the domain
-    // (config.on_leaving_domain), before their indices change.
-    void report_leaving_domain() const {
-        using policy = typename settings::outside_policy;
-        if (config.on_leaving_domain == policy::count) return;
-        const auto& P = particles;
-        std::size_t n = 0;
-        std::string first;
-        for (std::size_t i = 0; i < P.local_count(); ++i)
-            if (!config.domain.contains(P.x[i]) && n++ < 3)
-                first += fmt::format("{}id {} at ({:.4g}, {:.4g}, {:.4g}) m", first.empty() ? "" : ", ", P.id[i],
-                                     P.x[i].x(), P.x[i].y(), P.x[i].z());
-        if (n == 0) return;
-        const std::string what = fmt::format("{} particle(s) left the domain [({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, "
-                                             "{:.4g})] m at step {} (t = {} s): {}{}",
-                                             n, config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(),
-                                             config.domain.hi.x(), config.domain.hi.y(), config.domain.hi.z(),
-                                             step_count, time, first, n > 3 ? ", ..." : "");
-        if (config.on_leaving_domain == policy::fail) throw error(what);
-        fmt::print(stderr, "tellin: warning: {}; removed ({} removed so far)\n", what, removed_outside + n);
-    }
-
-    void rebuild_from(const saved_histories& saved) {
-        packed_current_ = packed_state_ = false;  // particles are reordered and removed below
-        auto& P = particles;
-        for (std::size_t i = 0; i < P.local_count(); ++i)
-            if (!P.x[i].allFinite() || !P.v[i].allFinite())
-                throw error(fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
-                                        "the time step is too large for this contact stiffness or speed",
-                                        P.id[i], step_count, time));
-        report_leaving_domain();
-        removed_outside += P.remove_if([&](std::size_t i) { return !config.domain.contains(P.x[i]); });
-        real r_max = 0;
-        for (auto r : P.radius) r_max = std::max(r_max, r);
-        list_.skin = config.skin;
-        if (config.sort_on_rebuild && P.local_count() > 1) {
-            neighbor::morton_order(P.x, P.local_count(), config.domain, 2 * r_max + config.skin, morton_);
-            P.permute(morton_.perm);
-        }
-        list_.build(P.x, P.radius, P.local_count(), config.domain, r_max);
-        const auto& id = P.id;
-        const auto& fi = list_.first();
-        const auto& se = list_.second();
-        pair_history_.restore(saved.pairs, list_.size(), [&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
-        resize_pair_loads();
-
-        const real skin = config.skin;
-        wall_contacts_.resize(walls.size());
-        wall_ref_.resize(walls.size());
-        for (std::size_t w = 0; w < walls.size(); ++w) {
-            const auto& wall = walls[w];
-            auto& bc = wall_contacts_[w];
-            select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
-            bc.history.restore(w < saved.walls.size() ? saved.walls[w] : no_saved_walls_, bc.size(),
-                               boundary_keys(bc));
-            bc.resize_loads(bc.size(), false);
-            wall_ref_[w] = wall.point;
-        }
-        select_part_contacts(saved.parts);
-    }
-
-    // Candidate contacts of the body parts. A part that moved more than
-    // skin/2 gets its candidates re-selected alone (the pair list stays):
-    // particles may then have moved up to one skin since that selection
-    // (skin/2 either side of the list's reference), the part up to skin/2,
-    // so parts select with a margin of 1.5 skins.
-    [[nodiscard]] real part_margin() const { return real(1.5) * config.skin; }
-
-    template <class Saved>
-    void select_part_contacts(const Saved& saved_parts) {
-        auto& P = particles;
-        const real margin = part_margin();
-        std::size_t pi = 0;
-        for_each_part([&](auto& part, auto& bc, auto& ref) {
-            const real reach = part.shape.bounding_radius() + margin;
-            select(bc, [&](std::size_t i) {
-                const vec3 d = P.x[i] - part.origin;
-                const real rr = reach + P.radius[i];
-                if (d.squaredNorm() > rr * rr) return false;
-                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
-            });
-            bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : no_saved_parts_, bc.size(),
-                               boundary_keys(bc));
-            bc.resize_loads(bc.size(), true);
-            ref.origin = part.origin;
-            ref.rotation = part.rotation;
-            ++pi;
-        });
-    }
-
-    [[nodiscard]] bool parts_moved() {
-        const real half = real(0.5) * config.skin;
-        bool moved = false;
-        for_each_part([&](auto& part, auto&, auto& ref) {
-            const real d = (part.origin - ref.origin).norm() +
-                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
-            moved = moved || d > half;
-        });
-        return moved;
-    }
-
-    void reselect_parts() {
-        select_part_contacts(save_part_histories());
-        ++part_selections_;
-    }
-
-    template <class BC, class Pred>
-    void select(BC& bc, Pred&& near) {
-        const std::size_t n = particles.local_count();
-        flags_.assign(n, 0);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::size_t i = 0; i < n; ++i) flags_[i] = near(i);
-        bc.particle.clear();
-        for (std::size_t i = 0; i < n; ++i)
-            if (flags_[i]) bc.particle.push_back(index_t(i));
-    }
-
     // Per-pair forces are kept only when asked (config.record_pair_forces);
-    // the crossing entries' loads have their own slots (build_cross_entries).
+    // the crossing entries' loads have their own slots (crossing_loads).
     void resize_pair_loads() {
         pair_force_.clear();
         pair_forces_recorded_ = false;
-        build_cross_entries();
+        crossing_.build(list_, particles.local_count(), tile_size(particles.local_count()));
     }
 
     // With next_fused (a step of the same run follows), the pair pass also
@@ -888,8 +452,8 @@ private:
     // (can_integrate_in_pair_pass).
     void compute_forces(real dt, bool next_fused = false) {
         double t0 = omp_get_wtime();
-        integrate_ahead_ = next_fused && can_integrate_in_pair_pass();
-        if (integrate_ahead_) kick_drift_ = make_kick_drift(dt);
+        packed_.pair_pass_starts(next_fused && can_integrate_in_pair_pass());
+        if (packed_.integrating_ahead()) kick_drift_ = make_kick_drift(dt);
         prepare_force_velocities(dt);
         if (config.track_energy) {
             previous_force_ = particles.f;
@@ -903,12 +467,7 @@ private:
         timers.pairs += t1 - t0 - in_walls - ahead_seconds_;
         timers.boundaries += in_walls;
         timers.integrate += ahead_seconds_;
-        if (integrate_ahead_) {
-            integrate_ahead_ = false;
-            integrated_ahead_ = true;
-            packed_current_ = true;  // the rows hold the next step's values
-            store_lags_ = true;
-        }
+        packed_.pair_pass_done();
         const double t2 = omp_get_wtime();
         for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
         std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
@@ -956,36 +515,12 @@ private:
         }
     }
 
-    template <class H>
-    static real tangential_energy(const normal_force& fn, const H& h) {
-        if constexpr (std::is_same_v<H, vec3> || std::is_same_v<H, v3>)
-            return real(0.5) * fn.tangential_stiffness * h.squaredNorm();
-        else return 0;
-    }
-
     // Serial, fixed-order sums of the per-contact terms of this evaluation.
     void accumulate_energy() {
-        real dn = 0, wt = 0, et = 0, wb = 0;
-        for (const auto& e : pair_energy_) {
-            dn += e[0];
-            wt += e[1];
-            et += e[2];
-        }
-        auto add = [&](const auto& bc) {
-            for (const auto& e : bc.energy) {
-                dn += e[0];
-                wt += e[1];
-                et += e[2];
-                wb += e[3];
-            }
-        };
-        for (const auto& bc : wall_contacts_) add(bc);
-        for_each_part([&](auto&, auto& bc, auto&) { add(bc); });
-        energy.dissipated_normal += dn;
-        energy.tangential_work += wt;
-        energy.dissipated_tangential += wt - (et - energy.tangential_stored);
-        energy.tangential_stored = et;
-        energy.prescribed_work += wb;
+        energy.add_evaluation(pair_energy_, [&](auto&& add) {
+            for (const auto& bc : wall_contacts_) add(bc.energy);
+            for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
+        });
     }
 
     // The pair pass runs over the list in blocks of pair_block entries, each
@@ -995,26 +530,20 @@ private:
     // the same kernel on a padded copy, so every entry is computed by the
     // same instructions whatever the thread count (bit-identical results).
     static constexpr std::size_t pair_block = 64;
-    static constexpr bool pair_torques = pp_friction::has_friction;
 
     // The kernel's loads per lane: rows {fx fy fz} and, with torques,
     // {tix tiy tiz tjx tjy tjz} (the torques on the first and the second particle).
-    static constexpr std::size_t load_rows = pair_torques ? 9 : 3;
     static constexpr std::size_t load_width = pair_torques ? 8 : 4;  // load_row<load_width>: one register
-    using block_load_rows = real[load_rows][pair_block];
+    using block_load_rows = typename pair_block_layout<pair_torques, pair_block>::load_rows;
     using particle_load = load_row<load_width>;
 
-    struct pair_outputs {
-        block_load_rows* rows;
-        pair_history_type* history;  // stores_history_v<pp_friction> only
-        std::array<real, 3>* energy;  // Track only
-    };
+    using pair_outputs = pair_block_outputs<pair_torques, pair_block, pair_history_type>;
 
     // Returns the seconds spent on wall contacts (a thread average).
     double pair_pass(real dt) {
         const std::size_t m = list_.size();
         pack_kernel_particles();
-        packed_current_ = false;  // valid for this evaluation only
+        packed_.evaluation_started();
         const bool record = config.record_pair_forces;
         if (record) pair_force_.resize(m);
         double in_walls = 0;
@@ -1033,12 +562,12 @@ private:
     // Position, radius, velocity, mass (and spin) of every particle, owned
     // and ghost, as the kernel reads them (core/packed.hpp): one pass before
     // the pair pass, with the velocities the contact laws see.
-    static constexpr std::size_t kernel_groups = pair_torques ? 3 : 2;
+    static constexpr std::size_t kernel_groups = rows::groups;
     using staged = staged_block<kernel_groups, pair_block>;
 
-    // Written by integrate_begin when it can (packed_current_), else here.
+    // Written by integrate_begin when it can (rows_current), else here.
     void pack_kernel_particles() {
-        if (packed_current_ && kernel_particles_.size() == particles.size() * kernel_groups) return;
+        if (packed_.rows_current() && kernel_particles_.size() == particles.size() * kernel_groups) return;
         const std::size_t n = particles.size();
         kernel_particles_.resize(n * kernel_groups);
         quad* q = kernel_particles_.data();
@@ -1046,90 +575,16 @@ private:
             for (std::size_t i = b; i < e; ++i) {
                 v3 w{};
                 if constexpr (pair_torques) w = to_v3(force_w_[i]);
-                pack_particle(q, i, to_v3(particles.x[i]), to_v3(force_v_[i]), w, particles.radius[i], particles.mass[i]);
+                rows::pack(q, i, to_v3(particles.x[i]), to_v3(force_v_[i]), w, particles.radius[i], particles.mass[i]);
             }
         });
-    }
-    // The one place that knows the packed layout {x, r}, {v, m}, {w, 0}:
-    // pack_particle writes a particle's rows, the packed_* read them back.
-    TELLIN_INLINE static void pack_particle(quad* q, std::size_t i, const v3& x, const v3& v, [[maybe_unused]] const v3& w,
-                                            real r, real m) {
-        quad* p = q + i * kernel_groups;
-        p[0] = {x.x_, x.y_, x.z_, r};
-        p[1] = {v.x_, v.y_, v.z_, m};
-        if constexpr (pair_torques) p[2] = {w.x_, w.y_, w.z_, 0};
-    }
-    TELLIN_INLINE static v3 packed_position(const quad* q, std::size_t i) {
-        const quad& p = q[i * kernel_groups];
-        return {p.a, p.b, p.c};
-    }
-    TELLIN_INLINE static v3 packed_velocity(const quad* q, std::size_t i) {
-        const quad& p = q[i * kernel_groups + 1];
-        return {p.a, p.b, p.c};
-    }
-    TELLIN_INLINE static v3 packed_spin(const quad* q, std::size_t i) {
-        static_assert(pair_torques, "the packed rows hold the spin only with pair torques");
-        const quad& p = q[i * kernel_groups + 2];
-        return {p.a, p.b, p.c};
     }
     // The rows hold every per-particle value a step reads from x, v and w
     // (no spin is needed without rotation).
     static constexpr bool rows_hold_state = pair_torques || !has_rotation;
 
-    // The pair pass works on tiles: fixed ranges of tile_size(n)
-    // particles (the list is sorted by first particle, so a tile's entries
-    // are contiguous too). A thread runs the kernel over a tile's entries a
-    // block at a time and adds each block's loads at once into per-tile
-    // accumulators in its cache: first particle always, second particle
-    // when it is in the same tile. An entry whose second particle lies in a
-    // later tile (5-7 % in the dense beds of 32k-512k, 12 % at 8k) leaves
-    // its load in a slot of its own, and those particles add them in list
-    // order (add_cross_loads) once all earlier tiles are done: after the
-    // tiles on several threads, right after their own tile on one
-    // (close_tile). Every particle's sum thus has one fixed order,
-    // set by the list and the tile size, not by the threads: results are
-    // bit-identical for any thread count. Tiles go to threads through
-    // parallel::chunk_queue (own share first, then stealing).
-    //
-    // This replaced per-pair buffers for all loads plus a gather pass,
-    // which moved 72 bytes per entry through memory three times. No load
-    // of an entry inside a tile goes through memory now, unless the step
-    // records pair forces for output (Record).
-    //
-    // A particle's accumulator is one row {f, 0, t, 0} (core/packed.hpp:
-    // load_row): an entry adds one row to each of its particles, where
-    // three-vectors took four read-modify-writes of 24 bytes. Within a block
-    // the entries are added in the order t = 0, 8, 16, ..., 1, 9, ...: the
-    // entries of one particle are consecutive in the list, and added one
-    // after the other each waited for the previous add to its accumulator
-    // to reach memory. Measured at 32k particles on 1 thread (session 5):
-    // the rows alone +2 %, the order alone 0 %, both +12 %; a stride of 16
-    // is as good as 8, 4 is worse.
-    // Larger tiles leave fewer entries crossing into a later tile, and a
-    // tile's accumulators need not fit in the cache: the entries reach
-    // them in Morton order, so only a window is in use at a time. Against
-    // tiles of at most 2048 (session 8, paired, medians of 3-5): 8192 was
-    // +8.5 % / +3.5 % at 128k on 1 / 2 threads and +4 % at 512k, 16384
-    // another +3.7 % at 512k on one thread. But two threads need enough
-    // tiles to balance: 32k in 4 tiles was 4.6 % slower on two threads than
-    // in 16 (9 pairs). So a bed is cut into at least min_tiles tiles (when
-    // they hold at least min_tile_particles) and tiles of at most
-    // max_tile_particles.
-    static constexpr std::size_t max_tile_particles = 16384;
-    static constexpr std::size_t min_tiles = 16;
-    static constexpr std::size_t min_tile_particles = 2048;
-    // The tiles split the owned particles into equal ranges, in a multiple
-    // of 4 tiles: with a short last tile, the thread that has it waited for
-    // the other at 32k particles (5 % of a step), and 3 tiles for 2 threads
-    // made the tiny preset 24 % slower. It depends on the particle count
-    // alone, so results do not depend on the threads.
-    static std::size_t tile_size(std::size_t n) {
-        auto tiles_of = [n](std::size_t size) { return (n + size - 1) / size; };
-        const std::size_t tiles =
-            std::max<std::size_t>({1, tiles_of(max_tile_particles), std::min(min_tiles, tiles_of(min_tile_particles))});
-        const std::size_t even = (tiles + 3) / 4 * 4;
-        return std::max<std::size_t>(1, (n + even - 1) / even);
-    }
+    // The pair pass works on tiles (scene/tiles.hpp: why, and their size).
+    static std::size_t tile_size(std::size_t n) { return pair_pass_tile_size(n); }
     static constexpr std::size_t accumulation_stride = 8;
     // The owned particles [first, second) of tile t.
     [[nodiscard]] std::pair<std::size_t, std::size_t> tile_bounds(std::size_t t) const {
@@ -1146,15 +601,9 @@ private:
                              std::forward<Body>(body));
     }
 
-    // A block of wall candidates, staged per lane as the pair kernel's
-    // particles are, with their histories in and their loads out.
+    // A block of wall candidates (boundary/wall_kernel.hpp).
     static constexpr std::size_t wall_block = 32;
-    struct wall_lanes {
-        staged_block<kernel_groups, wall_block> particle;
-        alignas(64) real history[3][wall_block];
-        alignas(64) real load[6][wall_block];  // force, then torque
-        alignas(64) index_t index[wall_block];
-    };
+    using wall_lanes = tellin::wall_lanes<kernel_groups, wall_block>;
 
     struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
         std::vector<particle_load> acc;  // max_tile_particles + 1: the last is the sink for other tiles
@@ -1182,7 +631,7 @@ private:
             bool moved = false;
             for (const auto& sc : scratch_) w += sc.wall_seconds, a += sc.ahead_seconds, moved |= sc.moved;
             ahead_seconds_ = a / threads;
-            moved_ahead_ = moved;
+            packed_.moved_while_ahead(moved);
             return w / threads;
         };
         if (tile_cost_.size() != tiles) {
@@ -1248,19 +697,17 @@ private:
         const auto& rows = scratch.rows;
         auto load_at = [&rows](std::size_t c, std::size_t t) { return vec3(rows[c][t], rows[c + 1][t], rows[c + 2][t]); };
         const std::size_t k_end = std::size_t(row[p1]);
-        std::size_t slot = std::size_t(cross_tile_start_[tile]);
-        const std::size_t slot_end = std::size_t(cross_tile_start_[tile + 1]);
+        auto [slot, slot_end] = crossing_.tile_slots(tile);
         for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
             pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
             const std::size_t count = std::min(pair_block, k_end - k0);
             if constexpr (Record)
                 for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(0, t);
             // the block's crossing entries keep their loads in their slots
-            for (; slot < slot_end && std::size_t(cross_entry_[slot]) < k0 + count; ++slot) {
-                const std::size_t t = std::size_t(cross_entry_[slot]) - k0;
-                const std::size_t d = std::size_t(cross_dest_[slot]);
-                cross_force_[d] = load_at(0, t);
-                if constexpr (pair_torques) cross_torque_[d] = load_at(6, t);
+            for (; slot < slot_end && crossing_.entry(slot) < k0 + count; ++slot) {
+                const std::size_t t = crossing_.entry(slot) - k0;
+                if constexpr (pair_torques) crossing_.put(slot, load_at(0, t), load_at(6, t));
+                else crossing_.put(slot, load_at(0, t), vec3());
             }
             unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
             for (std::size_t r = 0; r < accumulation_stride; ++r)
@@ -1298,7 +745,7 @@ private:
     void close_tile(std::size_t t, tile_scratch& scratch) {
         add_crossing_loads(t);
         if constexpr (rows_hold_state) {
-            if (!integrate_ahead_) return;
+            if (!packed_.integrating_ahead()) return;
             const double a0 = omp_get_wtime();
             const auto [p0, p1] = tile_bounds(t);
             scratch.moved |= kick_drift_.template over<true, true, true>(p0, p1);
@@ -1306,9 +753,9 @@ private:
         }
     }
     void add_crossing_loads(std::size_t t) {
-        const index_t* cp = cross_particles_.data();
-        const std::size_t c0 = std::size_t(cross_tile_particles_[t]), c1 = std::size_t(cross_tile_particles_[t + 1]);
-        for (std::size_t c = c0; c < c1; ++c) add_cross_loads(std::size_t(cp[c]));
+        vec3* torque = nullptr;
+        if constexpr (pair_torques) torque = particles.rot.t.data();
+        crossing_.add_tile(t, particles.f.data(), torque);
     }
 
     // Integrating ahead: the pair pass of a step that the same run's next
@@ -1327,7 +774,7 @@ private:
     // (per-tile flags) left the rest to the second thread after the
     // barrier: 8k 6 % slower (session 8).
     [[nodiscard]] bool can_integrate_in_pair_pass() const {
-        return rows_hold_state && packed_state_ && body_count == 0;
+        return rows_hold_state && packed_.holds_state() && body_count == 0;
     }
     [[nodiscard]] int pair_threads() const { return parallel_worth(list_.size()) ? omp_get_max_threads() : 1; }
 
@@ -1376,7 +823,7 @@ private:
             }
         }
         stage_block(kernel_particles_.data(), lanes.index, lanes.particle);
-        wall_block_kernel(wall, valid, lanes, dt);
+        wall_block_kernel(law, friction_pw, wall, valid, lanes, dt);
         for (std::size_t t = 0; t < valid; ++t) {
             const std::size_t i = std::size_t(lanes.index[t]);
             const vec3 f(lanes.load[0][t], lanes.load[1][t], lanes.load[2][t]);
@@ -1385,138 +832,6 @@ private:
             if constexpr (pw_friction::has_friction) P.rot.t[i] += vec3(lanes.load[3][t], lanes.load[4][t], lanes.load[5][t]);
             if constexpr (stores_history_v<pw_friction>)
                 bc.history[k0 + t] = vec3(lanes.history[0][t], lanes.history[1][t], lanes.history[2][t]);
-        }
-    }
-
-    // boundary_contact's arithmetic for a wall, over the lanes of a block:
-    // branch-free (non-touching lanes are computed with an overlap of zero
-    // and masked), with the plain v3 so that it vectorises.
-    [[gnu::noinline]] void wall_block_kernel(const boundary::plane& wall, std::size_t valid, wall_lanes& lanes, real dt) const {
-        const auto& s = lanes.particle;
-        const v3 n = to_v3(wall.normal), v_b = to_v3(wall.velocity), p = to_v3(wall.point);
-        const real nx = n.x_, ny = n.y_, nz = n.z_;
-        const auto law_k = law;
-        const auto friction_k = friction_pw;
-        auto& h_rows = lanes.history;
-        auto& load = lanes.load;
-        #pragma omp simd
-        for (std::size_t t = 0; t < wall_block; ++t) {
-            const v3 x{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]};
-            const real r = s.row[srow::r][t], m = s.row[srow::m][t];
-            const real dist = (x - p).dot(n);  // plane::distance
-            const bool touch = (t < valid) & (dist < r);
-            const real xi = touch ? r - dist : real(0);
-            [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
-            v3 v_rel = v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]} - v_b;
-            if constexpr (pw_friction::has_friction) {
-                const v3 w{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
-                v_rel -= a * w.cross(n);
-            }
-            const real vn = v_rel.dot(n);
-            const normal_force fn = law_k.normal(xi, -vn, r, m);
-            v3 force = fn.total * n;
-            if constexpr (pw_friction::has_friction) {
-                const basic_contact_frame<v3> frame{v3{nx, ny, nz}, xi, r, m};  // in place: a v3 copied in stops the vectoriser
-                const v3 vt = v_rel - vn * n;
-                kernel_state_t<wall_history_type> h{};
-                if constexpr (stores_history_v<pw_friction>) h = {h_rows[0][t], h_rows[1][t], h_rows[2][t]};
-                const v3 ft = friction_k.tangential(fn, frame, vt, dt, h);
-                force += ft;
-                if constexpr (stores_history_v<pw_friction>) {
-                    const v3 hk = tellin::select(touch, h, v3{});
-                    h_rows[0][t] = hk.x_;
-                    h_rows[1][t] = hk.y_;
-                    h_rows[2][t] = hk.z_;
-                }
-                const v3 tq = masked(touch, -a * n.cross(ft));
-                load[3][t] = tq.x_;
-                load[4][t] = tq.y_;
-                load[5][t] = tq.z_;
-            }
-            const v3 f = masked(touch, force);
-            load[0][t] = f.x_;
-            load[1][t] = f.y_;
-            load[2][t] = f.z_;
-        }
-    }
-
-    // Loads of the entries whose second particle p lies in a later tile than
-    // the first, in list order: [cross_row_[p], cross_row_[p + 1]) of the
-    // crossing loads, which the tiles wrote in this order. (Kept in slot
-    // order, this pass read them scattered; 5 % of a 32k step on 2 threads.)
-    void add_cross_loads(std::size_t p) {
-        auto& P = particles;
-        const std::size_t s0 = std::size_t(cross_row_[p]), s1 = std::size_t(cross_row_[p + 1]);
-        v3 f = load_v3(P.f.data(), p);
-        for (std::size_t s = s0; s < s1; ++s) f -= load_v3(cross_force_.data(), s);
-        store_v3(P.f.data(), p, f);
-        if constexpr (pair_torques) {
-            v3 t = load_v3(P.rot.t.data(), p);
-            for (std::size_t s = s0; s < s1; ++s) t += load_v3(cross_torque_.data(), s);
-            store_v3(P.rot.t.data(), p, t);
-        }
-    }
-
-    // The entries whose second particle lies in a later tile than the first
-    // ("crossing" entries) leave their loads in slots numbered in list
-    // order: tile t's from cross_tile_start_[t], entry cross_entry_[slot].
-    // For each owned particle p, the crossing entries where it is second,
-    // in list order (the transpose is ordered), are the positions
-    // [cross_row_[p], cross_row_[p + 1]) of the crossing loads; slot s's
-    // load goes to position cross_dest_[s].
-    void build_cross_entries() {
-        const std::size_t n = particles.local_count();
-        cross_row_.assign(n + 1, 0);
-        cross_dest_.clear();
-        cross_particles_.clear();
-        const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
-        cross_tile_particles_.assign(tiles + 1, 0);
-        if (list_.row().size() < n + 1) return;  // no list yet (a checkpoint before the first step)
-        const auto* fi = list_.first().data();
-        const auto* se = list_.second().data();
-        const auto* row = list_.row().data();
-        const auto* trow = list_.transpose_row().data();
-        const auto* tent = list_.transpose_entries().data();
-        // An entry crosses when its second particle lies beyond its first's
-        // tile (second > first always): compared with the tile's bounds, not
-        // by dividing indices by the tile size (a 64-bit division per entry
-        // and pass was most of this function's 8 ms at 128k particles).
-        assign_with_headroom(cross_slot_, list_.size(), 0);
-        cross_tile_start_.assign(tiles + 1, 0);
-        cross_entry_.clear();
-        for (std::size_t t = 0; t < tiles; ++t) {
-            cross_tile_start_[t] = index_t(cross_entry_.size());
-            const std::size_t p_end = std::min(n, (t + 1) * tile);
-            const std::size_t k1 = std::size_t(row[p_end]);
-            for (std::size_t k = std::size_t(row[t * tile]); k < k1; ++k)
-                if (std::size_t(se[k]) >= p_end) {
-                    cross_slot_[k] = index_t(cross_entry_.size());
-                    cross_entry_.push_back(index_t(k));
-                }
-        }
-        const auto slot = index_t(cross_entry_.size());
-        cross_tile_start_[tiles] = slot;
-        assign_with_headroom(cross_force_, std::size_t(slot), vec3::Zero());
-        if constexpr (pair_torques) assign_with_headroom(cross_torque_, std::size_t(slot), vec3::Zero());
-        // as second particle p: the entry crosses when its first lies before p's tile
-        auto tile_begin = [tile](std::size_t p) { return p - p % tile; };
-        for (std::size_t p = 0; p < n; ++p) {
-            const std::size_t p_begin = tile_begin(p);
-            index_t c = 0;
-            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += std::size_t(fi[std::size_t(tent[s])]) < p_begin;
-            cross_row_[p + 1] = cross_row_[p] + c;
-            if (c > 0) cross_particles_.push_back(index_t(p));
-        }
-        cross_tile_particles_[tiles] = index_t(cross_particles_.size());
-        for (std::size_t t = 0; t < tiles; ++t)
-            cross_tile_particles_[t] = index_t(std::lower_bound(cross_particles_.begin(), cross_particles_.end(), index_t(t * tile)) - cross_particles_.begin());
-        cross_dest_.resize(std::size_t(slot));
-        for (std::size_t c = 0; c < cross_particles_.size(); ++c) {
-            const auto p = std::size_t(cross_particles_[c]);
-            const std::size_t p_begin = tile_begin(p);
-            index_t o = cross_row_[p];
-            for (index_t s = trow[p]; s < trow[p + 1]; ++s)
-                if (const auto k = std::size_t(tent[s]); std::size_t(fi[k]) < p_begin) cross_dest_[std::size_t(cross_slot_[k])] = o++;
         }
     }
 
@@ -1591,91 +906,29 @@ private:
         for (std::size_t b = 0; b < pair_block * sizeof(pair_history_type); b += 64) __builtin_prefetch(bytes + b, 1, 3);
     }
 
-    // One block of pair_block list entries; lanes >= valid are padding.
-    // Written without data-dependent branches (selects instead) and with the
-    // plain v3 vector so that the loop vectorises (the particle data come
-    // staged per lane, core/packed.hpp); the law and friction policies are
-    // inlined into it. Not inlined
-    // itself, so that full blocks and the padded tail run the same code.
+    // The velocities of the energy budget, for the pair kernel (Track only).
+    struct energy_sampler {
+        const scene* s;
+        [[nodiscard]] vec3 velocity(std::size_t i) const { return s->energy_velocity(i); }
+        [[nodiscard]] vec3 spin(std::size_t i) const { return s->energy_spin(i); }
+    };
     template <bool Track>
-    [[gnu::noinline]] void pair_block_kernel(const index_t* __restrict fi, const index_t* __restrict se,
-                                             const staged& __restrict si, const staged& __restrict sj,
-                                             std::size_t valid, pair_outputs out, real dt) const {
-        using state = kernel_state_t<pair_history_type>;
-        auto pos = [](const staged& s, std::size_t t) { return v3{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]}; };
-        auto vel = [](const staged& s, std::size_t t) { return v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]}; };
-        [[maybe_unused]] auto spin = [](const staged& s, std::size_t t) {
-            if constexpr (pair_torques) return v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
-            else return v3{};
-        };
-        auto& rows = *out.rows;
-        auto put = [&rows](std::size_t c, std::size_t t, const v3& u) {
-            rows[c][t] = u.x_;
-            rows[c + 1][t] = u.y_;
-            rows[c + 2][t] = u.z_;
-        };
-        // local copies: the stores below cannot change them, so the laws'
-        // constants (E* = E / (1 - nu^2), a division) leave the loop
-        const auto law_k = law;
-        const auto friction_k = friction_pp;
-        #pragma omp simd
-        for (std::size_t t = 0; t < pair_block; ++t) {
-            [[maybe_unused]] const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
-            const v3 d = pos(si, t) - pos(sj, t);
-            const real ri = si.row[srow::r][t], rj = sj.row[srow::r][t];
-            const real rsum = ri + rj;
-            const real dist2 = d.squaredNorm();
-            const bool touch = (t < valid) & (dist2 < rsum * rsum);
-            const real dist = touch ? std::sqrt(dist2) : rsum;  // padding lanes have i = j, dist2 = 0
-            const real xi = rsum - dist;  // 0 where not touching
-            const real r_eff = ri * rj / rsum;  // its own division: off the sqrt chain
-            const real mi = si.row[srow::m][t], mj = sj.row[srow::m][t];
-            const real m_eff = mi * mj / (mi + mj);
-            // built in place: copying a v3 into it stops the vectoriser
-            const basic_contact_frame<v3> frame{d * (1 / dist), xi, r_eff, m_eff};
-            const v3& n = frame.n;
-            v3 v_rel = vel(si, t) - vel(sj, t);
-            [[maybe_unused]] const real ai = ri - real(0.5) * xi;
-            [[maybe_unused]] const real aj = rj - real(0.5) * xi;
-            if constexpr (pair_torques) v_rel -= (ai * spin(si, t) + aj * spin(sj, t)).cross(n);
-            const real vn = v_rel.dot(n);
-            const normal_force fn = law_k.normal(xi, -vn, r_eff, m_eff);
-            v3 force = fn.total * n;
-            [[maybe_unused]] v3 v_e{};
-            if constexpr (Track) {
-                v_e = to_v3(energy_velocity(i) - energy_velocity(j));
-                if constexpr (pair_torques) v_e -= (ai * to_v3(energy_spin(i)) + aj * to_v3(energy_spin(j))).cross(n);
-                out.energy[t][0] = touch ? (fn.total - fn.elastic) * (-v_e.dot(n)) * dt : real(0);
-            }
-            if constexpr (pp_friction::has_friction) {
-                const v3 vt = v_rel - vn * n;
-                state h = load_v3(out.history, t);
-                const v3 ft = friction_k.tangential(fn, frame, vt, dt, h);
-                force += ft;
-                store_v3(out.history, t, tellin::select(touch, h, state{}));
-                if constexpr (Track) {
-                    out.energy[t][1] = touch ? -ft.dot(v_e) * dt : real(0);
-                    out.energy[t][2] = touch ? tangential_energy(fn, h) : real(0);
-                }
-                const v3 c = n.cross(ft);
-                put(3, t, masked(touch, -ai * c));
-                put(6, t, masked(touch, -aj * c));
-            }
-            put(0, t, masked(touch, force));
-        }
+    void pair_block_kernel(const index_t* fi, const index_t* se, const staged& si, const staged& sj, std::size_t valid,
+                           pair_outputs out, real dt) const {
+        tellin::pair_block_kernel<Track, pair_torques>(law, friction_pp, fi, se, si, sj, valid, out, dt, energy_sampler{this});
     }
 
     // Position and velocities of particle i that the contact laws see, in a
     // force evaluation: the packed rows hold them then (pack_kernel_particles
     // or integrate_begin), and within a run the store's copy may lag.
     [[nodiscard]] TELLIN_INLINE vec3 contact_position(std::size_t i) const {
-        return to_vec3(packed_position(kernel_particles_.data(), i));
+        return to_vec3(rows::position(kernel_particles_.data(), i));
     }
     [[nodiscard]] TELLIN_INLINE vec3 contact_velocity(std::size_t i) const {
-        return to_vec3(packed_velocity(kernel_particles_.data(), i));
+        return to_vec3(rows::velocity(kernel_particles_.data(), i));
     }
     [[nodiscard]] TELLIN_INLINE vec3 contact_spin(std::size_t i) const {
-        if constexpr (pair_torques) return to_vec3(packed_spin(kernel_particles_.data(), i));
+        if constexpr (pair_torques) return to_vec3(rows::spin(kernel_particles_.data(), i));
         else return force_w_[i];  // the store is current then (rows_hold_state)
     }
 
@@ -1690,27 +943,21 @@ private:
         const real xi = P.radius[i] - dist;
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
         vec3 v_rel = contact_velocity(i) - v_b;
-        if constexpr (has_rotation) v_rel -= a * contact_spin(i).cross(n);
-        const real vn = v_rel.dot(n);
-        const normal_force fn = law.normal(xi, -vn, P.radius[i], P.mass[i]);
-        vec3 force = fn.total * n;
-        [[maybe_unused]] vec3 v_e = vec3::Zero();
+        if constexpr (has_rotation) v_rel = surface_velocity(v_rel, a, contact_spin(i), n);
+        normal_force fn;
+        vec3 ft = vec3::Zero();
+        const vec3 force = contact_response(law, fr, contact_frame{n, xi, P.radius[i], P.mass[i]}, v_rel, dt, hist, fn, ft);
         if (e) {
-            v_e = energy_velocity(i) - v_b;
-            if constexpr (has_rotation) v_e -= a * energy_spin(i).cross(n);
+            vec3 v_e = energy_velocity(i) - v_b;
+            if constexpr (has_rotation) v_e = surface_velocity(v_e, a, energy_spin(i), n);
             *e = {(fn.total - fn.elastic) * (-v_e.dot(n)) * dt, 0, 0, 0};
-        }
-        if constexpr (Friction::has_friction) {
-            const vec3 vt = v_rel - vn * n;
-            const vec3 ft = fr.tangential(fn, contact_frame{n, xi, P.radius[i], P.mass[i]}, vt, dt, hist);
-            force += ft;
-            if (e) {
+            if constexpr (Friction::has_friction) {
                 (*e)[1] = -ft.dot(v_e) * dt;
-                (*e)[2] = tangential_energy(fn, hist);
+                (*e)[2] = tangential_spring_energy(fn.tangential_stiffness, hist);
             }
-            P.rot.t[i] -= a * n.cross(ft);
+            (*e)[3] = force.dot(v_prescribed) * dt;
         }
-        if (e) (*e)[3] = force.dot(v_prescribed) * dt;
+        if constexpr (Friction::has_friction) P.rot.t[i] += contact_torque(a, n, ft);
         P.f[i] += force;
         return force;
     }
@@ -1794,12 +1041,7 @@ private:
     std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
     std::vector<char> flags_;
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
-    bool packed_current_ = false;         // kernel_particles_ holds this step's values
-    bool packed_state_ = false;  // ... and the current x, v, w, which the next fused step reads there
-    bool store_lags_ = false;    // the store's x, v, w are behind the packed rows (sync_store)
-    bool integrate_ahead_ = false;   // this pair pass integrates ahead (can_integrate_in_pair_pass)
-    bool integrated_ahead_ = false;  // ... and has: the next integrate_begin skips the particles
-    bool moved_ahead_ = false;       // some particle it integrated moved more than skin/2
+    packed_state packed_;                 // what kernel_particles_ holds (scene/packed_state.hpp)
     double ahead_seconds_ = 0;       // its time in integrating (a thread average)
     kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
@@ -1812,10 +1054,7 @@ private:
     saved_histories saved_;              // save_histories, reused by every rebuild
     history_sort_workspace history_sort_;  // the same for its sorts by id
     neighbor::morton_workspace morton_;  // the same for the spatial sort
-    std::vector<index_t> cross_row_, cross_dest_, cross_particles_, cross_slot_, cross_tile_start_, cross_entry_,
-        cross_tile_particles_;  // build_cross_entries
-    std::vector<vec3> cross_force_, cross_torque_;  // loads of the crossing entries, in cross_row_ order
-    std::size_t part_selections_ = 0;
+    crossing_loads<pair_torques> crossing_;  // the crossing entries and their loads
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
     inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};

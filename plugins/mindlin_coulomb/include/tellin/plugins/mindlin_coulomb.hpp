@@ -16,6 +16,7 @@
 #include <tellin/contact/concepts.hpp>
 #include <tellin/core/error.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 
@@ -49,7 +50,10 @@ struct mindlin_coulomb {
         const real kt = fn.tangential_stiffness;
         const real gt = fn.damping;
         const V trial = -kt * delta - gt * v_t;
-        const real cap = params.friction_coefficient * fn.total;
+        // no friction without compression: a law that lets the total normal
+        // force go tensile (linear_spring_dashpot unclamped, separating) would
+        // otherwise give a negative cap, and the scale below would turn F_t around
+        const real cap = params.friction_coefficient * std::max(fn.total, real(0));
         const real ft2 = trial.squaredNorm();
         const bool slip = ft2 > cap * cap;  // implies ft2 > 0
         const real scale = slip ? cap / std::sqrt(slip ? ft2 : real(1)) : real(1);

@@ -1,0 +1,91 @@
+#pragma once
+// The contact response: the one place that turns a contact's geometry and
+// relative velocity into its force (paper eqs. 2.1-2.5). The pair kernel,
+// the wall kernel and the scalar boundary path (bodies, and walls while the
+// energy budget is tracked) all call it, so a contact law or friction policy
+// is applied the same way to every interaction class, as LAMMPS's granular
+// models serve pairs and walls alike.
+//
+// V is the vector type: Eigen's vec3 in serial code, the kernels' v3 inside
+// vectorised loops (core/v3.hpp); the function is branch-free and inlined
+// into those loops. The operations and their order are those of the kernels
+// before they shared it, so results are bit-identical (no FMA contraction,
+// see CMakeLists.txt).
+//
+// Conventions: n is the unit normal from the partner (particle j or the
+// boundary) towards particle i; the overlap xi > 0 when touching; v_rel is
+// the velocity of i's surface relative to the partner's at the contact
+// point (surface_velocity); the force returned acts on i.
+#include <tellin/contact/concepts.hpp>
+#include <tellin/core/v3.hpp>
+
+#include <type_traits>
+
+namespace tellin {
+
+/// The zero vector of V (Eigen's vec3 is not zero-initialised).
+template <class V>
+TELLIN_INLINE V zero_vector() {
+    if constexpr (std::is_same_v<V, vec3>) return vec3::Zero();
+    else return V{};
+}
+
+/// Relative velocity of i's surface at a particle-particle contact point:
+/// v_rel = v_i - v_j - (a_i w_i + a_j w_j) x n, with a_i, a_j the distances
+/// from the centres to the contact point.
+template <class V>
+TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_j, real a_i, const V& w_i, real a_j, const V& w_j, const V& n) {
+    return v_i_minus_v_j - (a_i * w_i + a_j * w_j).cross(n);
+}
+/// The same against a boundary: v_rel = v_i - v_b - a w_i x n, with a the
+/// distance from i's centre to the surface.
+template <class V>
+TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_b, real a, const V& w_i, const V& n) {
+    return v_i_minus_v_b - a * w_i.cross(n);
+}
+
+/// Normal law and friction of one contact: returns the force on i and
+/// gives the law's terms (fn) and the tangential force alone (ft, left as
+/// it is without friction) for torques and the energy budget. `history`
+/// is the friction's per-contact state (its kernel form inside kernels),
+/// updated in place. Non-touching contacts may be evaluated with xi = 0
+/// and masked by the caller.
+///
+/// Results come back through references rather than in a returned struct:
+/// inside an `omp simd` loop a struct with vector members returned by value
+/// becomes an array over the lanes that GCC 12 cannot store to, and the
+/// loop stays scalar (2.1 times slower pair pass); out-parameters that are
+/// the caller's loop locals vectorise.
+template <class Law, class Friction, class V, class H>
+TELLIN_INLINE V contact_response(const Law& law, [[maybe_unused]] const Friction& friction, const basic_contact_frame<V>& c,
+                                 const V& v_rel, [[maybe_unused]] real dt, [[maybe_unused]] H& history, normal_force& fn,
+                                 [[maybe_unused]] V& ft) {
+    const real vn = v_rel.dot(c.n);
+    fn = law.normal(c.overlap, -vn, c.r_eff, c.m_eff);
+    V force = fn.total * c.n;
+    if constexpr (Friction::has_friction) {
+        const V vt = v_rel - vn * c.n;
+        ft = friction.tangential(fn, c, vt, dt, history);
+        force += ft;
+    }
+    return force;
+}
+
+/// Torque of the tangential force F_t (on i) about the centre of a sphere
+/// whose contact point lies `arm` from it: -arm n x F_t. For particle i the
+/// point lies along -n; for particle j along +n under -F_t, which gives the
+/// same expression with j's arm; for a boundary contact arm = dist.
+template <class V>
+TELLIN_INLINE V contact_torque(real arm, const V& n, const V& ft) {
+    return -arm * n.cross(ft);
+}
+
+/// Elastic energy stored in a contact's tangential spring, k_t |delta|^2 / 2
+/// (for the energy budget; zero for histories that are not a spring).
+template <class H>
+TELLIN_INLINE real tangential_spring_energy(real tangential_stiffness, const H& h) {
+    if constexpr (std::is_same_v<H, vec3> || std::is_same_v<H, v3>) return real(0.5) * tangential_stiffness * h.squaredNorm();
+    else return 0;
+}
+
+}  // namespace tellin

@@ -1,0 +1,208 @@
+#pragma once
+// Rebuilding a scene's contact lists: when (needs_rebuild, parts_moved),
+// and how (rebuild_from): the histories of the open contacts saved by the
+// ids of their particles, the particles checked for finite values, those
+// that left the domain removed, the rest sorted in Morton order, the
+// neighbour list built, the histories restored, and the walls' and body
+// parts' candidate particles selected. A base of tellin::scene (CRTP).
+#include <tellin/contact/history.hpp>
+#include <tellin/core/error.hpp>
+#include <tellin/core/parallel.hpp>
+#include <tellin/core/types.hpp>
+#include <tellin/neighbor/morton.hpp>
+
+#include <fmt/core.h>
+
+#include <cstddef>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace tellin {
+
+template <class Scene>
+class scene_rebuild {
+protected:
+    // Walls and ghosts; owned particles are checked by integrate_begin, body
+    // parts by parts_moved().
+    [[nodiscard]] bool needs_rebuild() {
+        auto& sc = self();
+        if (sc.list_.needs_rebuild(sc.particles.x, sc.particles.local_count())) return true;
+        const real half = real(0.5) * sc.config.skin;
+        for (std::size_t w = 0; w < sc.walls.size(); ++w)
+            if ((sc.walls[w].point - sc.wall_ref_[w]).norm() > half) return true;
+        return false;
+    }
+
+    // Into saved_, whose buffers every rebuild reuses.
+    const auto& save_histories() {
+        auto& sc = self();
+        auto& s = sc.saved_;
+        const auto& id = sc.particles.id;
+        const auto& fi = sc.list_.first();
+        const auto& se = sc.list_.second();
+        const std::size_t bound = id_bound();
+        sc.pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, sc.history_sort_, bound);
+        s.walls.resize(sc.wall_contacts_.size());
+        for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
+            sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w], sc.history_sort_, bound);
+        s.parts = save_part_histories();
+        return s;
+    }
+
+    // A particle-boundary contact's history is keyed by the particle's id.
+    template <class BC>
+    [[nodiscard]] auto boundary_keys(const BC& bc) const {
+        return [&id = self().particles.id, &bc](std::size_t k) {
+            const particle_id p = id[bc.particle[k]];
+            return std::pair{p, p};
+        };
+    }
+
+    [[nodiscard]] auto save_part_histories() {
+        auto& sc = self();
+        std::vector<typename contact_history<typename Scene::body_history_type>::saved_set> saved;
+        const std::size_t bound = id_bound();
+        sc.for_each_part([&](auto&, auto& bc, auto&) {
+            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), sc.history_sort_, bound);
+        });
+        return saved;
+    }
+
+    // An upper bound of the ids in the contact keys for save_into (0: none
+    // known): owned particles' ids lie below next_id, ghosts' come from
+    // other processes.
+    [[nodiscard]] std::size_t id_bound() const {
+        const auto& sc = self();
+        return sc.particles.ghost_count() == 0 ? std::size_t(sc.particles.next_id()) : 0;
+    }
+
+    void rebuild() { rebuild_from(save_histories()); }
+
+    // Say which particles are about to be removed for leaving the domain
+    // (config.on_leaving_domain), before their indices change.
+    void report_leaving_domain() const {
+        const auto& sc = self();
+        using policy = typename Scene::settings::outside_policy;
+        if (sc.config.on_leaving_domain == policy::count) return;
+        const auto& P = sc.particles;
+        std::size_t n = 0;
+        std::string first;
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            if (!sc.config.domain.contains(P.x[i]) && n++ < 3)
+                first += fmt::format("{}id {} at ({:.4g}, {:.4g}, {:.4g}) m", first.empty() ? "" : ", ", P.id[i],
+                                     P.x[i].x(), P.x[i].y(), P.x[i].z());
+        if (n == 0) return;
+        const std::string what = fmt::format("{} particle(s) left the domain [({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, "
+                                             "{:.4g})] m at step {} (t = {} s): {}{}",
+                                             n, sc.config.domain.lo.x(), sc.config.domain.lo.y(), sc.config.domain.lo.z(),
+                                             sc.config.domain.hi.x(), sc.config.domain.hi.y(), sc.config.domain.hi.z(),
+                                             sc.step_count, sc.time, first, n > 3 ? ", ..." : "");
+        if (sc.config.on_leaving_domain == policy::fail) throw error(what);
+        fmt::print(stderr, "tellin: warning: {}; removed ({} removed so far)\n", what, sc.removed_outside + n);
+    }
+
+    template <class Saved>
+    void rebuild_from(const Saved& saved) {
+        auto& sc = self();
+        sc.packed_.reordered();  // particles are reordered and removed below
+        auto& P = sc.particles;
+        for (std::size_t i = 0; i < P.local_count(); ++i)
+            if (!P.x[i].allFinite() || !P.v[i].allFinite())
+                throw error(fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
+                                        "the time step is too large for this contact stiffness or speed",
+                                        P.id[i], sc.step_count, sc.time));
+        report_leaving_domain();
+        sc.removed_outside += P.remove_if([&](std::size_t i) { return !sc.config.domain.contains(P.x[i]); });
+        real r_max = 0;
+        for (auto r : P.radius) r_max = std::max(r_max, r);
+        sc.list_.skin = sc.config.skin;
+        if (sc.config.sort_on_rebuild && P.local_count() > 1) {
+            neighbor::morton_order(P.x, P.local_count(), sc.config.domain, 2 * r_max + sc.config.skin, sc.morton_);
+            P.permute(sc.morton_.perm);
+        }
+        sc.list_.build(P.x, P.radius, P.local_count(), sc.config.domain, r_max);
+        const auto& id = P.id;
+        const auto& fi = sc.list_.first();
+        const auto& se = sc.list_.second();
+        sc.pair_history_.restore(saved.pairs, sc.list_.size(), [&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
+        sc.resize_pair_loads();
+
+        const real skin = sc.config.skin;
+        sc.wall_contacts_.resize(sc.walls.size());
+        sc.wall_ref_.resize(sc.walls.size());
+        for (std::size_t w = 0; w < sc.walls.size(); ++w) {
+            const auto& wall = sc.walls[w];
+            auto& bc = sc.wall_contacts_[w];
+            select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
+            bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
+                               boundary_keys(bc));
+            bc.resize_loads(bc.size(), false);
+            sc.wall_ref_[w] = wall.point;
+        }
+        select_part_contacts(saved.parts);
+    }
+
+    // Candidate contacts of the body parts. A part that moved more than
+    // skin/2 gets its candidates re-selected alone (the pair list stays):
+    // particles may then have moved up to one skin since that selection
+    // (skin/2 either side of the list's reference), the part up to skin/2,
+    // so parts select with a margin of 1.5 skins.
+    [[nodiscard]] real part_margin() const { return real(1.5) * self().config.skin; }
+
+    template <class Saved>
+    void select_part_contacts(const Saved& saved_parts) {
+        auto& sc = self();
+        auto& P = sc.particles;
+        const real margin = part_margin();
+        std::size_t pi = 0;
+        sc.for_each_part([&](auto& part, auto& bc, auto& ref) {
+            const real reach = part.shape.bounding_radius() + margin;
+            select(bc, [&](std::size_t i) {
+                const vec3 d = P.x[i] - part.origin;
+                const real rr = reach + P.radius[i];
+                if (d.squaredNorm() > rr * rr) return false;
+                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
+            });
+            bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : sc.no_saved_parts_, bc.size(),
+                               boundary_keys(bc));
+            bc.resize_loads(bc.size(), true);
+            ref.origin = part.origin;
+            ref.rotation = part.rotation;
+            ++pi;
+        });
+    }
+
+    [[nodiscard]] bool parts_moved() {
+        auto& sc = self();
+        const real half = real(0.5) * sc.config.skin;
+        bool moved = false;
+        sc.for_each_part([&](auto& part, auto&, auto& ref) {
+            const real d = (part.origin - ref.origin).norm() +
+                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
+            moved = moved || d > half;
+        });
+        return moved;
+    }
+
+    void reselect_parts() { select_part_contacts(save_part_histories()); }
+
+    template <class BC, class Pred>
+    void select(BC& bc, Pred&& near) {
+        auto& sc = self();
+        const std::size_t n = sc.particles.local_count();
+        sc.flags_.assign(n, 0);
+        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+        for (std::size_t i = 0; i < n; ++i) sc.flags_[i] = near(i);
+        bc.particle.clear();
+        for (std::size_t i = 0; i < n; ++i)
+            if (sc.flags_[i]) bc.particle.push_back(index_t(i));
+    }
+
+
+private:
+    [[nodiscard]] Scene& self() { return static_cast<Scene&>(*this); }
+    [[nodiscard]] const Scene& self() const { return static_cast<const Scene&>(*this); }
+};
+
+}  // namespace tellin
