@@ -6,10 +6,11 @@
 #include <tellin/scene/scene.hpp>
 
 #include <cmath>
+#include <numbers>
 
 namespace tellin::test {
 
-inline constexpr real pi = 3.14159265358979323846;
+inline constexpr real pi = std::numbers::pi;
 inline constexpr real rho = 1050.0;
 
 inline real sphere_mass(real r) { return rho * 4.0 / 3.0 * pi * r * r * r; }

@@ -20,6 +20,7 @@
 #include <tellin/io/checkpoint.hpp>
 
 #include <filesystem>
+#include <numbers>
 
 #include "scallop/case.hpp"
 #include "scallop/prepared_bed.hpp"
@@ -73,7 +74,7 @@ int run(const run_config& c, const preset& p, const case_identity& id, const std
             if (f_c == 0) {  // the paper's recipe: top 0.1 % of the system at theta_c, fixed for the run
                 f_c = an::reference_threshold(contacts);
                 fmt::print("F_c = {:.4f} mN (top 0.1 % of {} contacts at theta = {:.0f} deg), <F> = {:.4f} mN\n", f_c * 1e3,
-                           contacts.pair_count(), e.theta * 180 / M_PI, an::mean_force(contacts.force) * 1e3);
+                           contacts.pair_count(), e.theta * 180 / std::numbers::pi, an::mean_force(contacts.force) * 1e3);
             }
             const auto roi = an::roi_around(body);
             const auto n = an::count_strong(contacts, roi, f_c);
@@ -86,7 +87,7 @@ int run(const run_config& c, const preset& p, const case_identity& id, const std
             if (closed_state) closed[e.cycle] = n, closed_q[e.cycle] = nq;
             if (open_state) open[e.cycle] = n, open_q[e.cycle] = nq;
             fmt::print("{:>5} {:>8} {:>7.1f} {:>6.3f} {:>5} {:>6} {:>7} {:>6.3f} {:>6.2f} {:>4} {:>6.2f} {:>4} {:>9.2e} {:>9.2e} {:>9.2e} {:>9.2e}\n",
-                       e.cycle, e.opening ? "opening" : "closing", e.theta * 180 / M_PI, (s.time - t0) / T, n.strong, n.total,
+                       e.cycle, e.opening ? "opening" : "closing", e.theta * 180 / std::numbers::pi, (s.time - t0) / T, n.strong, n.total,
                        nq.strong, r_g / L, z.z_tip, z.n_tip, z.z_hub, z.n_hub, f[an::inner], f[an::outer], f[an::hub_end],
                        f[an::tip_end]);
         }

@@ -43,11 +43,12 @@
 //    the law itself.
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace oblique {
 
-inline constexpr double pi = 3.14159265358979323846;
+inline constexpr double pi = std::numbers::pi;
 inline constexpr double kappa_engine = 4.0 / 3.0;  // k_t / (dF_n/dxi) of eqs. (2.4), (2.1)
 inline double kappa_mindlin(double nu) { return 2 * (1 - nu) / (2 - nu); }
 

@@ -34,11 +34,12 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <vector>
 
 namespace tellin::probe {
 
-inline constexpr real pi = 3.14159265358979323846;
+inline constexpr real pi = std::numbers::pi;
 
 struct collision_setup {
     real radius1 = 0.5e-3;   // m

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -107,8 +108,8 @@ inline geometry make_geometry(const run_config& c, const preset& p) {
 /// The stroke, held closed until `start` is set.
 inline std::shared_ptr<stroke> make_stroke(const run_config& c, const preset& p) {
     auto st = std::make_shared<stroke>();
-    st->theta_c = c.theta_c_deg * M_PI / 180;
-    st->theta_o = c.theta_o_deg * M_PI / 180;
+    st->theta_c = c.theta_c_deg * std::numbers::pi / 180;
+    st->theta_o = c.theta_o_deg * std::numbers::pi / 180;
     st->period = c.period > 0 ? c.period : p.period;
     st->start = 1e300;
     return st;
@@ -185,7 +186,7 @@ void prepare(Scene& s, const run_config& c, const preset& p, const geometry& g, 
     polydisperse_spheres gen({.mean_diameter = p.diameter, .half_width = 0.12 * p.diameter, .density = c.density,
                               .seed = std::uint64_t(c.seed)});
     const double half_w = g.width / 2;
-    const double v_mean = M_PI / 6 * std::pow(p.diameter, 3) * (1 + 0.12 * 0.12);  // <d^3> for uniform d
+    const double v_mean = std::numbers::pi / 6 * std::pow(p.diameter, 3) * (1 + 0.12 * 0.12);  // <d^3> for uniform d
     const std::size_t target = std::size_t(1.12 * 0.62 * g.width * g.width * g.height / v_mean);
     const double fill = std::min(2.5 * g.height, target * v_mean / (0.30 * g.width * g.width));
     s.initialize();  // places the swimmer with the wings closed
@@ -222,7 +223,7 @@ std::size_t copy_bed(const From& bed, To& s, double max_overlap_fraction = 0.05)
             ++skipped;
             continue;
         }
-        const double rho = P.mass[i] / (4.0 / 3 * M_PI * std::pow(P.radius[i], 3));
+        const double rho = P.mass[i] / (4.0 / 3 * std::numbers::pi * std::pow(P.radius[i], 3));
         s.particles.add(P.x[i], P.v[i], P.radius[i], rho);
     }
     s.particles_changed();
@@ -260,7 +261,7 @@ bed_stats measure_bed(const Scene& s, const geometry& g, double d) {
     double vol = 0, z_sum = 0, n = 0;
     for (std::size_t i = 0; i < P.size(); ++i) {
         if (!region.contains(P.x[i]) || swimmer.contains(P.x[i])) continue;
-        vol += 4.0 / 3 * M_PI * std::pow(P.radius[i], 3);
+        vol += 4.0 / 3 * std::numbers::pi * std::pow(P.radius[i], 3);
         z_sum += contacts[i];
         ++n;
     }
@@ -299,7 +300,7 @@ inline std::vector<double> parse_angles(const std::string& text, const char* key
             }
             if (item.find_first_not_of(" \t", used) != std::string::npos) tellin::fail("{}: '{}' is not a number", key, item);
             if (!(v >= 0 && v <= 90)) tellin::fail("{}: {} deg is out of range [0, 90]", key, v);
-            out.push_back(v * M_PI / 180);
+            out.push_back(v * std::numbers::pi / 180);
         }
         if (next == std::string::npos) break;
         pos = next + 1;

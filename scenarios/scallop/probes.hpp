@@ -35,6 +35,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -66,7 +67,7 @@ inline std::vector<probe_event> probe_schedule(const std::vector<double>& angles
     if (angles_rad.empty()) return out;
     for (double a : angles_rad)
         if (a < theta_c - 1e-9 || a > theta_o + 1e-9)
-            tellin::fail("{}: {:g} deg is outside the stroke [theta_c, theta_o] = [{:g}, {:g}] deg", key, a * 180 / M_PI, theta_c * 180 / M_PI, theta_o * 180 / M_PI);
+            tellin::fail("{}: {:g} deg is outside the stroke [theta_c, theta_o] = [{:g}, {:g}] deg", key, a * 180 / std::numbers::pi, theta_c * 180 / std::numbers::pi, theta_o * 180 / std::numbers::pi);
     const double end = (cycles + tail) * period;
     for (const auto& e : tellin::analysis::angle_schedule(theta_c, theta_o, period, 0, cycles + 1, angles_rad)) {
         if (e.time > end + dt / 2) continue;
@@ -76,7 +77,7 @@ inline std::vector<probe_event> probe_schedule(const std::vector<double>& angles
         p.step = std::uint64_t(std::llround(e.time / dt));
         p.cycle = e.cycle;
         p.opening = e.opening;
-        p.theta_deg = std::round(e.theta * 180 / M_PI * 1e6) / 1e6;
+        p.theta_deg = std::round(e.theta * 180 / std::numbers::pi * 1e6) / 1e6;
         p.is_static = e.opening && at_closed && e.cycle == 0;
         out.push_back(p);
     }
@@ -103,7 +104,7 @@ void write_probe(const Scene& s, const Body& body, const probe_event& e, double 
     std::vector<double> force(contacts.force);
     std::vector<std::uint8_t> in_roi(contacts.pair_count());
     for (std::size_t k = 0; k < contacts.pair_count(); ++k) in_roi[k] = roi.contains(contacts.point[k]) ? 1 : 0;
-    const double theta = e.theta_deg * M_PI / 180;
+    const double theta = e.theta_deg * std::numbers::pi / 180;
     const double r_g = an::gyration_distance(body.s_dot, theta, omega);
     const auto z = an::coordination_in_zones(contacts, an::wing_frames(body), r_g, reach);
     const auto mob = an::mobilised(s.particles, omega, wing_length);

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <memory>
+#include <numbers>
 #include <string>
 
 namespace scallop {
@@ -50,7 +51,7 @@ static_assert(std::is_empty_v<pair_state_t<frictionless_swimmer>>);
 /// [k, k + 1/2)), back in T/2 (closing), at constant omega = 2 (theta_o -
 /// theta_c) / T. Before `start` the wings are held closed.
 struct stroke {
-    double theta_c = 20 * M_PI / 180, theta_o = 80 * M_PI / 180, period = 2.0, start = 0;
+    double theta_c = 20 * std::numbers::pi / 180, theta_o = 80 * std::numbers::pi / 180, period = 2.0, start = 0;
     [[nodiscard]] double omega() const { return 2 * (theta_o - theta_c) / period; }
     [[nodiscard]] double phase(double t) const {
         const double u = (t - start) / period;

@@ -28,6 +28,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <numbers>
 
 #include "scallop/case.hpp"
 #include "scallop/prepared_bed.hpp"
@@ -89,7 +90,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const int cycles = c.cycles;
     const auto snapshot_angles = parse_angles(c.snapshot_angles);
     snapshot_manifest want;
-    for (double a : snapshot_angles) want.angles_deg.push_back(a * 180 / M_PI);
+    for (double a : snapshot_angles) want.angles_deg.push_back(a * 180 / std::numbers::pi);
     std::sort(want.angles_deg.begin(), want.angles_deg.end());
     want.snapshot_cycles = c.snapshot_cycles;
     want.cycles = cycles;
@@ -102,7 +103,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     configure(s, c, p, g, st);
     {
         const double r_min = (0.5 - 0.12 / 2) * p.diameter;  // diameters d (1 +/- 0.12), case.hpp: prepare
-        const double m_min = c.density * 4.0 / 3 * M_PI * r_min * r_min * r_min;
+        const double m_min = c.density * 4.0 / 3 * std::numbers::pi * r_min * r_min * r_min;
         tellin::enforce(tellin::assess_time_step(s.law, s.config.dt, r_min, m_min, s.config.characteristic_speed,
                                                  s.config.safe_fraction),
                         s.config.allow_unsafe_dt);
@@ -255,7 +256,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     auto cycles_done = [&] { return double(s.step_count - rec.step_start) * dt / st->period; };
 
     auto record = [&] {
-        std::vector<double> row{s.time - t_start, st->theta(s.time) * 180 / M_PI, st->opening(s.time) ? 1.0 : 0.0,
+        std::vector<double> row{s.time - t_start, st->theta(s.time) * 180 / std::numbers::pi, st->opening(s.time) ? 1.0 : 0.0,
                                 body.s, body.s_dot, body.axial_force};
         append_forces(body, row);
         series.append(row);

@@ -550,7 +550,7 @@ TEST_CASE("box overlap: the separating-axis test against named cases and sampled
     CHECK(analysis::intersects(b, lo, hi));
     // a square turned 45 deg about z near the bin's corner: its bounding box
     // overlaps the bin, the square does not (separated along its own diagonal axis)
-    b.axes = Eigen::AngleAxis<double>(M_PI / 4, vec3::UnitZ()).toRotationMatrix();
+    b.axes = Eigen::AngleAxis<double>(std::numbers::pi / 4, vec3::UnitZ()).toRotationMatrix();
     b.half = vec3(0.5, 0.5, 0.5);
     b.centre = vec3(1.0, 1.0, 0.5) + vec3(1, 1, 0).normalized() * (0.5 + 0.05);  // its face 0.05 short of the corner
     CHECK_FALSE(analysis::intersects(b, lo, hi));

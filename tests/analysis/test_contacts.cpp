@@ -12,6 +12,7 @@
 #include <tellin/io/time_series.hpp>
 
 #include <filesystem>
+#include <numbers>
 
 #include "scallop/scenes.hpp"
 #include "support.hpp"
@@ -165,7 +166,7 @@ TEST_CASE("test_zone_coordination: Z in zones I and II with known contacts, wall
         for (int m = 0; m < 12; ++m) c.add_pair(i, 0, x, 1e-4);
     }
     // r_g = 6 mm: zone II = j 0, 1 (Z 4, 5 | 3, 4 -> 4.0), zone I = j 2..4 (Z 6, 7, 8 | 5, 6, 7 -> 6.5)
-    const double r_g = gyration_distance(6e-3, M_PI / 2, 1.0);
+    const double r_g = gyration_distance(6e-3, std::numbers::pi / 2, 1.0);
     CHECK(r_g == doctest::Approx(6 * mm));
     auto z = coordination_in_zones(c, {w}, r_g, reach);
     CHECK(z.n_hub == 4);
@@ -173,7 +174,7 @@ TEST_CASE("test_zone_coordination: Z in zones I and II with known contacts, wall
     CHECK(z.z_hub == doctest::Approx(4.0));
     CHECK(z.z_tip == doctest::Approx(6.5));
     // r_g = 9 mm moves j = 2 to zone II: (4 + 5 + 6 + 3 + 4 + 5) / 6 = 4.5; zone I (7, 8, 6, 7) -> 7
-    z = coordination_in_zones(c, {w}, gyration_distance(9e-3, M_PI / 6, 0.5), reach);
+    z = coordination_in_zones(c, {w}, gyration_distance(9e-3, std::numbers::pi / 6, 0.5), reach);
     CHECK(z.n_hub == 6);
     CHECK(z.z_hub == doctest::Approx(4.5));
     CHECK(z.z_tip == doctest::Approx(7.0));
@@ -198,7 +199,7 @@ TEST_CASE("test_wing_frames: live scallop wings agree with the angle-built frame
     const double t = 0.5;  // opening, theta = 20 + 30 = 50 deg
     body.update_pose(t);
     const double theta = st->theta(t);
-    CHECK(theta * 180 / M_PI == doctest::Approx(50));
+    CHECK(theta * 180 / std::numbers::pi == doctest::Approx(50));
     const auto frames = wing_frames(body);
     REQUIRE(frames.size() == 2);
     for (int k = 0; k < 2; ++k) {
@@ -258,7 +259,7 @@ TEST_CASE("test_in_situ_and_snapshot: contacts of a live scene and of its snapsh
 }
 
 TEST_CASE("test_phase_average: angle schedule and theta bins over cycles") {
-    const double deg = M_PI / 180;
+    const double deg = std::numbers::pi / 180;
     const auto ev = angle_schedule(20 * deg, 80 * deg, 2.0, 0, 2, {20 * deg, 50 * deg, 80 * deg});
     REQUIRE(ev.size() == 10);  // per cycle: 20 (opening start), 50 x 2, 80 once, 20 closing-end is the next start
     CHECK(ev[0].time == doctest::Approx(0.0));
@@ -298,11 +299,11 @@ TEST_CASE("test_face_forces_from_series: phase average of Fy per face from a swi
         ts.close();
     }
     const auto s = read_series(path);
-    const auto prof = face_forces_from_series(s, {"right_wing"}, 20 * M_PI / 180, 80 * M_PI / 180, 6);
+    const auto prof = face_forces_from_series(s, {"right_wing"}, 20 * std::numbers::pi / 180, 80 * std::numbers::pi / 180, 6);
     CHECK(prof.of(0, inner).mean(2, true) == doctest::Approx(2e-3));
     CHECK(prof.of(0, inner).mean(2, false) == doctest::Approx(-2e-3));
     CHECK(prof.of(0, outer).mean(2, true) == doctest::Approx(2.5e-3));
-    CHECK(face_forces_from_series(s, {"right_wing"}, 20 * M_PI / 180, 80 * M_PI / 180, 6, 1.0).of(0, inner).mean(2, true) ==
+    CHECK(face_forces_from_series(s, {"right_wing"}, 20 * std::numbers::pi / 180, 80 * std::numbers::pi / 180, 6, 1.0).of(0, inner).mean(2, true) ==
           doctest::Approx(3e-3));  // t_from skips the first cycle
     std::filesystem::remove(path);
 }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 using namespace tellin;
 using namespace tellin::analysis;
@@ -140,7 +141,7 @@ TEST_CASE("test_coasting_time: T_c/T with the paper's P_s L = 2.91 N/m") {
 namespace {
 double normal(rng& g) {  // Box-Muller on the specified generator: the same numbers everywhere
     const double u1 = 1 - g.uniform(), u2 = g.uniform();
-    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
+    return std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
 }
 }  // namespace
 

@@ -57,7 +57,7 @@ std::size_t run_variant(const char* name) {
     double wing_load = 0;
     std::apply([&](const auto&... part) { ((wing_load += part.total().force.norm()), ...); }, body.parts);
     MESSAGE(std::string(name) << ": " << s.particles.size() << " particles (" << skipped << " left out), y = " << body.s
-                 << " m, |F| on parts = " << wing_load << " N, stroke theta = " << st->theta(s.time) * 180 / M_PI);
+                 << " m, |F| on parts = " << wing_load << " N, stroke theta = " << st->theta(s.time) * 180 / std::numbers::pi);
     CHECK(s.step_count == steps0 + 300);
     CHECK(finite);
     CHECK(wing_load > 0);  // the swimmer is buried and loaded
@@ -95,18 +95,18 @@ TEST_CASE("stroke: theta between theta_c and theta_o at constant omega, opening 
     CHECK(st.theta(0.5) == doctest::Approx(st.theta_c));  // held closed before the start
     CHECK(st.theta(1.0) == doctest::Approx(st.theta_c));
     CHECK(st.theta(2.0) == doctest::Approx(st.theta_o));
-    CHECK(st.theta(1.5) == doctest::Approx(50 * M_PI / 180));
-    CHECK(st.theta(2.5) == doctest::Approx(50 * M_PI / 180));
+    CHECK(st.theta(1.5) == doctest::Approx(50 * std::numbers::pi / 180));
+    CHECK(st.theta(2.5) == doctest::Approx(50 * std::numbers::pi / 180));
     CHECK(st.opening(1.2));
     CHECK_FALSE(st.opening(2.2));
-    CHECK(st.omega() == doctest::Approx(2 * 60 * M_PI / 180 / 2));
+    CHECK(st.omega() == doctest::Approx(2 * 60 * std::numbers::pi / 180 / 2));
     CHECK(st.rate(2.2) == doctest::Approx(-st.omega()));
 }
 
 TEST_CASE("probe schedule: each probe at the step where the stroke reaches its angle, theta_c once per reversal") {
     stroke st;
     st.period = 0.5;
-    const double dt = 2e-5, deg = M_PI / 180;
+    const double dt = 2e-5, deg = std::numbers::pi / 180;
     const auto ev = probe_schedule({20 * deg, 50 * deg, 80 * deg}, st.theta_c, st.theta_o, st.period, dt, 3, 0.25);
     // static; per cycle opening 50, 80, closing 50, 20; the tail (0.25 T) reaches 50 deg opening of cycle 3
     REQUIRE(ev.size() == 1 + 3 * 4 + 1);
@@ -174,6 +174,7 @@ TEST_CASE("bad geometry is refused with the numbers") {
 #include <tellin/io/checkpoint.hpp>
 
 #include <filesystem>
+#include <numbers>
 
 TEST_CASE("a swimmer run restarted from its checkpoint continues bit-identically") {
     const auto& b = the_bed();

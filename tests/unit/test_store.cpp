@@ -2,6 +2,8 @@
 #include <tellin/particles/generator.hpp>
 #include <tellin/particles/store.hpp>
 
+#include <numbers>
+
 using namespace tellin;
 
 TEST_CASE("particle_store: rotation arrays exist only when asked for") {
@@ -16,7 +18,7 @@ TEST_CASE("particle_store: add, remove and permute keep every field consistent")
     particle_store<true> p;
     for (int i = 0; i < 10; ++i) p.add(vec3(i, 0, 0), vec3(0, i, 0), 1e-3 * (1 + 0.1 * i), 1000);
     CHECK(p.size() == 10);
-    CHECK(p.mass[0] == doctest::Approx(1000 * 4.0 / 3.0 * M_PI * 1e-9));
+    CHECK(p.mass[0] == doctest::Approx(1000 * 4.0 / 3.0 * std::numbers::pi * 1e-9));
     CHECK(p.rot.inv_inertia[0] == doctest::Approx(1 / (0.4 * p.mass[0] * 1e-6)));
     const auto removed = p.remove_if([&](std::size_t i) { return p.id[i] % 3 == 0; });
     CHECK(removed == 4);

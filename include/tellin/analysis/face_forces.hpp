@@ -15,6 +15,7 @@
 #include <tellin/core/types.hpp>
 
 #include <array>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -67,7 +68,7 @@ inline face_force_profile face_forces_from_series(const series_columns& s, const
         for (std::size_t k = 0; k < 4; ++k) col[k] = &s["Fy_" + wings[w] + "_" + face_kind_names[k]];
         for (std::size_t r = 0; r < t.size(); ++r) {
             if (t[r] < t_from) continue;
-            prof.add(w, th[r] * M_PI / 180, op[r] > 0.5, {(*col[0])[r], (*col[1])[r], (*col[2])[r], (*col[3])[r]});
+            prof.add(w, th[r] * std::numbers::pi / 180, op[r] > 0.5, {(*col[0])[r], (*col[1])[r], (*col[2])[r], (*col[3])[r]});
         }
     }
     return prof;

@@ -21,6 +21,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 namespace tellin {
@@ -45,7 +46,7 @@ struct time_step_report {
 /// Rayleigh time pi r sqrt(rho/G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)).
 inline real rayleigh_time(real youngs, real poisson, real density, real radius) {
     const real shear = youngs / (2 * (1 + poisson));
-    return real(3.14159265358979323846) * radius * std::sqrt(density / shear) / (real(0.1631) * poisson + real(0.8766));
+    return std::numbers::pi * radius * std::sqrt(density / shear) / (real(0.1631) * poisson + real(0.8766));
 }
 
 inline constexpr real default_speed_floor = 0.1;  // m/s, ~ sqrt(g d) for d = 1 mm
@@ -63,13 +64,13 @@ time_step_report assess_time_step(const Law& law, real dt, real r_min, real m_mi
     for (auto [r, m] : {std::pair{r_min / 2, m_min / 2}, std::pair{r_min, m_min}}) {
         // deepest overlap of the impact: the law's own formula, else the
         // elastic estimate v t_c / pi (exact for a linear spring)
-        real xi = rep.speed * law.collision_time(r, m, rep.speed) / real(3.14159265358979323846);
+        real xi = rep.speed * law.collision_time(r, m, rep.speed) / std::numbers::pi;
         if constexpr (requires { law.max_overlap(r, m, rep.speed); }) xi = law.max_overlap(r, m, rep.speed);
         const real gamma = law.normal(xi, 0, r, m).damping;
         if (gamma > 0) rep.viscous_limit = std::min(rep.viscous_limit, real(0.5) * m / gamma);
     }
     if constexpr (requires { law.params.youngs_modulus; law.params.poisson_ratio; }) {
-        const real rho = m_min / (real(4.0 / 3.0) * real(3.14159265358979323846) * r_min * r_min * r_min);
+        const real rho = m_min / (real(4.0 / 3.0) * std::numbers::pi * r_min * r_min * r_min);
         rep.rayleigh_time = rayleigh_time(law.params.youngs_modulus, law.params.poisson_ratio, rho, r_min);
     }
     return rep;

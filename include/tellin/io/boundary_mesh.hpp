@@ -17,6 +17,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -70,7 +71,7 @@ inline void add_cylinder(triangle_mesh& m, const vec3& origin, const mat3& rotat
                          index_t id, int sides = 24) {
     std::vector<vec3> top, bottom;
     for (int k = 0; k < sides; ++k) {
-        const real a = 2 * M_PI * k / sides;
+        const real a = 2 * std::numbers::pi * k / sides;
         const vec3 r(radius * std::cos(a), radius * std::sin(a), 0);
         top.push_back(origin + rotation * (r + vec3(0, 0, half_height)));
         bottom.push_back(origin + rotation * (r - vec3(0, 0, half_height)));

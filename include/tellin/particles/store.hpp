@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numbers>
 #include <numeric>
 #include <type_traits>
 #include <vector>
@@ -81,7 +82,7 @@ public:
         if (ghost_count() != 0) throw error("particle_store::add with ghosts present");
         require_positive("particle radius", r);
         require_positive("particle density", rho);
-        const real m = rho * real(4.0 / 3.0) * real(3.14159265358979323846) * r * r * r;
+        const real m = rho * real(4.0 / 3.0) * std::numbers::pi * r * r * r;
         x.push_back(pos);
         v.push_back(vel);
         f.push_back(vec3::Zero());

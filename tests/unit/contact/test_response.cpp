@@ -19,6 +19,7 @@
 
 #include <array>
 #include <cmath>
+#include <numbers>
 
 using namespace tellin;
 
@@ -34,7 +35,7 @@ constexpr std::size_t lanes = 64;
 constexpr real dt = 1e-5;
 constexpr real rho = 1050;
 
-real mass_of(real r) { return rho * 4.0 / 3.0 * 3.14159265358979323846 * r * r * r; }
+real mass_of(real r) { return rho * 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 v3 random_v3(rng& g, real scale) { return {g.uniform(-scale, scale), g.uniform(-scale, scale), g.uniform(-scale, scale)}; }
 v3 unit(const v3& a) { return a * (1 / a.norm()); }
 

@@ -21,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -615,7 +616,7 @@ TEST_CASE("boundary mesh: boxes and cylinders enclose their volume outward; plan
     io::triangle_mesh cyl;
     io::add_cylinder(cyl, vec3(1, 1, 1), rot, 1e-3, 5e-3, 0, 24);
     // a 24-gon prism: (N/2) r^2 sin(2 pi / N) x height
-    CHECK(enclosed_volume(cyl) == doctest::Approx(12 * 1e-6 * std::sin(2 * M_PI / 24) * 10e-3).epsilon(1e-9));
+    CHECK(enclosed_volume(cyl) == doctest::Approx(12 * 1e-6 * std::sin(2 * std::numbers::pi / 24) * 10e-3).epsilon(1e-9));
     const vec3 lo(0, 0, 0), hi(1, 1, 1);
     const auto square = io::plane_in_box(vec3(0, 0, 0.25), vec3::UnitZ(), lo, hi);
     CHECK(square.size() == 4);

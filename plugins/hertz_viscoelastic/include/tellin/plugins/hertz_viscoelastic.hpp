@@ -16,6 +16,7 @@
 #include <tellin/core/error.hpp>
 
 #include <cmath>
+#include <numbers>
 
 namespace tellin::plugins {
 
@@ -76,7 +77,7 @@ struct hertz_viscoelastic {
         return std::pow(5 * m_eff * v * v / (4 * hertz_constant(r_eff)), real(0.4));
     }
     static real hertz_integral() {
-        return std::sqrt(real(3.14159265358979323846)) * std::tgamma(real(1.4)) / std::tgamma(real(0.9));
+        return std::sqrt(std::numbers::pi) * std::tgamma(real(1.4)) / std::tgamma(real(0.9));
     }
 };
 

@@ -9,6 +9,7 @@
 #include <tellin/core/error.hpp>
 
 #include <cmath>
+#include <numbers>
 
 namespace tellin::plugins {
 
@@ -33,7 +34,7 @@ struct linear_spring_dashpot {
 
     [[nodiscard]] real damping(real m_eff) const {
         const real l = std::log(params.restitution);
-        const real pi = real(3.14159265358979323846);
+        const real pi = std::numbers::pi;
         return 2 * std::sqrt(m_eff * params.stiffness) * (-l) / std::sqrt(pi * pi + l * l);
     }
 
@@ -53,7 +54,7 @@ struct linear_spring_dashpot {
     [[nodiscard]] real collision_time(real /*r_eff*/, real m_eff, real /*v*/) const {
         const real w0 = params.stiffness / m_eff;
         const real g = damping(m_eff) / (2 * m_eff);
-        return real(3.14159265358979323846) / std::sqrt(w0 - g * g);
+        return std::numbers::pi / std::sqrt(w0 - g * g);
     }
 };
 
