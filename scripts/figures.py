@@ -427,10 +427,9 @@ def merge_outputs(a, b):
 def merge_cycles(name, a, b):
     """Two figures' arguments for one case: equal but for the options of MERGED
     (the larger number of cycles, the union of the angle lists)."""
-    (ra, fa), (rb, fb) = split_merged(a), split_merged(b)
-    if ra != rb:
+    if split_merged(a)[0] != split_merged(b)[0]:
         sys.exit(f"case {name}: figures disagree on its arguments ({a} vs {b})")
-    return ra + combine_merged(fa, fb)
+    return merge_outputs(a, b)
 
 
 PRESET_PERIOD = {"ci": 0.2, "tiny": 0.5, "small": 0.5, "medium": 1.0, "full": 2.0}  # scenarios/scallop/presets.hpp

@@ -21,7 +21,6 @@ namespace tellin {
 /// and their loads out.
 template <std::size_t Groups, std::size_t Lanes>
 struct wall_lanes {
-    static constexpr std::size_t lanes = Lanes;
     staged_block<Groups, Lanes> particle;
     alignas(64) real history[3][Lanes];
     alignas(64) real load[6][Lanes];  // force, then torque

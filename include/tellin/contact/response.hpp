@@ -23,13 +23,6 @@
 
 namespace tellin {
 
-/// The zero vector of V (Eigen's vec3 is not zero-initialised).
-template <class V>
-TELLIN_INLINE V zero_vector() {
-    if constexpr (std::is_same_v<V, vec3>) return vec3::Zero();
-    else return V{};
-}
-
 /// Relative velocity of i's surface at a particle-particle contact point:
 /// v_rel = v_i - v_j - (a_i w_i + a_j w_j) x n, with a_i, a_j the distances
 /// from the centres to the contact point.

@@ -52,16 +52,16 @@
 #include <tellin/integrate/kick_drift.hpp>
 #include <tellin/integrate/velocity_verlet.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
+#include <tellin/io/scene_state.hpp>
 #include <tellin/neighbor/morton.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
 #include <tellin/scene/energy.hpp>
-#include <tellin/io/scene_state.hpp>
 #include <tellin/scene/fields.hpp>
-#include <tellin/scene/rebuild.hpp>
 #include <tellin/scene/observe.hpp>
 #include <tellin/scene/packed_rows.hpp>
 #include <tellin/scene/packed_state.hpp>
+#include <tellin/scene/rebuild.hpp>
 #include <tellin/scene/tiles.hpp>
 
 #include <omp.h>
@@ -534,7 +534,8 @@ private:
     // The kernel's loads per lane: rows {fx fy fz} and, with torques,
     // {tix tiy tiz tjx tjy tjz} (the torques on the first and the second particle).
     static constexpr std::size_t load_width = pair_torques ? 8 : 4;  // load_row<load_width>: one register
-    using block_load_rows = typename pair_block_layout<pair_torques, pair_block>::load_rows;
+    using pair_layout = pair_block_layout<pair_torques, pair_block>;
+    using block_load_rows = typename pair_layout::load_rows;
     using particle_load = load_row<load_width>;
 
     using pair_outputs = pair_block_outputs<pair_torques, pair_block, pair_history_type>;
@@ -702,12 +703,12 @@ private:
             pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
             const std::size_t count = std::min(pair_block, k_end - k0);
             if constexpr (Record)
-                for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(0, t);
+                for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(pair_layout::force, t);
             // the block's crossing entries keep their loads in their slots
             for (; slot < slot_end && crossing_.entry(slot) < k0 + count; ++slot) {
                 const std::size_t t = crossing_.entry(slot) - k0;
-                if constexpr (pair_torques) crossing_.put(slot, load_at(0, t), load_at(6, t));
-                else crossing_.put(slot, load_at(0, t), vec3());
+                if constexpr (pair_torques) crossing_.put(slot, load_at(pair_layout::force, t), load_at(pair_layout::torque_j, t));
+                else crossing_.put(slot, load_at(pair_layout::force, t), vec3());
             }
             unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
             for (std::size_t r = 0; r < accumulation_stride; ++r)
