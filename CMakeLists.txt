@@ -18,30 +18,33 @@ option(TELLIN_NATIVE "Compile project executables with -march=native" ON)
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)            # Hana is header-only
-find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(fmt REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+include(cmake/tellinHDF5.cmake)        # FindHDF5, or a direct search in C++-only projects
+tellin_find_hdf5(REQUIRED)
 find_package(CLI11 REQUIRED)          # scenario front end (tellin::app)
 find_package(tomlplusplus REQUIRED)
 # xxHash (libxxhash-dev), used header-only for checkpoint checksums.
 find_path(TELLIN_XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
 
-add_library(tellin INTERFACE)
-add_library(tellin::tellin ALIAS tellin)
-target_compile_features(tellin INTERFACE cxx_std_20)
+# Three components, each asking only for what its headers include:
+#   tellin::core  the engine (scene, laws, bodies, walls, analysis maths): Eigen, Boost.Hana, fmt, OpenMP
+#   tellin::io    snapshots, series, checkpoints, digests: core + HDF5 (C API) + xxHash
+#   tellin::app   the scenario front end (options, progress, locks): io + CLI11 + toml++
+# tellin::tellin is core + io, as the README has always documented it.
+add_library(tellin_core INTERFACE)
+add_library(tellin::core ALIAS tellin_core)
+set_target_properties(tellin_core PROPERTIES EXPORT_NAME core)
+target_compile_features(tellin_core INTERFACE cxx_std_20)
 set(_tellin_plugins hertz_viscoelastic linear_spring_dashpot mindlin_coulomb)
-target_include_directories(tellin INTERFACE
+target_include_directories(tellin_core INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 foreach(p IN LISTS _tellin_plugins)
-  target_include_directories(tellin INTERFACE
+  target_include_directories(tellin_core INTERFACE
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugins/${p}/include>)
 endforeach()
-target_link_libraries(tellin INTERFACE Eigen3::Eigen Boost::headers fmt::fmt
-                      OpenMP::OpenMP_CXX hdf5::hdf5)
-if(NOT TELLIN_XXHASH_INCLUDE_DIR STREQUAL "/usr/include")
-  target_include_directories(tellin SYSTEM INTERFACE $<BUILD_INTERFACE:${TELLIN_XXHASH_INCLUDE_DIR}>)
-endif()
+target_link_libraries(tellin_core INTERFACE Eigen3::Eigen Boost::headers fmt::fmt OpenMP::OpenMP_CXX)
 # sqrt must not set errno, or the contact loops (#pragma omp simd) cannot be
 # vectorised. Changes no floating-point result.
 # No contraction of a*b+c into fused multiply-adds: GCC contracts by default
@@ -49,13 +52,25 @@ endif()
 # formula, so step() and run(n) would round differently. Off, results depend
 # only on the source; measured 4 % faster at 32k besides (shorter latency
 # chains in the pair kernel).
-target_compile_options(tellin INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-math-errno -ffp-contract=off>)
+target_compile_options(tellin_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-math-errno -ffp-contract=off>)
+
+add_library(tellin_io INTERFACE)
+add_library(tellin::io ALIAS tellin_io)
+set_target_properties(tellin_io PROPERTIES EXPORT_NAME io)
+target_link_libraries(tellin_io INTERFACE tellin_core hdf5::hdf5)
+if(NOT TELLIN_XXHASH_INCLUDE_DIR STREQUAL "/usr/include")
+  target_include_directories(tellin_io SYSTEM INTERFACE $<BUILD_INTERFACE:${TELLIN_XXHASH_INCLUDE_DIR}>)
+endif()
+
+add_library(tellin INTERFACE)
+add_library(tellin::tellin ALIAS tellin)
+target_link_libraries(tellin INTERFACE tellin_core tellin_io)
 
 # The shared command-line/config front end of scenario executables.
 add_library(tellin_app INTERFACE)
 add_library(tellin::app ALIAS tellin_app)
 set_target_properties(tellin_app PROPERTIES EXPORT_NAME app)
-target_link_libraries(tellin_app INTERFACE tellin CLI11::CLI11 tomlplusplus::tomlplusplus)
+target_link_libraries(tellin_app INTERFACE tellin_io CLI11::CLI11 tomlplusplus::tomlplusplus)
 
 # Project-local flags for our own executables (never forced on users).
 # They also see tellin/build_commit.h, regenerated at every build, so that a
@@ -81,11 +96,21 @@ if(TELLIN_INSTALL)
   foreach(p IN LISTS _tellin_plugins)
     install(DIRECTORY plugins/${p}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   endforeach()
-  install(TARGETS tellin tellin_app EXPORT tellinTargets)
-  install(EXPORT tellinTargets NAMESPACE tellin::
-          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
-  export(EXPORT tellinTargets NAMESPACE tellin::
-         FILE ${CMAKE_CURRENT_BINARY_DIR}/tellinTargets.cmake)
+  # One export set per component, so that the package config loads (and
+  # finds dependencies for) only the components a consumer asks for.
+  install(TARGETS tellin_core EXPORT tellinCoreTargets)
+  install(TARGETS tellin_io tellin EXPORT tellinIoTargets)
+  install(TARGETS tellin_app EXPORT tellinAppTargets)
+  foreach(set Core Io App)
+    install(EXPORT tellin${set}Targets NAMESPACE tellin::
+            DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
+  endforeach()
+  install(FILES cmake/tellinHDF5.cmake DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)
+  # The build tree works as a package too (CMAKE_PREFIX_PATH=<build>).
+  foreach(set Core Io App)
+    export(EXPORT tellin${set}Targets NAMESPACE tellin:: FILE ${CMAKE_CURRENT_BINARY_DIR}/tellin${set}Targets.cmake)
+  endforeach()
+  configure_file(cmake/tellinHDF5.cmake ${CMAKE_CURRENT_BINARY_DIR}/tellinHDF5.cmake COPYONLY)
   configure_package_config_file(cmake/tellinConfig.cmake.in
     ${CMAKE_CURRENT_BINARY_DIR}/tellinConfig.cmake
     INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/tellin)

@@ -20,7 +20,7 @@
 #include <tellin/analysis/box_overlap.hpp>
 #include <tellin/analysis/coarse_grain.hpp>
 #include <tellin/analysis/coarse_grain_io.hpp>
-#include <tellin/analysis/particle_frame.hpp>
+#include <tellin/analysis/particle_frame_io.hpp>
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/io/hdf5_file.hpp>

@@ -2,10 +2,11 @@
 // statistics and thresholds on a lattice, strong contacts in a box, Z per
 // zone, the in-situ and snapshot paths, face forces, angle schedule.
 #include <doctest/doctest.h>
-#include <tellin/analysis/contact_snapshot.hpp>
+#include <tellin/analysis/contact_snapshot_io.hpp>
 #include <tellin/analysis/face_forces.hpp>
 #include <tellin/analysis/force_statistics.hpp>
 #include <tellin/analysis/phase_average.hpp>
+#include <tellin/analysis/series.hpp>
 #include <tellin/analysis/strong_contacts.hpp>
 #include <tellin/analysis/zones.hpp>
 #include <tellin/io/snapshot.hpp>

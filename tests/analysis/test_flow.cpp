@@ -4,7 +4,7 @@
 #include <tellin/analysis/coarse_grain.hpp>
 #include <tellin/analysis/displacement.hpp>
 #include <tellin/analysis/mobilised.hpp>
-#include <tellin/analysis/particle_frame.hpp>
+#include <tellin/analysis/particle_frame_io.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/particles/store.hpp>
 

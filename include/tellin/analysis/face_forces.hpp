@@ -11,7 +11,7 @@
 // frame origin in x (for a single wing with its hub on x = 0, -x, as
 // scenarios/scallop/swimmer.cpp writes it).
 #include <tellin/analysis/phase_average.hpp>
-#include <tellin/analysis/series.hpp>
+#include <tellin/analysis/series_columns.hpp>
 #include <tellin/core/types.hpp>
 
 #include <array>

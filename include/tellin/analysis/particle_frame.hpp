@@ -5,20 +5,16 @@
 // written by tellin::io::write_snapshot (after the fact), so both paths run
 // the same code.
 //
-// Snapshots store no masses: read_particle_frame leaves `mass` empty and
-// set_masses() fills it from a density (solid spheres).
+// Snapshots store no masses: read_particle_frame (particle_frame_io.hpp)
+// leaves `mass` empty and set_masses() fills it from a density (solid
+// spheres). This header needs no HDF5 (tellin::core).
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
-#include <tellin/io/hdf5_file.hpp>
-#include <tellin/io/snapshot.hpp>
 #include <tellin/particles/store.hpp>
-
-#include <fmt/core.h>
 
 #include <cstddef>
 #include <cstdint>
 #include <numbers>
-#include <string>
 #include <vector>
 
 namespace tellin::analysis {
@@ -61,24 +57,6 @@ inline void set_masses(particle_frame& f, real rho) {
     f.mass.resize(f.size());
     for (std::size_t i = 0; i < f.size(); ++i)
         f.mass[i] = rho * 4.0 / 3.0 * std::numbers::pi * f.radius[i] * f.radius[i] * f.radius[i];
-}
-
-/// Read the particles of a snapshot file (io::write_snapshot's layout).
-inline particle_frame read_particle_frame(const std::string& h5_path) {
-    const io::snapshot_layout l = io::read_snapshot_layout(h5_path);  // checks the format tag
-    const io::hdf5_file h = io::hdf5_file::open(h5_path);
-    particle_frame f;
-    f.time = l.time;
-    f.step = l.step;
-    h.read("particles/position", f.position);
-    h.read("particles/velocity", f.velocity);
-    h.read("particles/radius", f.radius);
-    h.read("particles/id", f.id);
-    if (f.velocity.size() != f.size() || f.radius.size() != f.size() || f.id.size() != f.size())
-        throw io_error(fmt::format("'{}': particle arrays of different lengths ({} positions, {} velocities, {} "
-                                   "radii, {} ids)",
-                                   h5_path, f.size(), f.velocity.size(), f.radius.size(), f.id.size()));
-    return f;
 }
 
 }  // namespace tellin::analysis

@@ -1,5 +1,10 @@
+# tellin as a subdirectory of a C++-only project, each component linked.
 cmake_minimum_required(VERSION 3.20)
-project(tellin_subdir_consumer C CXX)
+project(tellin_subdir_consumer CXX)
 add_subdirectory(${TELLIN_SOURCE} tellin)
-add_executable(consumer ../consumer.cpp)
-target_link_libraries(consumer PRIVATE tellin::tellin)
+add_executable(consumer_core ../consumer_core.cpp)
+target_link_libraries(consumer_core PRIVATE tellin::core)
+add_executable(consumer_io ../consumer_io.cpp)
+target_link_libraries(consumer_io PRIVATE tellin::io)
+add_executable(consumer_app ../consumer_app.cpp)
+target_link_libraries(consumer_app PRIVATE tellin::app)

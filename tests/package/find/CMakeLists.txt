@@ -1,5 +1,0 @@
-cmake_minimum_required(VERSION 3.20)
-project(tellin_find_consumer C CXX)
-find_package(tellin REQUIRED)
-add_executable(consumer ../consumer.cpp)
-target_link_libraries(consumer PRIVATE tellin::tellin)
