@@ -12,12 +12,17 @@ function(tellin_test name)
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction()
 
-tellin_test(test_unit unit/test_store.cpp unit/test_neighbor.cpp unit/test_laws.cpp unit/test_shapes.cpp
-            unit/test_time_step.cpp unit/test_parallel.cpp unit/test_app.cpp)
-tellin_test(test_contact physics/test_impact.cpp)
+# Unit tests mirror include/ (and plugins/): tests/unit/<folder>/test_<header>.cpp,
+# one executable per folder, named test_<folder> (re-run cmake after adding a file).
+file(GLOB _unit_folders LIST_DIRECTORIES true RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/unit ${CMAKE_CURRENT_SOURCE_DIR}/unit/*)
+foreach(folder IN LISTS _unit_folders)
+  file(GLOB _sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${folder}/test_*.cpp)
+  if(_sources)
+    tellin_test(test_${folder} ${_sources})
+  endif()
+endforeach()
+tellin_test(test_impact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
-tellin_test(test_scene unit/test_scene.cpp unit/test_bodies.cpp unit/test_pair_kernel.cpp)
-tellin_test(test_response unit/contact/test_response.cpp)
 # The contact kernels vectorise (GCC's report, native builds): a scalar kernel
 # gives the same results 2 times slower, which no other test would notice.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_NATIVE)
@@ -31,7 +36,6 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_NATIVE)
   add_test(NAME kernels_vectorised COMMAND ${CMAKE_COMMAND} -DREPORT=${_vec_report}
                                            -P ${CMAKE_CURRENT_SOURCE_DIR}/unit/contact/check_vectorised.cmake)
 endif()
-tellin_test(test_io unit/io/test_io.cpp)
 
 # Every public header compiles on its own (Hana's habit), linked to the one
 # component it belongs to: a core header that reached HDF5, or an io header
@@ -99,6 +103,7 @@ target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 
 add_subdirectory(analysis)  # defines test_analysis from tests/analysis/test_*.cpp
 add_subdirectory(verification)  # defines more tests with tellin_test()
+add_subdirectory(failtest)  # must-not-compile cases, each with its static_assert's message
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
   add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
 endif()

@@ -16,6 +16,7 @@
 
 #include <Eigen/Geometry>
 
+#include <concepts>
 #include <functional>
 #include <string>
 #include <tuple>
@@ -57,8 +58,20 @@ struct face_loads {
     vec3 torque = vec3::Zero();  // about the part origin (N m)
 };
 
-template <Shape S, class Motion>
+/// A part's motion relative to its body frame (fixed_motion, hinge_motion).
+template <class M>
+concept PartMotion = requires(const M& m, real t) {
+    { m.at(t) } -> std::same_as<relative_pose>;
+};
+
+template <class S, class Motion>
 struct part {
+    static_assert(Shape<S>,
+                  "tellin::body::part: the shape is not a Shape (it needs closest(q) -> surface_query, "
+                  "bounding_radius(), ::face_count and ::face_names; body/shapes.hpp)");
+    static_assert(PartMotion<Motion>,
+                  "tellin::body::part: the motion has no at(t) -> relative_pose (fixed_motion and hinge_motion "
+                  "are the examples)");
     using shape_type = S;
     S shape{};
     Motion motion{};

@@ -50,6 +50,11 @@ concept ContactLaw = requires(const L& law, real xi, real xi_dot, real r, real m
 // vectorised pair kernel, with v3 and the kernel form of the history
 // (kernel_state_t): write it as a template over the vector type, branch-free
 // (plugins/mindlin_coulomb is the example).
+/// Whether F names its per-contact history (checked before FrictionLaw, so
+/// that its absence gets its own message).
+template <class F>
+inline constexpr bool has_history_type_v = requires { typename F::history_type; };
+
 template <class F>
 concept FrictionLaw = requires(const F& fr, const normal_force& fn, const contact_frame& c,
                                const basic_contact_frame<v3>& ck, const vec3& v_t, const v3& v_tk, real dt,

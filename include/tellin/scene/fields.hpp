@@ -2,7 +2,16 @@
 // Body-force fields a scene may include. no_field compiles to nothing.
 #include <tellin/core/types.hpp>
 
+#include <concepts>
+
 namespace tellin::field {
+
+/// A uniform body-force field: `active` false compiles its term away.
+template <class F>
+concept BodyField = requires(const F& f) {
+    { F::active } -> std::convertible_to<bool>;
+    { f.acceleration() } -> std::same_as<vec3>;
+};
 
 struct gravity {
     static constexpr bool active = true;

@@ -73,13 +73,30 @@
 #include <cstdint>
 #include <string>
 #include <tuple>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 namespace tellin {
 
-template <ContactLaw Law, FrictionLaw PP = friction::frictionless, FrictionLaw PW = PP, FrictionLaw PB = PP>
+/// The contact model of a scene: a normal law and a friction law for each
+/// interaction class (particle-particle, particle-wall, particle-body).
+/// The parameters are checked here, one by one, so that a wrong argument gets
+/// a sentence naming its role instead of a concept's substitution trace
+/// (tests/failtest shows each message).
+template <class Law, class PP = friction::frictionless, class PW = PP, class PB = PP>
 struct contact_model {
+    static_assert(ContactLaw<Law>,
+                  "tellin::contact_model: the first argument is not a ContactLaw (it needs ::name, ::parameters, "
+                  "normal(xi, xi_dot, r_eff, m_eff) -> normal_force, elastic_energy and collision_time; "
+                  "contact/concepts.hpp)");
+    static_assert(has_history_type_v<PP> && has_history_type_v<PW> && has_history_type_v<PB>,
+                  "tellin::contact_model: a friction law has no history_type (name tellin::empty when it keeps "
+                  "no tangential history)");
+    static_assert(FrictionLaw<PP> && FrictionLaw<PW> && FrictionLaw<PB>,
+                  "tellin::contact_model: a friction argument is not a FrictionLaw (it needs ::name, "
+                  "::parameters, ::has_friction, ::history_type and tangential() for vec3 and v3; "
+                  "contact/concepts.hpp)");
     using law = Law;
     using particle_particle = PP;
     using particle_wall = PW;
@@ -93,11 +110,24 @@ struct step_timers {
     [[nodiscard]] double total() const { return integrate + neighbor + pairs + boundaries; }
 };
 
-template <class Model, integrate::Integrator Int = integrate::velocity_verlet, class Field = field::gravity,
-          class... Bodies>
+template <class T>
+struct is_contact_model : std::false_type {};
+template <class L, class PP, class PW, class PB>
+struct is_contact_model<contact_model<L, PP, PW, PB>> : std::true_type {};
+
+template <class Model, class Int = integrate::velocity_verlet, class Field = field::gravity, class... Bodies>
 class scene : public scene_observers<scene<Model, Int, Field, Bodies...>>,
               public scene_state_io<scene<Model, Int, Field, Bodies...>>,
               public scene_rebuild<scene<Model, Int, Field, Bodies...>> {
+    static_assert(is_contact_model<Model>::value,
+                  "tellin::scene: the first argument must be a tellin::contact_model<Law, Friction...> (a contact "
+                  "law alone is not a model)");
+    static_assert(integrate::Integrator<Int>,
+                  "tellin::scene: the second argument is not an Integrator (it needs ::name, ::order and "
+                  "begin/end for positions, spins and a body coordinate; integrate/concepts.hpp)");
+    static_assert(field::BodyField<Field>,
+                  "tellin::scene: the third argument is not a body-force field (it needs ::active and "
+                  "acceleration() -> vec3; scene/fields.hpp)");
     static_assert((body::is_compound_body<Bodies>::value && ...),
                   "tellin::scene: every body type must be a tellin::body::compound_body<Parts...>");
 

@@ -1,6 +1,15 @@
+// scene/scene.hpp: what a scene type stores, bit-identity across threads and step()/run(n), refusals, bodies.
 #include <doctest/doctest.h>
 #include <tellin/integrate/symplectic_euler.hpp>
 #include <tellin/particles/insertion.hpp>
+#include <tellin/particles/store.hpp>
+#include <tellin/plugins/hertz_viscoelastic.hpp>
+#include <tellin/scene/scene.hpp>
+
+#include <filesystem>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include <omp.h>
 
@@ -10,26 +19,16 @@ using namespace tellin;
 
 namespace {
 using wing = body::part<body::plate, body::hinge_motion>;
-using rod = body::part<body::cylinder, body::fixed_motion>;
 using two_wings = body::compound_body<wing, wing>;
+
 using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
                    field::gravity, two_wings>;
+
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
 using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
+
 // no bodies: its pair pass integrates ahead within run(n)
 using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
-
-// What a scene does not use it does not store.
-static_assert(std::is_empty_v<pair_state_t<medium_frictionless>>);
-static_assert(std::is_same_v<pair_state_t<base>, vec3>);
-static_assert(std::is_same_v<medium_frictionless::wall_history_type, vec3>);  // walls stay frictional
-static_assert(std::is_empty_v<medium_frictionless::body_history_type>);
-static_assert(medium_frictionless::has_rotation);  // wall friction still spins particles
-static_assert(!all_frictionless::has_rotation);
-static_assert(std::is_empty_v<detail::rotation_fields<all_frictionless::has_rotation>>);
-static_assert(sizeof(contact_history<empty>) <= 1);
-static_assert(std::is_same_v<rebind_integrator_t<base, integrate::symplectic_euler>::integrator_type,
-                             integrate::symplectic_euler>);
 
 /// A small frictional bed in a box, dropped from a random loose packing.
 template <class Scene>
@@ -82,7 +81,28 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
     }
     return out;
 }
+
+std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
 }  // namespace
+
+// What a scene does not use it does not store.
+static_assert(std::is_empty_v<pair_state_t<medium_frictionless>>);
+static_assert(std::is_same_v<pair_state_t<base>, vec3>);
+static_assert(std::is_same_v<medium_frictionless::wall_history_type, vec3>);  // walls stay frictional
+static_assert(std::is_empty_v<medium_frictionless::body_history_type>);
+static_assert(medium_frictionless::has_rotation);  // wall friction still spins particles
+static_assert(!all_frictionless::has_rotation);
+static_assert(std::is_empty_v<detail::rotation_fields<all_frictionless::has_rotation>>);
+static_assert(sizeof(contact_history<empty>) <= 1);
+static_assert(std::is_same_v<rebind_integrator_t<base, integrate::symplectic_euler>::integrator_type,
+                             integrate::symplectic_euler>);
 
 TEST_CASE("frictionless medium: no pair history, fewer bytes per particle") {
     base a;
@@ -181,68 +201,6 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
     CHECK(weight_on_plate > 0);
 }
 
-// The walls' vectorised kernel (boundary/wall_kernel.hpp) against boundary_contact,
-// the scalar path the scene takes when it tracks the energy budget: spinning
-// particles pressed into walls, one of them sliding along its plane.
-TEST_CASE("vectorised wall contacts agree with the scalar boundary_contact") {
-    auto setup = [](base& s, bool scalar) {
-        const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 6e-3)};
-        s.config.domain = {vec3::Constant(-1e-3), vec3::Constant(8e-3)};
-        s.config.track_energy = scalar;
-        s.config.characteristic_speed = 0.1;
-        s.walls = boundary::box_container(box);
-        s.walls[1].velocity = vec3(0, 0.05, 0.02);  // x_lo slides within its plane
-        std::get<0>(s.bodies).origin0 = vec3(3e-3, 3e-3, 30e-3);  // the wings far above the box
-        tellin::rng rng(11);
-        for (int k = 0; k < 40; ++k) {
-            const real r = 0.4e-3 + 0.1e-3 * rng.uniform();
-            vec3 p(1e-3 + 4e-3 * rng.uniform(), 1e-3 + 4e-3 * rng.uniform(), 1e-3 + 4e-3 * rng.uniform());
-            const int axis = k % 3;
-            const real into = rng.uniform() - 0.2;  // most overlap the wall, some not yet
-            p[axis] = k % 2 ? box.hi[axis] - r + into * 4e-6 : r - into * 4e-6;
-            vec3 v(0.02 * (rng.uniform() - 0.5), 0.02 * (rng.uniform() - 0.5), 0.02 * (rng.uniform() - 0.5));
-            v[axis] = k % 2 ? 0.01 : -0.01;  // towards the wall
-            s.particles.add(p, v, r, test::rho);
-            s.particles.rot.w.back() = vec3(20 * (rng.uniform() - 0.5), 20 * (rng.uniform() - 0.5), 20 * (rng.uniform() - 0.5));
-        }
-    };
-    base vec, sca;
-    setup(vec, false);
-    setup(sca, true);
-    std::size_t touching = 0;
-    for (int round = 0; round < 4; ++round) {  // history builds up over the steps
-        vec.run(10);
-        sca.run(10);
-        const std::size_t n = vec.particles.size();
-        REQUIRE(n == sca.particles.size());
-        real f_scale = 0, df = 0, dt = 0, dx = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            f_scale = std::max(f_scale, vec.particles.f[i].norm());
-            df = std::max(df, (vec.particles.f[i] - sca.particles.f[i]).norm());
-            dt = std::max(dt, (vec.particles.rot.t[i] - sca.particles.rot.t[i]).norm());
-            dx = std::max(dx, (vec.particles.x[i] - sca.particles.x[i]).norm());
-        }
-        touching = 0;
-        vec.for_each_boundary_contact([&](std::size_t, std::size_t, const vec3&) { ++touching; });
-        CHECK(touching > 10);
-        CHECK(df <= 1e-12 * f_scale);
-        CHECK(dt <= 1e-12 * f_scale * 1e-3);
-        CHECK(dx <= 1e-15);
-        std::size_t h_nonzero = 0;
-        for (std::size_t w = 0; w < vec.walls.size(); ++w) {
-            const auto& a = vec.wall_contacts()[w];
-            const auto& b = sca.wall_contacts()[w];
-            REQUIRE(a.size() == b.size());
-            for (std::size_t k = 0; k < a.size(); ++k) {
-                CHECK((a.history.values[k] - b.history.values[k]).norm() <= 1e-12 * (1e-9 + b.history.values[k].norm()));
-                h_nonzero += b.history.values[k].squaredNorm() > 0;
-            }
-        }
-        CHECK(h_nonzero > 5);
-    }
-    MESSAGE("wall contacts touching: " << touching);
-}
-
 TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to separate passes") {
     // run(n) integrates each step's particles tile by tile in the pair
     // pass: on one thread right after each tile, on two after the barrier
@@ -259,4 +217,28 @@ TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to se
     }
     CHECK(same_as_stepped);
     CHECK(same_as_two);
+}
+
+TEST_CASE("scene: a domain with lo > hi is refused; particles leaving it are counted, or an error") {
+    using bed = scene<contact_model<plugins::hertz_viscoelastic, friction::frictionless>>;
+    bed s;
+    s.config.domain = {vec3::Constant(1), vec3::Constant(-1)};
+    s.particles.add(vec3::Zero(), vec3::Zero(), 1e-3, 1000);
+    CHECK(message_of([&] { s.initialize(); }).find("must be below hi") != std::string::npos);
+    bed t;
+    t.config.domain = {vec3::Constant(-0.01), vec3::Constant(0.01)};
+    t.config.on_leaving_domain = bed::settings::outside_policy::count;
+    t.particles.add(vec3(0.0095, 0, 0), vec3(10, 0, 0), 1e-3, 1000);  // leaves within a few steps
+    t.particles.add(vec3(-0.005, 0, 0), vec3::Zero(), 1e-3, 1000);
+    t.config.allow_unsafe_dt = true;
+    t.initialize();
+    t.run(200);
+    CHECK(t.removed_outside == 1);
+    CHECK(t.particles.local_count() == 1);
+    bed u = bed{};
+    u.config = t.config;
+    u.config.on_leaving_domain = bed::settings::outside_policy::fail;
+    u.particles.add(vec3(0.0095, 0, 0), vec3(10, 0, 0), 1e-3, 1000);
+    u.initialize();
+    CHECK(message_of([&] { u.run(200); }).find("left the domain") != std::string::npos);
 }

@@ -1,16 +1,10 @@
-// Work-stealing chunk loops (core/parallel.hpp), the threaded counting sort
-// (core/counting_sort.hpp) and the kernel's packed particle staging
-// (core/packed.hpp).
-#include <tellin/core/counting_sort.hpp>
-#include <tellin/core/packed.hpp>
-#include <tellin/core/parallel.hpp>
-
+// core/parallel.hpp: work-stealing chunk loops and cost balancing.
 #include <doctest/doctest.h>
+#include <tellin/core/parallel.hpp>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <random>
 #include <thread>
 #include <vector>
 
@@ -103,57 +97,4 @@ TEST_CASE("balance_shares cuts at equal cost and keeps its cuts against small ch
     CHECK(starts.front() == 0);
     CHECK(starts.back() == 4);
     for (std::size_t s = 0; s + 1 < starts.size(); ++s) CHECK(starts[s] <= starts[s + 1]);
-}
-
-TEST_CASE("stage_block transposes packed particles into lanes exactly") {
-    constexpr std::size_t groups = 3, lanes = 64, n = 500;
-    std::vector<quad> packed(n * groups);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-1, 1);
-    for (auto& q : packed) q = {u(rng), u(rng), u(rng), u(rng)};
-    std::vector<index_t> idx(lanes);
-    std::uniform_int_distribution<int> pick(0, int(n) - 1);
-    for (auto& i : idx) i = index_t(pick(rng));
-    idx[3] = idx[4];  // repeated particles (rows of one particle)
-    staged_block<groups, lanes> out{};
-    stage_block(packed.data(), idx.data(), out);
-    for (std::size_t t = 0; t < lanes; ++t)
-        for (std::size_t g = 0; g < groups; ++g) {
-            const quad& q = packed[std::size_t(idx[t]) * groups + g];
-            CHECK(out.row[4 * g + 0][t] == q.a);
-            CHECK(out.row[4 * g + 1][t] == q.b);
-            CHECK(out.row[4 * g + 2][t] == q.c);
-            CHECK(out.row[4 * g + 3][t] == q.d);
-        }
-}
-
-TEST_CASE("counting_sort: stable, the same on 1, 2 and 3 threads, against std::stable_sort") {
-    const std::size_t min_items = parallel_min_items;
-    parallel_min_items = 0;
-    std::mt19937 gen(7);
-    for (std::size_t n : {0u, 1u, 5u, 1000u, 20000u}) {
-        for (std::size_t keys : {1u, 3u, 500u, 40000u}) {
-            std::vector<index_t> key(n);
-            for (auto& k : key) k = index_t(gen() % keys);
-            // reference: items ordered by key, ties by index
-            std::vector<index_t> expected(n);
-            for (std::size_t i = 0; i < n; ++i) expected[i] = index_t(i);
-            std::stable_sort(expected.begin(), expected.end(), [&](index_t a, index_t b) { return key[std::size_t(a)] < key[std::size_t(b)]; });
-            for (int threads : {1, 2, 3}) {
-                omp_set_num_threads(threads);
-                std::vector<index_t> start, items;
-                counting_sort_workspace ws;
-                counting_sort(n, keys, [&](std::size_t i) { return key[i]; }, start, items, ws);
-                REQUIRE(start.size() == keys + 1);
-                CHECK(items == expected);
-                CHECK(start.back() == index_t(n));
-                bool bounds = true;
-                for (std::size_t c = 0; c < keys; ++c)
-                    for (index_t s = start[c]; s < start[c + 1]; ++s) bounds = bounds && key[std::size_t(items[std::size_t(s)])] == index_t(c);
-                CHECK(bounds);
-            }
-        }
-    }
-    omp_set_num_threads(2);
-    parallel_min_items = min_items;
 }

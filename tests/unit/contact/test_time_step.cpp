@@ -1,3 +1,4 @@
+// contact/time_step.hpp: the time-step check and the collision time's scaling.
 #include <doctest/doctest.h>
 #include <tellin/contact/time_step.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>

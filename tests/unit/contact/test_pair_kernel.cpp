@@ -1,10 +1,5 @@
-// The vectorised pair kernel (contact/pair_kernel.hpp) in a scene against an
-// independent per-pair evaluation written here with Eigen, on a jittered
-// overlapping lattice with random velocities and spins: geometry, masks of
-// non-touching and padding lanes, the relative velocity at the contact
-// point, the Coulomb cap, and the per-particle gather.
+// contact/pair_kernel.hpp: the vectorised pair kernel against an independent per-pair evaluation.
 #include <doctest/doctest.h>
-
 #include <tellin/core/random.hpp>
 
 #include <omp.h>

@@ -1,36 +1,27 @@
-// Checkpoints (bit-identical restart, refusal of bad files), snapshots with
-// their XDMF sidecars, and time series across restarts.
+// io/checkpoint.hpp: bit-identical restarts and refusal of bad files.
 #include <doctest/doctest.h>
-
 #include <tellin/boundary/plane.hpp>
 #include <tellin/core/random.hpp>
-#include <tellin/io/boundary_mesh.hpp>
 #include <tellin/io/checkpoint.hpp>
 #include <tellin/io/digest.hpp>
-#include <tellin/io/text_file.hpp>
 #include <tellin/io/hdf5_file.hpp>
-#include <tellin/io/snapshot.hpp>
-#include <tellin/io/time_series.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
 #include <tellin/scene/scene.hpp>
 
-#include <omp.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <numbers>
-#include <sstream>
 #include <string>
 #include <vector>
+
+#include <omp.h>
+#include <unistd.h>
 
 using namespace tellin;
 namespace fs = std::filesystem;
 
 namespace {
-
 using frictional_scene = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
 
 /// A fresh folder per test case, removed at the end.
@@ -102,7 +93,6 @@ std::string message_of(const std::function<void()>& f) {
     }
     return "(no io_error)";
 }
-
 }  // namespace
 
 TEST_CASE("checkpoint: a restart reproduces the original run bit for bit") {
@@ -341,292 +331,4 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         CHECK(fs::file_size(good) == size);
         CHECK(t.step_count == s.step_count);
     }
-}
-
-TEST_CASE("hdf5_file: round trip of every element type, strict types on read") {
-    temp_dir dir("h5");
-    const std::string p = dir.file("a.h5");
-    const std::vector<double> d{1.5, -2.25, 1e-300};
-    const std::vector<std::int32_t> i32{1, -2, 2147483647};
-    const std::vector<std::int64_t> i64{-9000000000LL};
-    const std::vector<std::uint64_t> u64{18446744073709551615ULL, 0};
-    const std::vector<std::int8_t> i8{-1, 0, 127};
-    const std::vector<vec3> v3{vec3(1, 2, 3), vec3(-4, 5.5, 1e-9)};
-    {
-        auto f = io::hdf5_file::create(p);
-        f.write("a/b/c/d", d);
-        f.write("i32", i32);
-        f.write("i64", i64);
-        f.write("u64", u64);
-        f.write("i8", i8);
-        f.write("v3", v3);
-        f.write("empty", std::vector<vec3>{});
-        f.write_scalar("flag", true);
-        f.write_attribute("a/b", "label", std::string("hello"));
-        f.write_attribute("/", "n", std::uint64_t(7));
-    }
-    auto f = io::hdf5_file::open(p);
-    CHECK(f.read<double>("a/b/c/d") == d);
-    CHECK(f.read<std::int32_t>("i32") == i32);
-    CHECK(f.read<std::int64_t>("i64") == i64);
-    CHECK(f.read<std::uint64_t>("u64") == u64);
-    CHECK(f.read<std::int8_t>("i8") == i8);
-    CHECK(f.read<vec3>("v3") == v3);
-    CHECK(f.read<vec3>("empty").empty());
-    CHECK(f.dims("v3") == std::vector<hsize_t>{2, 3});
-    CHECK(f.read_scalar<bool>("flag"));
-    CHECK(f.read_attribute<std::string>("a/b", "label") == "hello");
-    CHECK(f.read_attribute<std::uint64_t>("/", "n") == 7);
-    CHECK(f.exists("a/b/c"));
-    CHECK_FALSE(f.exists("a/x/c"));
-    // No silent conversions: int32 is not read as uint64, 1-D not as N x 3.
-    CHECK_THROWS_AS(f.read<std::uint64_t>("i32"), io_error);
-    CHECK_THROWS_AS(f.read<vec3>("a/b/c/d"), io_error);
-    const std::string msg = message_of([&] { (void)f.read<double>("nothing/here"); });
-    CHECK(msg.find(p) != std::string::npos);
-    CHECK(msg.find("nothing/here") != std::string::npos);
-}
-
-TEST_CASE("snapshot: HDF5 file with particles and contacts, XDMF sidecar by relative name") {
-    temp_dir dir("snap");
-    frictional_scene s = dropped_scene();
-    s.run(119);
-    // pair forces are kept only when asked: without them, a clear error and no file
-    const std::string h5 = dir.file("snap_000120.h5");
-    CHECK_FALSE(s.pair_forces_recorded());
-    std::string why;
-    try {
-        io::write_snapshot(s, h5);
-    } catch (const tellin::error& e) {
-        why = e.what();
-    }
-    CHECK(why.find("record_pair_forces") != std::string::npos);
-    CHECK_FALSE(fs::exists(h5));
-    s.config.record_pair_forces = true;
-    s.run(1);
-    CHECK(s.pair_forces_recorded());
-    io::write_snapshot(s, h5);
-    CHECK_FALSE(fs::exists(h5 + ".tmp"));
-    const std::string xdmf = dir.file("snap_000120.xdmf");
-    REQUIRE(fs::exists(xdmf));
-
-    const std::size_t n = s.particles.local_count();
-    std::size_t pairs = 0, boundary = 0;
-    s.for_each_pair_contact([&](auto...) { ++pairs; });
-    s.for_each_boundary_contact([&](auto...) { ++boundary; });
-    REQUIRE(pairs > 0);
-    REQUIRE(boundary > 0);
-    {
-        auto f = io::hdf5_file::open(h5);
-        CHECK(f.dims("particles/position") == std::vector<hsize_t>{n, 3});
-        CHECK(f.read<vec3>("particles/position") == s.particles.x);
-        CHECK(f.read<vec3>("particles/angular_velocity") == s.particles.rot.w);
-        CHECK(f.read<std::uint64_t>("particles/id") == s.particles.id);
-        CHECK(f.read<double>("particles/radius").size() == n);
-        CHECK(f.read_scalar<double>("time") == s.time);
-        CHECK(f.read_scalar<std::uint64_t>("step") == 120);
-        const auto id1 = f.read<std::uint64_t>("contacts/pair/id1");
-        CHECK(id1.size() == pairs);
-        CHECK(f.dims("contacts/pair/normal_force") == std::vector<hsize_t>{pairs, 3});
-        CHECK(f.dims("contacts/pair/tangential_force") == std::vector<hsize_t>{pairs, 3});
-        for (auto id : id1) CHECK(id < s.particles.next_id());
-        CHECK(f.read<std::int32_t>("contacts/boundary/boundary").size() == boundary);
-        CHECK(f.dims("contacts/boundary/force") == std::vector<hsize_t>{boundary, 3});
-    }
-    const auto layout = io::read_snapshot_layout(h5);
-    CHECK(layout.particles == n);
-    CHECK(layout.pair_contacts == pairs);
-    CHECK(layout.angular_velocity);
-
-    std::stringstream text;
-    text << std::ifstream(xdmf).rdbuf();
-    const std::string x = text.str();
-    CHECK(x.find("snap_000120.h5:/particles/position") != std::string::npos);
-    CHECK(x.find(dir.path.string()) == std::string::npos);  // relative, survives a move
-    CHECK(x.find("Polyvertex") != std::string::npos);
-    CHECK(x.find("Name=\"velocity\"") != std::string::npos);
-    CHECK(x.find("Name=\"radius\"") != std::string::npos);
-    CHECK(x.find("Name=\"normal_force\"") != std::string::npos);
-    CHECK(x.find("Name=\"tangential_force\"") != std::string::npos);
-    CHECK(x.find(fmt::format("NumberOfElements=\"{}\"", n)) != std::string::npos);
-    // the walls as a triangle mesh beside the particles, indexed as the boundary contacts
-    {
-        auto f = io::hdf5_file::open(h5);
-        const auto tri = f.read<std::int32_t>("boundaries/boundary");
-        CHECK(tri.size() == 2 * s.walls.size());  // each wall clipped to the domain: one quad
-        CHECK(*std::max_element(tri.begin(), tri.end()) == std::int32_t(s.walls.size() - 1));
-        CHECK(f.read_attribute<std::string>("boundaries", "names").find(s.walls[0].name) == 0);
-        CHECK(layout.boundary_triangles == tri.size());
-    }
-    CHECK(x.find("TopologyType=\"Triangle\"") != std::string::npos);
-    CHECK(x.find("snap_000120.h5:/boundaries/vertex") != std::string::npos);
-
-    SUBCASE("series over several snapshots, files in a sub-folder") {
-        fs::create_directories(dir.path / "frames");
-        std::vector<std::string> files;
-        std::vector<double> times;
-        for (int k = 0; k < 3; ++k) {
-            s.run(10);
-            files.push_back((dir.path / "frames" / fmt::format("f{}.h5", k)).string());
-            times.push_back(s.time);
-            io::write_snapshot(s, files.back());
-        }
-        const std::string series = dir.file("series.xdmf");
-        io::write_xdmf_series(files, times, series);
-        std::stringstream t;
-        t << std::ifstream(series).rdbuf();
-        const std::string xs = t.str();
-        CHECK(xs.find("CollectionType=\"Temporal\"") != std::string::npos);
-        for (int k = 0; k < 3; ++k) CHECK(xs.find(fmt::format("frames/f{}.h5:/particles/position", k)) != std::string::npos);
-        CHECK(xs.find(fmt::format("<Time Value=\"{}\"/>", times[2])) != std::string::npos);
-        CHECK_THROWS_AS(io::write_xdmf_series(files, {0.0}, series), input_error);
-        // Without times, the files' own times are used.
-        const std::string own = dir.file("own_times.xdmf");
-        io::write_xdmf_series(files, {}, own);
-        std::stringstream o;
-        o << std::ifstream(own).rdbuf();
-        CHECK(o.str().find(fmt::format("<Time Value=\"{}\"/>", times[1])) != std::string::npos);
-    }
-}
-
-TEST_CASE("time_series: append, reopen to append, refuse other columns, truncate on resume") {
-    temp_dir dir("series");
-    const std::string p = dir.file("energy.h5");
-    const std::vector<std::string> cols{"t", "E_kin", "E_el"};
-    {
-        io::time_series ts(p, cols, std::nullopt, /*buffer_rows=*/2);  // small buffer: exercise auto flush
-        for (int k = 1; k <= 5; ++k) ts.append({0.1 * k, 10.0 * k, -1.0 * k});
-        CHECK(ts.rows() == 5);
-        CHECK_THROWS_AS(ts.append({1.0, 2.0}), input_error);
-        CHECK(ts.column("E_kin") == std::vector<double>{10, 20, 30, 40, 50});
-    }
-    {
-        io::time_series ts(p, cols);
-        CHECK(ts.rows() == 5);
-        for (int k = 6; k <= 8; ++k) ts.append({0.1 * k, 10.0 * k, -1.0 * k});
-        ts.close();
-    }
-    {
-        auto f = io::hdf5_file::open(p);
-        CHECK(f.read<double>("E_el") == std::vector<double>{-1, -2, -3, -4, -5, -6, -7, -8});
-        CHECK(f.read_string_list_attribute("/", "columns") == cols);
-    }
-    SUBCASE("other columns are refused and the file kept") {
-        const std::string msg = message_of([&] { io::time_series ts(p, {"t", "E_kin"}); });
-        CHECK(msg.find(p) != std::string::npos);
-        CHECK(msg.find("E_el") != std::string::npos);
-        io::time_series ts(p, cols);
-        CHECK(ts.rows() == 8);
-    }
-    SUBCASE("resume from a checkpoint at t = 0.3 drops the later rows") {
-        {
-            io::time_series ts(p, cols, 0.3 + 1e-12);
-            CHECK(ts.rows() == 3);
-            ts.append({0.4, 40.5, -4.5});
-        }
-        io::time_series ts(p, cols);
-        CHECK(ts.column("t").size() == 4);
-        CHECK(ts.column("E_kin") == std::vector<double>{10, 20, 30, 40.5});
-        ts.truncate_after(0.0);
-        CHECK(ts.rows() == 0);
-    }
-    SUBCASE("a flush cut short by a crash: columns are cut to whole rows") {
-        {
-            auto f = io::hdf5_file::open(p, io::open_mode::read_write);
-            auto d = f.open_dataset("E_el");
-            const hsize_t shorter = 6;
-            REQUIRE(H5Dset_extent(d.get(), &shorter) >= 0);
-        }
-        io::time_series ts(p, cols);
-        CHECK(ts.rows() == 6);
-        CHECK(ts.column("t").size() == 6);
-        CHECK(ts.column("E_kin").size() == 6);
-    }
-    SUBCASE("a file that is not a time series is not touched") {
-        const std::string other = dir.file("other.h5");
-        std::ofstream(other) << "notes";
-        CHECK_THROWS_AS(io::time_series(other, cols), io_error);
-        std::stringstream t;
-        t << std::ifstream(other).rdbuf();
-        CHECK(t.str() == "notes");
-    }
-}
-
-TEST_CASE("digest: content digests are stable and see every change") {
-    CHECK(io::digest_of_text("contact.mu = 0.4\n") == io::digest_of_text("contact.mu = 0.4\n"));
-    CHECK(io::digest_of_text("contact.mu = 0.4\n") != io::digest_of_text("contact.mu = 0.40000000000000002\n"));
-    // XXH3-64 of the empty input plus terminator is a fixed value: a change
-    // of library or seed would change every stored checksum.
-    CHECK(io::digest().hex() == "xxh3-64:2d06800538d394c2");  // XXH3_64bits("") from the xxHash spec
-    temp_dir dir("digest");
-    frictional_scene s = dropped_scene();
-    s.run(20);
-    const std::string a = dir.file("a.h5"), b = dir.file("b.h5");
-    io::write_checkpoint(s, a, "t");
-    io::write_checkpoint(s, b, "t");
-    auto fa = io::hdf5_file::open(a), fb = io::hdf5_file::open(b);
-    CHECK(fa.read_attribute<std::string>("/", "checksum") == fb.read_attribute<std::string>("/", "checksum"));
-    frictional_scene t = configured_scene();
-    io::read_checkpoint(t, a, "t");
-    CHECK(io::state_digest(t) == io::state_digest(s));
-    t.run(1);
-    CHECK(io::state_digest(t) != io::state_digest(s));
-}
-
-TEST_CASE("write_text_atomic: whole file or the old one") {
-    temp_dir dir("text");
-    const std::string p = dir.file("summary.toml");
-    io::write_text_atomic(p, "a = 1\n");
-    CHECK(io::read_text_file(p) == "a = 1\n");
-    io::write_text_atomic(p, "a = 2\ncomplete = true\n");
-    CHECK(io::read_text_file(p) == "a = 2\ncomplete = true\n");
-    CHECK_FALSE(fs::exists(p + ".tmp"));
-    const std::string msg = message_of([&] { io::write_text_atomic(dir.file("missing/x.toml"), "x"); });
-    CHECK(msg.find("missing/x.toml") != std::string::npos);
-    CHECK(io::read_text_file(p) == "a = 2\ncomplete = true\n");
-}
-
-namespace {
-/// Volume enclosed by a closed mesh (divergence theorem): positive when every
-/// triangle is counter-clockwise seen from outside.
-double enclosed_volume(const io::triangle_mesh& m) {
-    double v = 0;
-    for (std::size_t t = 0; t < m.triangles(); ++t) {
-        const vec3& a = m.vertex[m.triangle[3 * t]];
-        const vec3& b = m.vertex[m.triangle[3 * t + 1]];
-        const vec3& c = m.vertex[m.triangle[3 * t + 2]];
-        v += a.dot(b.cross(c)) / 6;
-    }
-    return v;
-}
-double polygon_area(const std::vector<vec3>& p) {
-    vec3 a = vec3::Zero();
-    for (std::size_t k = 1; k + 1 < p.size(); ++k) a += (p[k] - p[0]).cross(p[k + 1] - p[0]) / 2;
-    return a.norm();
-}
-}  // namespace
-
-TEST_CASE("boundary mesh: boxes and cylinders enclose their volume outward; planes cut the domain box exactly") {
-    io::triangle_mesh box;
-    const mat3 rot = Eigen::AngleAxis<double>(0.7, vec3(1, 2, 3).normalized()).toRotationMatrix();
-    io::add_box(box, vec3(0.3, -0.2, 1.0), rot, vec3(0.5e-3, 7.5e-3, 7.5e-3), 4);
-    CHECK(box.triangles() == 12);
-    CHECK(enclosed_volume(box) == doctest::Approx(8 * 0.5e-3 * 7.5e-3 * 7.5e-3).epsilon(1e-9));
-    for (auto id : box.boundary) CHECK(id == 4);
-    io::triangle_mesh cyl;
-    io::add_cylinder(cyl, vec3(1, 1, 1), rot, 1e-3, 5e-3, 0, 24);
-    // a 24-gon prism: (N/2) r^2 sin(2 pi / N) x height
-    CHECK(enclosed_volume(cyl) == doctest::Approx(12 * 1e-6 * std::sin(2 * std::numbers::pi / 24) * 10e-3).epsilon(1e-9));
-    const vec3 lo(0, 0, 0), hi(1, 1, 1);
-    const auto square = io::plane_in_box(vec3(0, 0, 0.25), vec3::UnitZ(), lo, hi);
-    CHECK(square.size() == 4);
-    CHECK(polygon_area(square) == doctest::Approx(1.0));
-    const auto face = io::plane_in_box(lo, vec3::UnitX(), lo, hi);  // a wall on the box's own face
-    CHECK(face.size() == 4);
-    CHECK(polygon_area(face) == doctest::Approx(1.0));
-    // x + y + z = 1.5 cuts the unit cube in a regular hexagon of side sqrt(2)/2
-    const auto hexagon = io::plane_in_box(vec3(0.5, 0.5, 0.5), vec3(1, 1, 1).normalized(), lo, hi);
-    CHECK(hexagon.size() == 6);
-    CHECK(polygon_area(hexagon) == doctest::Approx(3 * std::sqrt(3.0) / 2 * 0.5));
-    CHECK(io::plane_in_box(vec3(0, 0, 2), vec3::UnitZ(), lo, hi).empty());
 }

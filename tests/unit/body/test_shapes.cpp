@@ -1,3 +1,4 @@
+// body/shapes.hpp: closest points, faces and signed distances of plates and cylinders.
 #include <doctest/doctest.h>
 #include <tellin/body/compound.hpp>
 #include <tellin/core/random.hpp>
@@ -64,22 +65,4 @@ TEST_CASE("cylinder: lateral, caps and rim") {
     CHECK(s.normal.isApprox(vec3(0.6, 0, 0.8)));
     s = c.closest(vec3(0.9e-3, 0, 0));  // inside
     CHECK(s.distance == doctest::Approx(-0.1e-3));
-}
-
-TEST_CASE("hinge motion: contact-point velocity is s_dot e_y + omega x r") {
-    using wing = part<plate, hinge_motion>;
-    compound_body<wing> b;
-    auto& w = std::get<0>(b.parts);
-    w.motion.pivot = vec3(5e-3, 0, 0);
-    w.motion.offset = vec3(0, 7.5e-3, 0);
-    w.motion.angle = [](real t) { return 0.1 * t; };
-    w.motion.rate = [](real) { return 0.1; };
-    b.s_dot = 0.02;
-    b.s = 1e-3;
-    b.update_pose(2.0);
-    const vec3 tip = w.origin + w.rotation * vec3(0, 7.5e-3, 0);
-    const vec3 expected = vec3(0, 0.02, 0) + vec3(0, 0, 0.1).cross(tip - vec3(5e-3, 1e-3, 0));
-    CHECK((w.velocity_at(tip) - expected).norm() < 1e-15);
-    CHECK((w.pivot - vec3(5e-3, 1e-3, 0)).norm() < 1e-15);
-    CHECK(w.rotation.isApprox(Eigen::AngleAxisd(0.2, vec3::UnitZ()).toRotationMatrix()));
 }

@@ -1,0 +1,175 @@
+// io/snapshot.hpp: particles and contacts in HDF5 with an XDMF sidecar.
+#include <doctest/doctest.h>
+#include <tellin/boundary/plane.hpp>
+#include <tellin/core/random.hpp>
+#include <tellin/io/checkpoint.hpp>
+#include <tellin/io/hdf5_file.hpp>
+#include <tellin/io/snapshot.hpp>
+#include <tellin/plugins/hertz_viscoelastic.hpp>
+#include <tellin/plugins/mindlin_coulomb.hpp>
+#include <tellin/scene/scene.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+using namespace tellin;
+namespace fs = std::filesystem;
+
+namespace {
+using frictional_scene = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
+
+/// A fresh folder per test case, removed at the end.
+struct temp_dir {
+    fs::path path;
+    explicit temp_dir(const std::string& name)
+        : path(fs::temp_directory_path() / ("tellin_io_" + name + "_" + std::to_string(::getpid()))) {
+        fs::remove_all(path);
+        fs::create_directories(path);
+    }
+    ~temp_dir() {
+        std::error_code ec;
+        fs::remove_all(path, ec);
+    }
+    [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
+};
+
+/// Walls, domain, time step and law parameters: everything a restarted run
+/// sets up again before reading the checkpoint.
+frictional_scene configured_scene(bool closed_top = false) {
+    frictional_scene s;
+    s.law = plugins::hertz_viscoelastic({1.0e6, 0.34, 1.63e-5, true});
+    s.friction_pp = plugins::mindlin_coulomb({0.4});
+    s.friction_pw = plugins::mindlin_coulomb({0.3});
+    s.config.dt = 1e-5;
+    s.config.skin = 0.1e-3;
+    s.config.characteristic_speed = 0.5;
+    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(10.2e-3, 10.2e-3, 20e-3)};
+    s.walls = boundary::box_container({vec3(0, 0, 0), vec3(9.2e-3, 9.2e-3, 15e-3)}, closed_top);
+    return s;
+}
+
+/// 8 x 8 x 5 polydisperse spheres on a 1.15 mm lattice just above the floor,
+/// thrown with random velocities: within a few tens of steps they collide
+/// with each other and with the floor and side walls (normal, friction and
+/// rolling all active, several list rebuilds with re-sorting).
+frictional_scene dropped_scene() {
+    frictional_scene s = configured_scene();
+    rng random(42);
+    const real h = 1.15e-3;
+    for (int k = 0; k < 5; ++k)
+        for (int j = 0; j < 8; ++j)
+            for (int i = 0; i < 8; ++i) {
+                const vec3 x(0.575e-3 + i * h, 0.575e-3 + j * h, 0.575e-3 + k * h);
+                const vec3 v(random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3), random.uniform(-0.4, 0.1));
+                s.particles.add(x, v, random.uniform(0.44e-3, 0.56e-3), 1050.0);
+            }
+    return s;
+}
+}  // namespace
+
+TEST_CASE("snapshot: HDF5 file with particles and contacts, XDMF sidecar by relative name") {
+    temp_dir dir("snap");
+    frictional_scene s = dropped_scene();
+    s.run(119);
+    // pair forces are kept only when asked: without them, a clear error and no file
+    const std::string h5 = dir.file("snap_000120.h5");
+    CHECK_FALSE(s.pair_forces_recorded());
+    std::string why;
+    try {
+        io::write_snapshot(s, h5);
+    } catch (const tellin::error& e) {
+        why = e.what();
+    }
+    CHECK(why.find("record_pair_forces") != std::string::npos);
+    CHECK_FALSE(fs::exists(h5));
+    s.config.record_pair_forces = true;
+    s.run(1);
+    CHECK(s.pair_forces_recorded());
+    io::write_snapshot(s, h5);
+    CHECK_FALSE(fs::exists(h5 + ".tmp"));
+    const std::string xdmf = dir.file("snap_000120.xdmf");
+    REQUIRE(fs::exists(xdmf));
+
+    const std::size_t n = s.particles.local_count();
+    std::size_t pairs = 0, boundary = 0;
+    s.for_each_pair_contact([&](auto...) { ++pairs; });
+    s.for_each_boundary_contact([&](auto...) { ++boundary; });
+    REQUIRE(pairs > 0);
+    REQUIRE(boundary > 0);
+    {
+        auto f = io::hdf5_file::open(h5);
+        CHECK(f.dims("particles/position") == std::vector<hsize_t>{n, 3});
+        CHECK(f.read<vec3>("particles/position") == s.particles.x);
+        CHECK(f.read<vec3>("particles/angular_velocity") == s.particles.rot.w);
+        CHECK(f.read<std::uint64_t>("particles/id") == s.particles.id);
+        CHECK(f.read<double>("particles/radius").size() == n);
+        CHECK(f.read_scalar<double>("time") == s.time);
+        CHECK(f.read_scalar<std::uint64_t>("step") == 120);
+        const auto id1 = f.read<std::uint64_t>("contacts/pair/id1");
+        CHECK(id1.size() == pairs);
+        CHECK(f.dims("contacts/pair/normal_force") == std::vector<hsize_t>{pairs, 3});
+        CHECK(f.dims("contacts/pair/tangential_force") == std::vector<hsize_t>{pairs, 3});
+        for (auto id : id1) CHECK(id < s.particles.next_id());
+        CHECK(f.read<std::int32_t>("contacts/boundary/boundary").size() == boundary);
+        CHECK(f.dims("contacts/boundary/force") == std::vector<hsize_t>{boundary, 3});
+    }
+    const auto layout = io::read_snapshot_layout(h5);
+    CHECK(layout.particles == n);
+    CHECK(layout.pair_contacts == pairs);
+    CHECK(layout.angular_velocity);
+
+    std::stringstream text;
+    text << std::ifstream(xdmf).rdbuf();
+    const std::string x = text.str();
+    CHECK(x.find("snap_000120.h5:/particles/position") != std::string::npos);
+    CHECK(x.find(dir.path.string()) == std::string::npos);  // relative, survives a move
+    CHECK(x.find("Polyvertex") != std::string::npos);
+    CHECK(x.find("Name=\"velocity\"") != std::string::npos);
+    CHECK(x.find("Name=\"radius\"") != std::string::npos);
+    CHECK(x.find("Name=\"normal_force\"") != std::string::npos);
+    CHECK(x.find("Name=\"tangential_force\"") != std::string::npos);
+    CHECK(x.find(fmt::format("NumberOfElements=\"{}\"", n)) != std::string::npos);
+    // the walls as a triangle mesh beside the particles, indexed as the boundary contacts
+    {
+        auto f = io::hdf5_file::open(h5);
+        const auto tri = f.read<std::int32_t>("boundaries/boundary");
+        CHECK(tri.size() == 2 * s.walls.size());  // each wall clipped to the domain: one quad
+        CHECK(*std::max_element(tri.begin(), tri.end()) == std::int32_t(s.walls.size() - 1));
+        CHECK(f.read_attribute<std::string>("boundaries", "names").find(s.walls[0].name) == 0);
+        CHECK(layout.boundary_triangles == tri.size());
+    }
+    CHECK(x.find("TopologyType=\"Triangle\"") != std::string::npos);
+    CHECK(x.find("snap_000120.h5:/boundaries/vertex") != std::string::npos);
+
+    SUBCASE("series over several snapshots, files in a sub-folder") {
+        fs::create_directories(dir.path / "frames");
+        std::vector<std::string> files;
+        std::vector<double> times;
+        for (int k = 0; k < 3; ++k) {
+            s.run(10);
+            files.push_back((dir.path / "frames" / fmt::format("f{}.h5", k)).string());
+            times.push_back(s.time);
+            io::write_snapshot(s, files.back());
+        }
+        const std::string series = dir.file("series.xdmf");
+        io::write_xdmf_series(files, times, series);
+        std::stringstream t;
+        t << std::ifstream(series).rdbuf();
+        const std::string xs = t.str();
+        CHECK(xs.find("CollectionType=\"Temporal\"") != std::string::npos);
+        for (int k = 0; k < 3; ++k) CHECK(xs.find(fmt::format("frames/f{}.h5:/particles/position", k)) != std::string::npos);
+        CHECK(xs.find(fmt::format("<Time Value=\"{}\"/>", times[2])) != std::string::npos);
+        CHECK_THROWS_AS(io::write_xdmf_series(files, {0.0}, series), input_error);
+        // Without times, the files' own times are used.
+        const std::string own = dir.file("own_times.xdmf");
+        io::write_xdmf_series(files, {}, own);
+        std::stringstream o;
+        o << std::ifstream(own).rdbuf();
+        CHECK(o.str().find(fmt::format("<Time Value=\"{}\"/>", times[1])) != std::string::npos);
+    }
+}
