@@ -175,3 +175,30 @@ TEST_CASE("energy budget closes for a frictional bed settling in a box, and with
         else CHECK(e.prescribed_work == 0);
     }
 }
+
+TEST_CASE("a fixed sphere holds its place; a sphere resting on it sits at the Hertz overlap, also with friction") {
+    // Sphere-sphere Hertz contact of equal radii: R_eff = r / 2, so
+    // m g = (2/3) E* sqrt(r / 2) xi^(3/2). The fixed sphere floats in space
+    // under gravity: only its zero inverse mass keeps it there.
+    const real r = 0.5e-3, m = test::sphere_mass(r);
+    const real es = 1e6 / (1 - 0.34 * 0.34);
+    const real expected = std::pow(1.5 * m * 9.81 / (es * std::sqrt(r / 2)), 2.0 / 3.0);
+    auto settle = [&](auto s) {
+        s.config.domain = test::big_domain();
+        const vec3 anchor(1e-4, -2e-4, 0);
+        s.particles.add(anchor, vec3::Zero(), r, test::rho);
+        s.particles.fix(0);
+        s.particles.add(anchor + vec3(0, 0, 2 * r), vec3::Zero(), r, test::rho);
+        s.config.dt = 1e-6;
+        s.run(60000);
+        CHECK(s.particles.fixed(0));
+        CHECK_FALSE(s.particles.fixed(1));
+        CHECK(s.particles.x[0] == anchor);  // not a bit moved
+        CHECK(s.particles.v[0] == vec3::Zero());
+        const real got = 2 * r - (s.particles.x[1] - s.particles.x[0]).norm();
+        CHECK(got == doctest::Approx(expected).epsilon(1e-6));
+        CHECK(std::isfinite(s.kinetic_energy()));
+    };
+    settle(scene<contact_model<plugins::hertz_viscoelastic>>{});
+    settle(scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>{});
+}

@@ -273,25 +273,31 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
     detail::atomic_output out(h5_path);
     {
         hdf5_file f = hdf5_file::create_in_memory(out.temp_path());
+        // every dataset carries its SI unit ("1": a count or an index), docs/guide/output.md
+        auto put = [&f](const std::string& path, const char* units, const auto& data) {
+            f.write(path, data);
+            f.write_attribute(path, "units", std::string(units));
+        };
         f.write_attribute("/", "format", std::string(snapshot_format_name));
         f.write_attribute("/", "format_version", snapshot_format_version);
         f.write_scalar("time", double(s.time));
         f.write_scalar("step", std::uint64_t(s.step_count));
-        f.write("particles/position", owned(P.x));
-        f.write("particles/velocity", owned(P.v));
-        if constexpr (Scene::has_rotation) f.write("particles/angular_velocity", owned(P.rot.w));
-        f.write("particles/radius", owned(P.radius));
-        f.write("particles/id", owned(P.id));
-        f.write("particles/vertex", detail::vertex_list(n));
-        f.write("contacts/pair/id1", id1);
-        f.write("contacts/pair/id2", id2);
-        f.write("contacts/pair/point", point);
-        f.write("contacts/pair/normal_force", fn);
-        f.write("contacts/pair/tangential_force", ft);
-        f.write("contacts/pair/vertex", detail::vertex_list(id1.size()));
-        f.write("contacts/boundary/particle_id", b_particle);
-        f.write("contacts/boundary/boundary", b_index);
-        f.write("contacts/boundary/force", b_force);
+        f.write_attribute("time", "units", std::string("s"));
+        put("particles/position", "m", owned(P.x));
+        put("particles/velocity", "m/s", owned(P.v));
+        if constexpr (Scene::has_rotation) put("particles/angular_velocity", "rad/s", owned(P.rot.w));
+        put("particles/radius", "m", owned(P.radius));
+        put("particles/id", "1", owned(P.id));
+        put("particles/vertex", "1", detail::vertex_list(n));
+        put("contacts/pair/id1", "1", id1);
+        put("contacts/pair/id2", "1", id2);
+        put("contacts/pair/point", "m", point);
+        put("contacts/pair/normal_force", "N", fn);
+        put("contacts/pair/tangential_force", "N", ft);
+        put("contacts/pair/vertex", "1", detail::vertex_list(id1.size()));
+        put("contacts/boundary/particle_id", "1", b_particle);
+        put("contacts/boundary/boundary", "1", b_index);
+        put("contacts/boundary/force", "N", b_force);
         // rigid bodies' pose: the frame origin and the free coordinate along its axis
         std::vector<vec3> body_origin;
         std::vector<double> body_s, body_s_dot;
@@ -307,14 +313,14 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
              ...);
         }, s.bodies);
         if (!body_s.empty()) {
-            f.write("bodies/frame_origin", body_origin);
-            f.write("bodies/s", body_s);
-            f.write("bodies/s_dot", body_s_dot);
+            put("bodies/frame_origin", "m", body_origin);
+            put("bodies/s", "m", body_s);
+            put("bodies/s_dot", "m/s", body_s_dot);
         }
         if (mesh.triangles() > 0) {
-            f.write("boundaries/vertex", mesh.vertex);
-            f.write("boundaries/triangle", mesh.triangle);
-            f.write("boundaries/boundary", mesh.boundary);
+            put("boundaries/vertex", "m", mesh.vertex);
+            put("boundaries/triangle", "1", mesh.triangle);
+            put("boundaries/boundary", "1", mesh.boundary);
             std::string names;
             for (const auto& n : mesh.names) names += (names.empty() ? "" : ",") + n;
             f.write_attribute("boundaries", "names", names);

@@ -98,6 +98,20 @@ public:
         return n_local_++;
     }
 
+    /// Hold particle i where it is: contacts and the field no longer move or
+    /// turn it (zero inverse mass and inertia, zero velocity), while it still
+    /// pushes on its neighbours, its own mass in their effective mass. A rough
+    /// floor of glued grains is the use (examples/column_collapse).
+    void fix(std::size_t i) {
+        v[i].setZero();
+        inv_mass[i] = 0;
+        if constexpr (Rotation) {
+            rot.w[i].setZero();
+            rot.inv_inertia[i] = 0;
+        }
+    }
+    [[nodiscard]] bool fixed(std::size_t i) const { return inv_mass[i] == 0; }
+
     /// Remove owned particles for which pred(i) is true, keeping the order
     /// of the others (order matters for reproducibility). Returns the count.
     template <class Pred>

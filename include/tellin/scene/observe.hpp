@@ -20,8 +20,9 @@ public:
         real e = 0;
         for (std::size_t i = 0; i < s.particles.local_count(); ++i) {
             e += real(0.5) * s.particles.mass[i] * s.particles.v[i].squaredNorm();
-            if constexpr (Scene::has_rotation)
-                e += real(0.5) * s.particles.rot.w[i].squaredNorm() / s.particles.rot.inv_inertia[i];
+            if constexpr (Scene::has_rotation)  // a fixed particle (zero inverse inertia) does not turn
+                if (s.particles.rot.inv_inertia[i] > 0)
+                    e += real(0.5) * s.particles.rot.w[i].squaredNorm() / s.particles.rot.inv_inertia[i];
         }
         return e;
     }

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <unistd.h>
@@ -117,6 +118,16 @@ TEST_CASE("snapshot: HDF5 file with particles and contacts, XDMF sidecar by rela
         for (auto id : id1) CHECK(id < s.particles.next_id());
         CHECK(f.read<std::int32_t>("contacts/boundary/boundary").size() == boundary);
         CHECK(f.dims("contacts/boundary/force") == std::vector<hsize_t>{boundary, 3});
+        // every dataset names its unit (docs/guide/output.md)
+        const std::vector<std::pair<const char*, const char*>> units{
+            {"time", "s"}, {"particles/position", "m"}, {"particles/velocity", "m/s"},
+            {"particles/angular_velocity", "rad/s"}, {"particles/radius", "m"}, {"particles/id", "1"},
+            {"contacts/pair/point", "m"}, {"contacts/pair/normal_force", "N"}, {"contacts/pair/tangential_force", "N"},
+            {"contacts/boundary/force", "N"}, {"boundaries/vertex", "m"}};
+        for (const auto& [path, unit] : units) {
+            CAPTURE(path);
+            CHECK(f.read_attribute<std::string>(path, "units") == unit);
+        }
     }
     const auto layout = io::read_snapshot_layout(h5);
     CHECK(layout.particles == n);
