@@ -92,6 +92,19 @@ foreach(level RANGE 2)
   message(STATUS "tellin: ${n} headers alone against tellin::${component}")
 endforeach()
 
+# include/ and plugins/ keep the repository's .clang-format (clang-format 14,
+# Debian 12's; other versions format differently, so they skip the check).
+find_program(TELLIN_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(TELLIN_CLANG_FORMAT)
+  execute_process(COMMAND ${TELLIN_CLANG_FORMAT} --version OUTPUT_VARIABLE _cf_version)
+  if(_cf_version MATCHES "version 14\\.")
+    file(GLOB_RECURSE _formatted ${PROJECT_SOURCE_DIR}/include/*.hpp ${PROJECT_SOURCE_DIR}/plugins/*.hpp)
+    add_test(NAME format_check COMMAND ${TELLIN_CLANG_FORMAT} --dry-run --Werror ${_formatted})
+  else()
+    message(STATUS "tellin: ${TELLIN_CLANG_FORMAT} is not version 14; format_check skipped")
+  endif()
+endif()
+
 # The installed package works from a consumer project, via find_package and
 # via add_subdirectory (fmt's habit).
 add_test(NAME package_consumer

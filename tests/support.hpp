@@ -1,17 +1,35 @@
 #pragma once
-// Shared helpers for the tests: small scenes with known answers.
+// Shared helpers for the tests: constants, free space, impact tracking.
+// It does not include the scene (a test that builds one includes
+// tellin/scene/scene.hpp itself, or winged_bed.hpp), so that the tests of
+// laws, shapes and files compile without it.
+#include <tellin/core/types.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/linear_spring_dashpot.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
-#include <tellin/scene/scene.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <exception>
+#include <functional>
 #include <numbers>
+#include <string>
 
 namespace tellin::test {
 
 inline constexpr real pi = std::numbers::pi;
 inline constexpr real rho = 1050.0;
+
+/// The message of the exception f throws ("" if none).
+inline std::string message_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const std::exception& e) {
+        return e.what();
+    }
+    return "";
+}
 
 inline real sphere_mass(real r) { return rho * 4.0 / 3.0 * pi * r * r * r; }
 

@@ -11,6 +11,7 @@
 #include <tellin/analysis/zones.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/io/time_series.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include <filesystem>
 #include <numbers>

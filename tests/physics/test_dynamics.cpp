@@ -1,6 +1,7 @@
 // Many-step dynamics against conservation laws and analytic equilibria.
 #include <doctest/doctest.h>
 #include <tellin/particles/insertion.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include "support.hpp"
 

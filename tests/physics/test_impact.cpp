@@ -2,8 +2,8 @@
 // (elastic) and an ODE integration written here with a different method
 // (5th-order Runge-Kutta-Fehlberg weights) for the viscoelastic law.
 #include <doctest/doctest.h>
-
 #include <tellin/contact/restitution.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include "support.hpp"
 

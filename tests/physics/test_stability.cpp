@@ -3,6 +3,7 @@
 // refused, and extreme speeds and overlaps stay bounded.
 #include <doctest/doctest.h>
 #include <tellin/particles/insertion.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include "support.hpp"
 

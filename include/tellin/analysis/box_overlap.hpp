@@ -27,7 +27,8 @@ struct oriented_box {
     [[nodiscard]] std::array<vec3, 8> corners() const {
         std::array<vec3, 8> c;
         for (int k = 0; k < 8; ++k)
-            c[k] = centre + axes * vec3((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(), (k & 4 ? 1 : -1) * half.z());
+            c[k] = centre +
+                   axes * vec3((k & 1 ? 1 : -1) * half.x(), (k & 2 ? 1 : -1) * half.y(), (k & 4 ? 1 : -1) * half.z());
         return c;
     }
 };

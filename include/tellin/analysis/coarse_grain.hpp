@@ -99,10 +99,10 @@ struct grid {
 struct coarse_fields {
     analysis::grid grid;
     std::size_t frames = 0;
-    std::vector<real> phi;          // packing fraction, mean over frames
-    std::vector<vec3> velocity;     // volume-weighted, lab frame; 0 where not valid
+    std::vector<real> phi;            // packing fraction, mean over frames
+    std::vector<vec3> velocity;       // volume-weighted, lab frame; 0 where not valid
     std::vector<std::uint8_t> valid;  // 1 where the bin holds solid (and phi >= min_phi)
-    std::vector<real> gamma_dot;    // sqrt(2 D':D'), 1/s; 0 where not valid
+    std::vector<real> gamma_dot;      // sqrt(2 D':D'), 1/s; 0 where not valid
 };
 
 /// Symmetric part of a velocity gradient, its deviator, the invariants.
@@ -139,9 +139,12 @@ inline std::vector<mat3> strain_rate_tensors(const grid& g, const std::vector<ve
                     const bool lo = ijk[a] > 0 && ok(b - stride[a]);
                     const bool hi = ijk[a] + 1 < g.n[a] && ok(b + stride[a]);
                     vec3 d = vec3::Zero();
-                    if (lo && hi) d = (u[b + stride[a]] - u[b - stride[a]]) / (2 * g.bin[a]);
-                    else if (hi) d = (u[b + stride[a]] - u[b]) / g.bin[a];
-                    else if (lo) d = (u[b] - u[b - stride[a]]) / g.bin[a];
+                    if (lo && hi)
+                        d = (u[b + stride[a]] - u[b - stride[a]]) / (2 * g.bin[a]);
+                    else if (hi)
+                        d = (u[b + stride[a]] - u[b]) / g.bin[a];
+                    else if (lo)
+                        d = (u[b] - u[b - stride[a]]) / g.bin[a];
                     G.col(a) = d;
                 }
                 D[b] = (G + G.transpose()) / 2;

@@ -37,10 +37,10 @@ inline constexpr const char* fields_format_name = "tellin-fields";
 struct field_slice {
     int axis = 2;
     index_t layer = 0;
-    real coordinate = 0;               // centre of the layer along `axis`
+    real coordinate = 0;                // centre of the layer along `axis`
     std::array<int, 2> in_plane{0, 1};  // axes u, w
     index_t nu = 0, nw = 0;
-    std::vector<real> u, w;            // bin-centre coordinates along u (nu) and w (nw)
+    std::vector<real> u, w;  // bin-centre coordinates along u (nu) and w (nw)
     std::vector<real> phi, gamma_dot;
     std::vector<vec3> velocity;
     std::vector<std::uint8_t> valid;
@@ -52,8 +52,9 @@ inline field_slice slice(const coarse_fields& f, int axis, real c) {
     const grid& g = f.grid;
     if (axis < 0 || axis > 2) fail("slice: axis {} is not 0, 1 or 2", axis);
     const index_t l = g.layer(axis, c);
-    if (l < 0) fail("slice: coordinate {} along axis {} is outside the grid [{}, {}]", c, axis, g.origin[axis],
-                    g.origin[axis] + g.n[axis] * g.bin[axis]);
+    if (l < 0)
+        fail("slice: coordinate {} along axis {} is outside the grid [{}, {}]", c, axis, g.origin[axis],
+             g.origin[axis] + g.n[axis] * g.bin[axis]);
     field_slice s;
     s.axis = axis;
     s.layer = l;
@@ -110,9 +111,8 @@ void write_block(io::hdf5_file& f, const std::string& name, const std::vector<hs
         f.fail(fmt::format("cannot write dataset '{}'", name));
 }
 
-inline std::string cell_attribute(const std::string& ind, const std::string& h5, const char* name,
-                                  const char* dataset, const std::array<index_t, 3>& n, bool vector, const char* type,
-                                  int precision) {
+inline std::string cell_attribute(const std::string& ind, const std::string& h5, const char* name, const char* dataset,
+                                  const std::array<index_t, 3>& n, bool vector, const char* type, int precision) {
     const std::string dims = fmt::format("{} {} {}{}", n[2], n[1], n[0], vector ? " 3" : "");
     return fmt::format(
         "{0}<Attribute Name=\"{1}\" AttributeType=\"{2}\" Center=\"Cell\">\n"
@@ -177,8 +177,8 @@ inline void write_fields(const coarse_fields& f, const std::string& h5_path, con
 
     const std::string xdmf_path = io::xdmf_sidecar_path(h5_path);
     const std::string h5 = io::detail::relative_to_file(h5_path, xdmf_path);
-    io::detail::write_text_atomically(xdmf_path,
-                                      io::detail::xdmf_document(detail::fields_grid_xml("    ", h5, origin, g.bin, g.n, time)));
+    io::detail::write_text_atomically(
+        xdmf_path, io::detail::xdmf_document(detail::fields_grid_xml("    ", h5, origin, g.bin, g.n, time)));
 }
 
 /// Read a fields file written by write_fields back: the grid (placed where
@@ -201,7 +201,8 @@ inline coarse_fields read_fields(const std::string& h5_path, double* time = null
     auto block = [&](const char* name, hid_t type, void* out, std::vector<hsize_t> want) {
         if (h.dims(name) != want) h.fail(fmt::format("'{}' does not have the grid's shape", name));
         auto d = h.open_dataset(name);
-        if (H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0) h.fail(fmt::format("cannot read '{}'", name));
+        if (H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)
+            h.fail(fmt::format("cannot read '{}'", name));
     };
     const std::vector<hsize_t> dims{hsize_t(n[2]), hsize_t(n[1]), hsize_t(n[0])};
     f.phi.resize(cells);
@@ -226,8 +227,8 @@ inline void write_fields_series(const std::vector<std::string>& h5_files, const 
     for (std::size_t k = 0; k < h5_files.size(); ++k) {
         const io::hdf5_file h = io::hdf5_file::open(h5_files[k]);
         if (!h.has_attribute("/", "format") || h.read_attribute<std::string>("/", "format") != fields_format_name)
-            throw io_error(fmt::format("'{}' is not a tellin fields file (no format = '{}')", h5_files[k],
-                                       fields_format_name));
+            throw io_error(
+                fmt::format("'{}' is not a tellin fields file (no format = '{}')", h5_files[k], fields_format_name));
         const auto o = h.read<double>("grid/origin"), b = h.read<double>("grid/bin");
         const auto n = h.read<std::int32_t>("grid/counts");
         if (o.size() != 3 || b.size() != 3 || n.size() != 3) h.fail("grid/origin, bin, counts must have 3 entries");
@@ -235,10 +236,10 @@ inline void write_fields_series(const std::vector<std::string>& h5_files, const 
         grids += detail::fields_grid_xml("      ", io::detail::relative_to_file(h5_files[k], xdmf_path),
                                          vec3(o[0], o[1], o[2]), vec3(b[0], b[1], b[2]), {n[0], n[1], n[2]}, t);
     }
-    io::detail::write_text_atomically(
-        xdmf_path, io::detail::xdmf_document("    <Grid Name=\"fields\" GridType=\"Collection\" "
-                                             "CollectionType=\"Temporal\">\n" +
-                                             grids + "    </Grid>\n"));
+    io::detail::write_text_atomically(xdmf_path,
+                                      io::detail::xdmf_document("    <Grid Name=\"fields\" GridType=\"Collection\" "
+                                                                "CollectionType=\"Temporal\">\n" +
+                                                                grids + "    </Grid>\n"));
 }
 
 }  // namespace tellin::analysis

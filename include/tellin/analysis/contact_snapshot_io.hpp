@@ -27,7 +27,9 @@ inline contact_snapshot read_contacts(const std::string& path) {
     for (std::size_t k = 0; k < ids.size(); ++k) row.emplace(ids[k], k);
     auto index = [&](particle_id id) {
         const auto it = row.find(id);
-        if (it == row.end()) throw io_error("'" + path + "': contact names particle id " + std::to_string(id) + ", not in /particles/id");
+        if (it == row.end())
+            throw io_error("'" + path + "': contact names particle id " + std::to_string(id) +
+                           ", not in /particles/id");
         return it->second;
     };
     const auto id1 = f.read<particle_id>("contacts/pair/id1");
@@ -35,7 +37,8 @@ inline contact_snapshot read_contacts(const std::string& path) {
     const auto pt = f.read<vec3>("contacts/pair/point");
     const auto fn = f.read<vec3>("contacts/pair/normal_force");
     const auto ft = f.read<vec3>("contacts/pair/tangential_force");
-    for (std::size_t k = 0; k < id1.size(); ++k) c.add_pair(index(id1[k]), index(id2[k]), pt[k], (fn[k] + ft[k]).norm());
+    for (std::size_t k = 0; k < id1.size(); ++k)
+        c.add_pair(index(id1[k]), index(id2[k]), pt[k], (fn[k] + ft[k]).norm());
     const auto bp = f.read<particle_id>("contacts/boundary/particle_id");
     const auto bi = f.read<index_t>("contacts/boundary/boundary");
     for (std::size_t k = 0; k < bp.size(); ++k) {

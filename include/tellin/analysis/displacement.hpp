@@ -54,7 +54,8 @@ inline displacement_result displacements(const particle_frame& first, const part
     displacement_result d;
     d.factor = factor;
     for (std::size_t i = 0; i < first.size(); ++i) {
-        const auto it = std::lower_bound(by_id.begin(), by_id.end(), std::pair<particle_id, std::size_t>{first.id[i], 0});
+        const auto it =
+            std::lower_bound(by_id.begin(), by_id.end(), std::pair<particle_id, std::size_t>{first.id[i], 0});
         if (it == by_id.end() || it->first != first.id[i]) {
             ++d.only_in_first;
             continue;

@@ -30,8 +30,8 @@ using face_fy = std::array<double, 4>;  // indexed by face_kind (N)
 /// origin's x (0 for the scallop scenes).
 template <class Part>
 face_fy wing_face_fy(const Part& p, double centre_x = 0) {
-    const double nx = p.rotation.col(0).x();         // +x face normal, x component
-    const double side = p.origin.x() - centre_x;      // wing centre relative to the body
+    const double nx = p.rotation.col(0).x();      // +x face normal, x component
+    const double side = p.origin.x() - centre_x;  // wing centre relative to the body
     const bool plus_x_outer = nx * (side != 0 ? side : 1.0) > 0;
     const auto& f = p.faces;
     return {f[plus_x_outer ? 1 : 0].force.y(), f[plus_x_outer ? 0 : 1].force.y(), f[3].force.y(), f[2].force.y()};
@@ -68,7 +68,8 @@ inline face_force_profile face_forces_from_series(const series_columns& s, const
         for (std::size_t k = 0; k < 4; ++k) col[k] = &s["Fy_" + wings[w] + "_" + face_kind_names[k]];
         for (std::size_t r = 0; r < t.size(); ++r) {
             if (t[r] < t_from) continue;
-            prof.add(w, th[r] * std::numbers::pi / 180, op[r] > 0.5, {(*col[0])[r], (*col[1])[r], (*col[2])[r], (*col[3])[r]});
+            prof.add(w, th[r] * std::numbers::pi / 180, op[r] > 0.5,
+                     {(*col[0])[r], (*col[1])[r], (*col[2])[r], (*col[3])[r]});
         }
     }
     return prof;

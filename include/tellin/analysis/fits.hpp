@@ -25,7 +25,8 @@ struct origin_fit {
 };
 
 inline origin_fit fit_through_origin(const std::vector<double>& x, const std::vector<double>& y) {
-    if (x.size() != y.size() || x.size() < 2) fail("fit_through_origin: need >= 2 points of (x, y), got {} and {}", x.size(), y.size());
+    if (x.size() != y.size() || x.size() < 2)
+        fail("fit_through_origin: need >= 2 points of (x, y), got {} and {}", x.size(), y.size());
     double sxx = 0, sxy = 0, syy = 0;
     for (std::size_t i = 0; i < x.size(); ++i) {
         sxx += x[i] * x[i];
@@ -53,18 +54,20 @@ struct master_fit {
 /// Fit beta, n of dy/L = alpha dN_c - beta (T_c/T)^n with alpha fixed.
 /// x = dN_c, u = T_c/T (> 0), y = dy/L.
 /// start = (beta0, n0); NaN (default): the log-linear fit of the positive g.
-inline master_fit fit_master_curve(const std::vector<double>& x, const std::vector<double>& u, const std::vector<double>& y,
-                                   double alpha, int max_iterations = 200,
+inline master_fit fit_master_curve(const std::vector<double>& x, const std::vector<double>& u,
+                                   const std::vector<double>& y, double alpha, int max_iterations = 200,
                                    Eigen::Vector2d start = Eigen::Vector2d::Constant(std::nan(""))) {
     const std::size_t m = y.size();
-    if (x.size() != m || u.size() != m || m < 3) fail("fit_master_curve: need >= 3 points with x, u, y of the same length");
+    if (x.size() != m || u.size() != m || m < 3)
+        fail("fit_master_curve: need >= 3 points with x, u, y of the same length");
     for (double v : u)
         if (!(v > 0)) fail("fit_master_curve: T_c/T = {} must be > 0", v);
     // g_i = alpha x_i - y_i = beta u_i^n; start from the log-linear fit of the positive g
     Eigen::VectorXd g(m);
     for (std::size_t i = 0; i < m; ++i) g[i] = alpha * x[i] - y[i];
     Eigen::Vector2d p(0.1, 0.5);
-    if (std::isfinite(start[0]) && std::isfinite(start[1])) p = start;
+    if (std::isfinite(start[0]) && std::isfinite(start[1]))
+        p = start;
     else {
         double sl = 0, sg = 0, sll = 0, slg = 0, k = 0;
         for (std::size_t i = 0; i < m; ++i)

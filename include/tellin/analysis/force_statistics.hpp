@@ -53,17 +53,18 @@ inline double mean_threshold(const std::vector<double>& f, double k) { return k 
 /// A distribution on logarithmic bins: edges[b] .. edges[b+1] (geometric),
 /// centre = geometric mean of the edges.
 struct log_histogram {
-    std::vector<double> edges;    // bins + 1 values
-    std::vector<double> centre;   // bins
-    std::vector<double> density;  // P(F): count / (N width), integrates to the fraction inside the range
-    std::vector<double> survival; // S(edges[b]) = P(X >= edges[b]), at every edge
+    std::vector<double> edges;     // bins + 1 values
+    std::vector<double> centre;    // bins
+    std::vector<double> density;   // P(F): count / (N width), integrates to the fraction inside the range
+    std::vector<double> survival;  // S(edges[b]) = P(X >= edges[b]), at every edge
     std::size_t samples = 0, below = 0, above = 0;  // outside [edges.front(), edges.back())
 };
 
 /// P(F) and S(F) of the values f on `bins` geometric bins over [lo, hi).
 /// Values outside the range are counted in below/above and still enter S.
 inline log_histogram log_distribution(const std::vector<double>& f, double lo, double hi, std::size_t bins) {
-    if (!(lo > 0 && hi > lo && bins > 0)) fail("log_distribution: need 0 < lo < hi and bins > 0 (got {}, {}, {})", lo, hi, bins);
+    if (!(lo > 0 && hi > lo && bins > 0))
+        fail("log_distribution: need 0 < lo < hi and bins > 0 (got {}, {}, {})", lo, hi, bins);
     log_histogram h;
     h.samples = f.size();
     const double r = std::log(hi / lo);
@@ -71,13 +72,21 @@ inline log_histogram log_distribution(const std::vector<double>& f, double lo, d
     h.edges.back() = hi;
     std::vector<std::size_t> count(bins, 0);
     for (double v : f) {
-        if (!(v >= lo)) { ++h.below; continue; }
-        if (v >= hi) { ++h.above; continue; }
+        if (!(v >= lo)) {
+            ++h.below;
+            continue;
+        }
+        if (v >= hi) {
+            ++h.above;
+            continue;
+        }
         auto b = std::size_t(std::floor(std::log(v / lo) / r * double(bins)));
         b = std::min(b, bins - 1);
         // round-off at an edge: keep the bin consistent with the stored edges
-        if (v < h.edges[b]) --b;
-        else if (b + 1 < bins && v >= h.edges[b + 1]) ++b;
+        if (v < h.edges[b])
+            --b;
+        else if (b + 1 < bins && v >= h.edges[b + 1])
+            ++b;
         ++count[b];
     }
     const double n = std::max<double>(1, double(f.size()));

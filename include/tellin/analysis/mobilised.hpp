@@ -20,10 +20,10 @@ namespace tellin::analysis {
 inline constexpr real default_mobilised_factor = 0.33;
 
 struct mobilised_result {
-    real threshold = 0;      // speed (m/s)
-    std::size_t count = 0;   // particles faster than it
-    real mass = 0;           // M_mob (kg)
-    real momentum = 0;       // P_mob = sum m |v| (kg m/s)
+    real threshold = 0;     // speed (m/s)
+    std::size_t count = 0;  // particles faster than it
+    real mass = 0;          // M_mob (kg)
+    real momentum = 0;      // P_mob = sum m |v| (kg m/s)
 };
 
 /// Particles with |v| > threshold_speed (strictly).

@@ -24,9 +24,10 @@ inline particle_frame read_particle_frame(const std::string& h5_path) {
     h.read("particles/radius", f.radius);
     h.read("particles/id", f.id);
     if (f.velocity.size() != f.size() || f.radius.size() != f.size() || f.id.size() != f.size())
-        throw io_error(fmt::format("'{}': particle arrays of different lengths ({} positions, {} velocities, {} "
-                                   "radii, {} ids)",
-                                   h5_path, f.size(), f.velocity.size(), f.radius.size(), f.id.size()));
+        throw io_error(
+            fmt::format("'{}': particle arrays of different lengths ({} positions, {} velocities, {} "
+                        "radii, {} ids)",
+                        h5_path, f.size(), f.velocity.size(), f.radius.size(), f.id.size()));
     return f;
 }
 

@@ -26,21 +26,23 @@ struct stroke_event {
 /// strokes of cycles [first_cycle, first_cycle + cycles), sorted by time.
 /// theta_o is reached at the end of the opening stroke (listed as opening),
 /// theta_c at the start of the opening stroke (t = k T).
-inline std::vector<stroke_event> angle_schedule(double theta_c, double theta_o, double period, int first_cycle, int cycles,
-                                                const std::vector<double>& angles) {
+inline std::vector<stroke_event> angle_schedule(double theta_c, double theta_o, double period, int first_cycle,
+                                                int cycles, const std::vector<double>& angles) {
     if (!(theta_o > theta_c && period > 0)) fail("angle_schedule: need theta_o > theta_c and T > 0");
     const double omega = 2 * (theta_o - theta_c) / period;
     std::vector<stroke_event> ev;
     for (int k = first_cycle; k < first_cycle + cycles; ++k)
         for (double a : angles) {
-            if (a < theta_c - 1e-12 || a > theta_o + 1e-12) fail("angle_schedule: {} rad outside [theta_c, theta_o]", a);
+            if (a < theta_c - 1e-12 || a > theta_o + 1e-12)
+                fail("angle_schedule: {} rad outside [theta_c, theta_o]", a);
             const double t0 = k * period;
             ev.push_back({t0 + (a - theta_c) / omega, a, true, k});
             // closing passes a on the way back; theta_o itself only once, theta_c at the cycle's end
             if (a < theta_o - 1e-12) ev.push_back({t0 + period / 2 + (theta_o - a) / omega, a, false, k});
         }
     // stable: at t = (k + 1) T the end of closing of cycle k comes before the start of cycle k + 1
-    std::stable_sort(ev.begin(), ev.end(), [](const stroke_event& a, const stroke_event& b) { return a.time < b.time; });
+    std::stable_sort(ev.begin(), ev.end(),
+                     [](const stroke_event& a, const stroke_event& b) { return a.time < b.time; });
     return ev;
 }
 
@@ -74,7 +76,9 @@ public:
     }
 
 private:
-    [[nodiscard]] std::size_t index(std::size_t b, bool opening) const { return (opening ? 0 : bins_) + std::min(b, bins_ - 1); }
+    [[nodiscard]] std::size_t index(std::size_t b, bool opening) const {
+        return (opening ? 0 : bins_) + std::min(b, bins_ - 1);
+    }
     [[nodiscard]] std::size_t slot(double theta, bool opening) const {
         const double u = (theta - lo_) / (hi_ - lo_) * double(bins_);
         const auto b = std::size_t(std::clamp(std::floor(u), 0.0, double(bins_ - 1)));  // theta_o falls in the last bin

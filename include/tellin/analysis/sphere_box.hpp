@@ -105,8 +105,10 @@ struct folded_axis {
                 ++f.pieces;
             }
         };
-        if (lo >= 0) add(lo, hi);
-        else if (hi <= 0) add(-hi, -lo);
+        if (lo >= 0)
+            add(lo, hi);
+        else if (hi <= 0)
+            add(-hi, -lo);
         else {
             add(0, -lo);
             add(0, hi);
@@ -114,9 +116,7 @@ struct folded_axis {
         return f;
     }
     /// True if the interval covers the whole ball along this axis.
-    [[nodiscard]] bool full() const {
-        return pieces == 2 && lo[0] == 0 && lo[1] == 0 && hi[0] == 1 && hi[1] == 1;
-    }
+    [[nodiscard]] bool full() const { return pieces == 2 && lo[0] == 0 && lo[1] == 0 && hi[0] == 1 && hi[1] == 1; }
 };
 
 /// Volume of the unit ball inside the box given by three folded axes.

@@ -50,8 +50,8 @@ region_of_interest roi_around(const Body& body, const vec3& size = vec3(55e-3, 4
 }
 
 struct strong_count {
-    std::size_t strong = 0;  // N_c
-    std::size_t total = 0;   // N_ROI
+    std::size_t strong = 0;                                                                         // N_c
+    std::size_t total = 0;                                                                          // N_ROI
     [[nodiscard]] double fraction() const { return total ? double(strong) / double(total) : 0.0; }  // N_c / N_ROI
 };
 
@@ -93,7 +93,8 @@ inline strong_difference delta_strong(const strong_count& closed, const strong_c
 }
 
 /// Cycle average of eq. (3.1): closed[k], open[k] of cycle k (same length).
-inline strong_difference mean_delta_strong(const std::vector<strong_count>& closed, const std::vector<strong_count>& open) {
+inline strong_difference mean_delta_strong(const std::vector<strong_count>& closed,
+                                           const std::vector<strong_count>& open) {
     if (closed.size() != open.size() || closed.empty())
         fail("mean_delta_strong: {} closed and {} open states (need the same, > 0)", closed.size(), open.size());
     strong_difference m;

@@ -86,13 +86,13 @@ inline zone zone_of(const vec3& x, const wing_frame& w, double r_g, double reach
 }
 
 struct zone_coordination {
-    double z_tip = 0, z_hub = 0;          // mean Z in zone I, zone II (NaN when empty)
-    std::size_t n_tip = 0, n_hub = 0;     // particles in each
+    double z_tip = 0, z_hub = 0;       // mean Z in zone I, zone II (NaN when empty)
+    std::size_t n_tip = 0, n_hub = 0;  // particles in each
 };
 
 /// Mean coordination number in zones I and II around `wings` (pooled).
-inline zone_coordination coordination_in_zones(const contact_snapshot& c, const std::vector<wing_frame>& wings, double r_g,
-                                               double reach) {
+inline zone_coordination coordination_in_zones(const contact_snapshot& c, const std::vector<wing_frame>& wings,
+                                               double r_g, double reach) {
     const std::vector<int> z = contacts_per_particle(c, true);
     zone_coordination out;
     double s_tip = 0, s_hub = 0;
@@ -103,8 +103,14 @@ inline zone_coordination coordination_in_zones(const contact_snapshot& c, const 
             tip = tip || k == zone::tip;
             hub = hub || k == zone::hub;
         }
-        if (tip) { ++out.n_tip; s_tip += z[i]; }
-        if (hub) { ++out.n_hub; s_hub += z[i]; }
+        if (tip) {
+            ++out.n_tip;
+            s_tip += z[i];
+        }
+        if (hub) {
+            ++out.n_hub;
+            s_hub += z[i];
+        }
     }
     out.z_tip = out.n_tip ? s_tip / double(out.n_tip) : std::nan("");
     out.z_hub = out.n_hub ? s_hub / double(out.n_hub) : std::nan("");
@@ -115,14 +121,15 @@ inline zone_coordination coordination_in_zones(const contact_snapshot& c, const 
 template <class Body>
 std::vector<wing_frame> wing_frames(const Body& body) {
     std::vector<wing_frame> out;
-    std::apply([&](const auto&... p) {
-        ((
-             [&] {
+    std::apply(
+        [&](const auto&... p) {
+            (([&] {
                  if constexpr (requires { p.shape.half; })
                      if (p.name.find("wing") != std::string::npos) out.push_back(frame_of(p));
              }()),
-         ...);
-    }, body.parts);
+             ...);
+        },
+        body.parts);
     return out;
 }
 

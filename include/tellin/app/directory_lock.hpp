@@ -31,7 +31,8 @@ inline void require_writable_directory(const std::string& dir, const std::string
     std::string probe = dir + "/.tellin_write_test.XXXXXX";
     const int fd = ::mkstemp(probe.data());
     if (fd < 0)
-        throw io_error(fmt::format("{} '{}' is not writable ({}); nothing was computed", role, dir, std::strerror(errno)));
+        throw io_error(
+            fmt::format("{} '{}' is not writable ({}); nothing was computed", role, dir, std::strerror(errno)));
     ::close(fd);
     ::unlink(probe.c_str());
 }
@@ -46,7 +47,8 @@ public:
     /// (`on_wait` is called once before waiting) or SIGTERM/SIGINT interrupts it
     /// (app::interrupted).
     template <class OnWait = void (*)()>
-    directory_lock(const std::string& dir, const std::string& name, mode m, OnWait on_wait = [] {})
+    directory_lock(
+        const std::string& dir, const std::string& name, mode m, OnWait on_wait = [] {})
         : path_(dir + "/" + name) {
         fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
         if (fd_ < 0) throw io_error(fmt::format("cannot create lock file '{}': {}", path_, std::strerror(errno)));
@@ -55,9 +57,10 @@ public:
             if (m == mode::fail_if_held) {
                 const std::string who = holder();
                 ::close(std::exchange(fd_, -1));
-                throw io_error(fmt::format("'{}' is in use by another process{} (lock '{}'); wait for it to finish or "
-                                           "use another directory",
-                                           dir, who.empty() ? "" : " (pid " + who + ")", path_));
+                throw io_error(
+                    fmt::format("'{}' is in use by another process{} (lock '{}'); wait for it to finish or "
+                                "use another directory",
+                                dir, who.empty() ? "" : " (pid " + who + ")", path_));
             }
             on_wait();
             while (::flock(fd_, LOCK_EX) != 0) {

@@ -20,18 +20,18 @@
 //                change between a run and its resume.
 #include <tellin/core/error.hpp>
 
-#include <CLI/CLI.hpp>
 #include <fmt/core.h>
 #include <toml++/toml.h>
+#include <CLI/CLI.hpp>
 
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
-#include <stdexcept>
 #include <limits>
 #include <map>
 #include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <variant>
 #include <vector>
@@ -52,27 +52,40 @@ public:
     /// Declare an option bound to `target` (its current value is the default).
     template <class T>
     void add(const std::string& key, T& target, const std::string& help,
-             double lo = -std::numeric_limits<double>::infinity(), double hi = std::numeric_limits<double>::infinity()) {
+             double lo = -std::numeric_limits<double>::infinity(),
+             double hi = std::numeric_limits<double>::infinity()) {
         entry e;
         e.key = key;
         e.help = help;
         e.lo = lo;
         e.hi = hi;
-        if constexpr (std::is_same_v<T, bool>) e.kind = kind_bool;
-        else if constexpr (std::is_integral_v<T>) e.kind = kind_int;
-        else if constexpr (std::is_floating_point_v<T>) e.kind = kind_double;
-        else e.kind = kind_string;
+        if constexpr (std::is_same_v<T, bool>)
+            e.kind = kind_bool;
+        else if constexpr (std::is_integral_v<T>)
+            e.kind = kind_int;
+        else if constexpr (std::is_floating_point_v<T>)
+            e.kind = kind_double;
+        else
+            e.kind = kind_string;
         e.set = [&target](const value& v) {
-            if constexpr (std::is_same_v<T, bool>) target = std::get<bool>(v);
-            else if constexpr (std::is_integral_v<T>) target = T(std::get<std::int64_t>(v));
-            else if constexpr (std::is_floating_point_v<T>) target = T(std::get<double>(v));
-            else target = std::get<std::string>(v);
+            if constexpr (std::is_same_v<T, bool>)
+                target = std::get<bool>(v);
+            else if constexpr (std::is_integral_v<T>)
+                target = T(std::get<std::int64_t>(v));
+            else if constexpr (std::is_floating_point_v<T>)
+                target = T(std::get<double>(v));
+            else
+                target = std::get<std::string>(v);
         };
         e.get = [&target]() -> value {
-            if constexpr (std::is_same_v<T, bool>) return target;
-            else if constexpr (std::is_integral_v<T>) return std::int64_t(target);
-            else if constexpr (std::is_floating_point_v<T>) return double(target);
-            else return std::string(target);
+            if constexpr (std::is_same_v<T, bool>)
+                return target;
+            else if constexpr (std::is_integral_v<T>)
+                return std::int64_t(target);
+            else if constexpr (std::is_floating_point_v<T>)
+                return double(target);
+            else
+                return std::string(target);
         };
         auto& stored = entries_[key] = std::move(e);
         std::string desc = help;
@@ -179,8 +192,10 @@ public:
         };
         for (const auto& [k, v] : before) {
             auto it = now.find(k);
-            if (it == now.end()) add(k, v, "(no such key)");
-            else if (it->second != v) add(k, v, it->second);
+            if (it == now.end())
+                add(k, v, "(no such key)");
+            else if (it->second != v)
+                add(k, v, it->second);
         }
         for (const auto& [k, v] : now)
             if (!before.count(k)) add(k, "(no such key)", v);
@@ -202,13 +217,19 @@ private:
     };
 
     static std::string to_text(const value& v) {
-        return std::visit([](const auto& x) -> std::string {
-            using X = std::decay_t<decltype(x)>;
-            if constexpr (std::is_same_v<X, bool>) return x ? "true" : "false";
-            else if constexpr (std::is_same_v<X, std::string>) return x;
-            else if constexpr (std::is_same_v<X, double>) return fmt::format("{}", x);
-            else return std::to_string(x);
-        }, v);
+        return std::visit(
+            [](const auto& x) -> std::string {
+                using X = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<X, bool>)
+                    return x ? "true" : "false";
+                else if constexpr (std::is_same_v<X, std::string>)
+                    return x;
+                else if constexpr (std::is_same_v<X, double>)
+                    return fmt::format("{}", x);
+                else
+                    return std::to_string(x);
+            },
+            v);
     }
     static std::string canonical_value(const entry& e) {
         const std::string t = to_text(e.get());
@@ -238,12 +259,16 @@ private:
                     if (text == "true" || text == "1") return true;
                     if (text == "false" || text == "0") return false;
                     break;
-                case kind_string: return text;
+                case kind_string:
+                    return text;
             }
         } catch (const std::exception&) {
         }
         fail("{}: '{}' is not a valid {} for {}", where, text,
-             e.kind == kind_double ? "number" : e.kind == kind_int ? "integer" : "boolean (true/false)", e.key);
+             e.kind == kind_double ? "number"
+             : e.kind == kind_int  ? "integer"
+                                   : "boolean (true/false)",
+             e.key);
     }
 
     void load_file(const std::string& path) {
@@ -251,8 +276,8 @@ private:
         try {
             tbl = toml::parse_file(path);
         } catch (const toml::parse_error& err) {
-            throw input_error(fmt::format("config file '{}': {} (line {})", path, err.description(),
-                                          err.source().begin.line));
+            throw input_error(
+                fmt::format("config file '{}': {} (line {})", path, err.description(), err.source().begin.line));
         }
         std::vector<std::string> unknown;
         walk(tbl, "", path, unknown);
@@ -263,7 +288,8 @@ private:
         }
     }
 
-    void walk(const toml::table& t, const std::string& prefix, const std::string& path, std::vector<std::string>& unknown) {
+    void walk(const toml::table& t, const std::string& prefix, const std::string& path,
+              std::vector<std::string>& unknown) {
         for (const auto& [k, node] : t) {
             const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
             if (const auto* sub = node.as_table()) {
@@ -288,7 +314,10 @@ private:
                 e.set(node.value<std::string>().value());
             else
                 fail("{}: wrong type (expected {})", where,
-                     e.kind == kind_double ? "a number" : e.kind == kind_int ? "an integer" : e.kind == kind_bool ? "true/false" : "a string");
+                     e.kind == kind_double ? "a number"
+                     : e.kind == kind_int  ? "an integer"
+                     : e.kind == kind_bool ? "true/false"
+                                           : "a string");
         }
     }
 

@@ -13,7 +13,12 @@ namespace tellin::app {
 class progress {
 public:
     progress(std::string label, std::uint64_t total_steps, double interval_s = 5.0, std::FILE* out = stderr)
-        : label_(std::move(label)), total_(total_steps), interval_(interval_s), out_(out), start_(clock::now()), last_(start_) {}
+        : label_(std::move(label)),
+          total_(total_steps),
+          interval_(interval_s),
+          out_(out),
+          start_(clock::now()),
+          last_(start_) {}
 
     void update(std::uint64_t done, double sim_time, std::size_t particles = 0, bool force = false) {
         const auto now = clock::now();
@@ -22,9 +27,11 @@ public:
         const double el = seconds(now - start_);
         const double rate = el > 0 ? done / el : 0;
         const double eta = rate > 0 ? (total_ - done) / rate : 0;
-        fmt::print(out_, "[{}] step {}/{} ({:.1f}%)  t = {:.4f} s  {:.0f} steps/s  {:.3g} particle-steps/s  elapsed {}  ETA {}\n",
-                   label_, done, total_, total_ ? 100.0 * done / total_ : 100.0, sim_time, rate, rate * particles,
-                   hms(el), hms(eta));
+        fmt::print(
+            out_,
+            "[{}] step {}/{} ({:.1f}%)  t = {:.4f} s  {:.0f} steps/s  {:.3g} particle-steps/s  elapsed {}  ETA {}\n",
+            label_, done, total_, total_ ? 100.0 * done / total_ : 100.0, sim_time, rate, rate * particles, hms(el),
+            hms(eta));
         std::fflush(out_);
     }
     [[nodiscard]] double elapsed() const { return seconds(clock::now() - start_); }

@@ -105,8 +105,8 @@ struct compound_body {
     std::string name = "body";
     vec3 axis = vec3::UnitY();
     vec3 origin0 = vec3::Zero();
-    real mass = 1e-3;   // kg, for the free coordinate
-    bool free = true;   // false: s follows `prescribed`
+    real mass = 1e-3;  // kg, for the free coordinate
+    bool free = true;  // false: s follows `prescribed`
     std::function<real(real)> prescribed = [](real) { return real(0); };
     std::function<real(real)> prescribed_rate = [](real) { return real(0); };
 
@@ -128,7 +128,13 @@ struct compound_body {
     /// Largest speed of any material point (for the time-step check).
     [[nodiscard]] real max_speed() const {
         real v = std::abs(s_dot);
-        std::apply([&](const auto&... p) { ((v = std::max(v, std::abs(s_dot) + p.omega.norm() * ((p.origin - p.pivot).norm() + p.shape.bounding_radius()))), ...); }, parts);
+        std::apply(
+            [&](const auto&... p) {
+                ((v = std::max(
+                      v, std::abs(s_dot) + p.omega.norm() * ((p.origin - p.pivot).norm() + p.shape.bounding_radius()))),
+                 ...);
+            },
+            parts);
         return v;
     }
 

@@ -33,8 +33,8 @@ inline std::vector<plane> box_container(const aabb& box, bool closed_top = false
         fail("container box must have hi > lo in every direction (got lo = ({}, {}, {}), hi = ({}, {}, {}))",
              box.lo.x(), box.lo.y(), box.lo.z(), box.hi.x(), box.hi.y(), box.hi.z());
     std::vector<plane> w{
-        plane(box.lo, vec3::UnitZ(), "bottom"),   plane(box.lo, vec3::UnitX(), "x_lo"),
-        plane(box.hi, -vec3::UnitX(), "x_hi"),     plane(box.lo, vec3::UnitY(), "y_lo"),
+        plane(box.lo, vec3::UnitZ(), "bottom"), plane(box.lo, vec3::UnitX(), "x_lo"),
+        plane(box.hi, -vec3::UnitX(), "x_hi"),  plane(box.lo, vec3::UnitY(), "y_lo"),
         plane(box.hi, -vec3::UnitY(), "y_hi"),
     };
     if (closed_top) w.emplace_back(box.hi, -vec3::UnitZ(), "top");

@@ -42,7 +42,7 @@ template <class Law, class Friction, std::size_t Groups, std::size_t Lanes>
     const auto friction_k = friction;
     auto& h_rows = lanes.history;
     auto& load = lanes.load;
-    #pragma omp simd
+#pragma omp simd
     for (std::size_t t = 0; t < Lanes; ++t) {
         const v3 x{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]};
         const real r = s.row[srow::r][t], m = s.row[srow::m][t];
@@ -51,7 +51,8 @@ template <class Law, class Friction, std::size_t Groups, std::size_t Lanes>
         const real xi = touch ? r - dist : real(0);
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
         v3 v_rel = v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]} - v_b;
-        if constexpr (spins) v_rel = surface_velocity(v_rel, a, v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]}, n);
+        if constexpr (spins)
+            v_rel = surface_velocity(v_rel, a, v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]}, n);
         const basic_contact_frame<v3> frame{v3{nx, ny, nz}, xi, r, m};  // in place: a v3 copied in stops the vectoriser
         [[maybe_unused]] state h{};
         if constexpr (stores_history_v<Friction>) h = {h_rows[0][t], h_rows[1][t], h_rows[2][t]};

@@ -11,11 +11,11 @@ namespace tellin {
 
 template <class History>
 struct boundary_contacts {
-    std::vector<index_t> particle;   // candidates (unique within one boundary)
+    std::vector<index_t> particle;  // candidates (unique within one boundary)
     contact_history<History> history;
-    std::vector<vec3> force;         // on the particle (N), per candidate
-    std::vector<vec3> moment;        // on the boundary about its origin (N m), bodies only
-    std::vector<std::int8_t> face;   // face of the contact, bodies only
+    std::vector<vec3> force;                  // on the particle (N), per candidate
+    std::vector<vec3> moment;                 // on the boundary about its origin (N m), bodies only
+    std::vector<std::int8_t> face;            // face of the contact, bodies only
     std::vector<std::array<real, 4>> energy;  // energy-budget terms of the last step (when tracked)
 
     [[nodiscard]] std::size_t size() const { return particle.size(); }

@@ -19,10 +19,10 @@ namespace tellin {
 
 /// What a normal law returns for one contact.
 struct normal_force {
-    real elastic = 0;       // N, eq. (2.1) for Hertz
-    real dissipative = 0;   // N, eq. (2.2) for Hertz
-    real total = 0;         // N, elastic + dissipative, clamped >= 0 where the law says so
-    real damping = 0;       // gamma_n (N s/m), reused as gamma_t by Mindlin (eq. 2.5)
+    real elastic = 0;               // N, eq. (2.1) for Hertz
+    real dissipative = 0;           // N, eq. (2.2) for Hertz
+    real total = 0;                 // N, elastic + dissipative, clamped >= 0 where the law says so
+    real damping = 0;               // gamma_n (N s/m), reused as gamma_t by Mindlin (eq. 2.5)
     real tangential_stiffness = 0;  // k_t (N/m) for the tangential spring (eq. 2.4)
 };
 
@@ -53,7 +53,9 @@ concept ContactLaw = requires(const L& law, real xi, real xi_dot, real r, real m
 /// Whether F names its per-contact history (checked before FrictionLaw, so
 /// that its absence gets its own message).
 template <class F>
-inline constexpr bool has_history_type_v = requires { typename F::history_type; };
+inline constexpr bool has_history_type_v = requires {
+    typename F::history_type;
+};
 
 template <class F>
 concept FrictionLaw = requires(const F& fr, const normal_force& fn, const contact_frame& c,

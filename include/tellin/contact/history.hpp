@@ -23,8 +23,10 @@ namespace tellin {
 namespace detail {
 template <class H>
 bool is_fresh(const H& h) {
-    if constexpr (std::is_same_v<H, vec3>) return h.isZero(0);
-    else return h == H{};  // value-initialised
+    if constexpr (std::is_same_v<H, vec3>)
+        return h.isZero(0);
+    else
+        return h == H{};  // value-initialised
 }
 }  // namespace detail
 
@@ -44,8 +46,10 @@ public:
     std::vector<H> values;
     // Eigen's default constructor leaves a vec3 uninitialised: zero explicitly.
     static H fresh() {
-        if constexpr (std::is_same_v<H, vec3>) return vec3::Zero();
-        else return H{};
+        if constexpr (std::is_same_v<H, vec3>)
+            return vec3::Zero();
+        else
+            return H{};
     }
     void resize(std::size_t m) { assign_with_headroom(values, m, fresh()); }
     H& operator[](std::size_t k) { return values[k]; }
@@ -59,7 +63,7 @@ public:
     /// id (a counting sort: no comparison sort, linear in the entries), so
     /// that restore finds an entry by scanning the few of its first id.
     struct saved_set {
-        std::vector<saved> entries;     // grouped by a, in list order within a group
+        std::vector<saved> entries;  // grouped by a, in list order within a group
         std::vector<index_t> start;  // entries of id a: [start[a], start[a + 1])
         [[nodiscard]] bool empty() const { return entries.empty(); }
         [[nodiscard]] std::size_t size() const { return entries.size(); }
@@ -105,19 +109,20 @@ public:
             return std::size_t(std::min(a, b));
         };
         if (id_bound == 0) {
-            #pragma omp parallel for schedule(static) if (parallel_worth(m)) reduction(max : id_bound)
+#pragma omp parallel for schedule(static) if (parallel_worth(m)) reduction(max : id_bound)
             for (std::size_t k = 0; k < m; ++k)
                 if (!detail::is_fresh(values[k])) id_bound = std::max(id_bound, group_of(k) + 1);
             if (id_bound == 0) return;  // no active entry
         }
         const std::size_t inactive = id_bound;
-        counting_sort(m, inactive + 1, [&](std::size_t k) { return detail::is_fresh(values[k]) ? inactive : group_of(k); },
-                      ws.start, ws.order, ws.counts);
+        counting_sort(
+            m, inactive + 1, [&](std::size_t k) { return detail::is_fresh(values[k]) ? inactive : group_of(k); },
+            ws.start, ws.order, ws.counts);
         const auto active = std::size_t(ws.start[inactive]);
         if (active > out.entries.capacity()) out.entries.reserve(active + active / 8);
         out.entries.resize(active);
         out.start.assign(ws.start.begin(), ws.start.begin() + std::ptrdiff_t(inactive) + 1);
-        #pragma omp parallel for schedule(static) if (parallel_worth(active))
+#pragma omp parallel for schedule(static) if (parallel_worth(active))
         for (std::size_t s = 0; s < active; ++s) {
             const auto k = std::size_t(ws.order[s]);
             auto [a, b] = pair_ids(k);
@@ -129,7 +134,7 @@ public:
     void restore(const saved_set& old, std::size_t m, PairIds&& pair_ids) {
         resize(m);
         if (old.empty()) return;
-        #pragma omp parallel for schedule(static) if (parallel_worth(m))
+#pragma omp parallel for schedule(static) if (parallel_worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             auto [a, b] = pair_ids(k);
             const bool flip = a > b;
@@ -152,7 +157,9 @@ public:
     void resize(std::size_t) {}
     [[nodiscard]] std::size_t bytes() const { return 0; }
     template <class P>
-    [[nodiscard]] saved_set save(P&&) const { return {}; }
+    [[nodiscard]] saved_set save(P&&) const {
+        return {};
+    }
     template <class P>
     void save_into(P&&, saved_set&, history_sort_workspace&, std::size_t = 0) const {}
     template <class P>

@@ -55,11 +55,17 @@ template <bool Track, bool Torques, class Law, class Friction, std::size_t Group
     using layout = pair_block_layout<Torques, Lanes>;
     using state = kernel_state_t<History>;
     using staged = staged_block<Groups, Lanes>;
-    auto pos = [](const staged& s, std::size_t t) { return v3{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]}; };
-    auto vel = [](const staged& s, std::size_t t) { return v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]}; };
+    auto pos = [](const staged& s, std::size_t t) {
+        return v3{s.row[srow::x][t], s.row[srow::y][t], s.row[srow::z][t]};
+    };
+    auto vel = [](const staged& s, std::size_t t) {
+        return v3{s.row[srow::vx][t], s.row[srow::vy][t], s.row[srow::vz][t]};
+    };
     [[maybe_unused]] auto spin = [](const staged& s, std::size_t t) {
-        if constexpr (Torques) return v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
-        else return v3{};
+        if constexpr (Torques)
+            return v3{s.row[srow::wx][t], s.row[srow::wy][t], s.row[srow::wz][t]};
+        else
+            return v3{};
     };
     auto& rows = *out.rows;
     auto put = [&rows](std::size_t c, std::size_t t, const v3& u) {
@@ -71,7 +77,7 @@ template <bool Track, bool Torques, class Law, class Friction, std::size_t Group
     // constants (E* = E / (1 - nu^2), a division) leave the loop
     const auto law_k = law;
     const auto friction_k = friction;
-    #pragma omp simd
+#pragma omp simd
     for (std::size_t t = 0; t < Lanes; ++t) {
         [[maybe_unused]] const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
         const v3 d = pos(si, t) - pos(sj, t);
@@ -80,8 +86,8 @@ template <bool Track, bool Torques, class Law, class Friction, std::size_t Group
         const real dist2 = d.squaredNorm();
         const bool touch = (t < valid) & (dist2 < rsum * rsum);
         const real dist = touch ? std::sqrt(dist2) : rsum;  // padding lanes have i = j, dist2 = 0
-        const real xi = rsum - dist;  // 0 where not touching
-        const real r_eff = ri * rj / rsum;  // its own division: off the sqrt chain
+        const real xi = rsum - dist;                        // 0 where not touching
+        const real r_eff = ri * rj / rsum;                  // its own division: off the sqrt chain
         const real mi = si.row[srow::m][t], mj = sj.row[srow::m][t];
         const real m_eff = mi * mj / (mi + mj);
         // built in place: copying a v3 into it stops the vectoriser

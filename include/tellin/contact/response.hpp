@@ -50,9 +50,9 @@ TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_b, real a, const V& w_i, c
 /// loop stays scalar (2.1 times slower pair pass); out-parameters that are
 /// the caller's loop locals vectorise.
 template <class Law, class Friction, class V, class H>
-TELLIN_INLINE V contact_response(const Law& law, [[maybe_unused]] const Friction& friction, const basic_contact_frame<V>& c,
-                                 const V& v_rel, [[maybe_unused]] real dt, [[maybe_unused]] H& history, normal_force& fn,
-                                 [[maybe_unused]] V& ft) {
+TELLIN_INLINE V contact_response(const Law& law, [[maybe_unused]] const Friction& friction,
+                                 const basic_contact_frame<V>& c, const V& v_rel, [[maybe_unused]] real dt,
+                                 [[maybe_unused]] H& history, normal_force& fn, [[maybe_unused]] V& ft) {
     const real vn = v_rel.dot(c.n);
     fn = law.normal(c.overlap, -vn, c.r_eff, c.m_eff);
     V force = fn.total * c.n;
@@ -77,8 +77,10 @@ TELLIN_INLINE V contact_torque(real arm, const V& n, const V& ft) {
 /// (for the energy budget; zero for histories that are not a spring).
 template <class H>
 TELLIN_INLINE real tangential_spring_energy(real tangential_stiffness, const H& h) {
-    if constexpr (std::is_same_v<H, vec3> || std::is_same_v<H, v3>) return real(0.5) * tangential_stiffness * h.squaredNorm();
-    else return 0;
+    if constexpr (std::is_same_v<H, vec3> || std::is_same_v<H, v3>)
+        return real(0.5) * tangential_stiffness * h.squaredNorm();
+    else
+        return 0;
 }
 
 }  // namespace tellin

@@ -69,7 +69,10 @@ time_step_report assess_time_step(const Law& law, real dt, real r_min, real m_mi
         const real gamma = law.normal(xi, 0, r, m).damping;
         if (gamma > 0) rep.viscous_limit = std::min(rep.viscous_limit, real(0.5) * m / gamma);
     }
-    if constexpr (requires { law.params.youngs_modulus; law.params.poisson_ratio; }) {
+    if constexpr (requires {
+                      law.params.youngs_modulus;
+                      law.params.poisson_ratio;
+                  }) {
         const real rho = m_min / (real(4.0 / 3.0) * std::numbers::pi * r_min * r_min * r_min);
         rep.rayleigh_time = rayleigh_time(law.params.youngs_modulus, law.params.poisson_ratio, rho, r_min);
     }
@@ -81,12 +84,14 @@ inline void enforce(const time_step_report& rep, bool allow_unsafe = false) {
     if (!(rep.dt > 0)) fail("time step dt = {} s must be > 0", rep.dt);
     if (!rep.safe() && !allow_unsafe) {
         if (rep.viscous_bound())
-            fail("time step {:.3e} s exceeds the viscous stability limit {:.3e} s (0.5 m_eff / gamma_n at the deepest "
-                 "overlap, {:.3g} m/s; collision time {:.3e} s); use a smaller dt or override explicitly",
-                 rep.dt, rep.limit(), rep.speed, rep.collision_time);
-        fail("time step {:.3e} s exceeds {} x collision time ({:.3e} s at {:.3g} m/s), i.e. the limit {:.3e} s "
-             "(Rayleigh time {:.3e} s); use a smaller dt or override explicitly",
-             rep.dt, rep.safe_fraction, rep.collision_time, rep.speed, rep.limit(), rep.rayleigh_time);
+            fail(
+                "time step {:.3e} s exceeds the viscous stability limit {:.3e} s (0.5 m_eff / gamma_n at the deepest "
+                "overlap, {:.3g} m/s; collision time {:.3e} s); use a smaller dt or override explicitly",
+                rep.dt, rep.limit(), rep.speed, rep.collision_time);
+        fail(
+            "time step {:.3e} s exceeds {} x collision time ({:.3e} s at {:.3g} m/s), i.e. the limit {:.3e} s "
+            "(Rayleigh time {:.3e} s); use a smaller dt or override explicitly",
+            rep.dt, rep.safe_fraction, rep.collision_time, rep.speed, rep.limit(), rep.rayleigh_time);
     }
 }
 

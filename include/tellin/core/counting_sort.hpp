@@ -39,16 +39,16 @@ void counting_sort(std::size_t n, std::size_t n_keys, Key&& key, std::vector<ind
         return;
     }
     ws.counts.assign(std::size_t(max_threads) * n_keys, 0);
-    #pragma omp parallel num_threads(max_threads)
+#pragma omp parallel num_threads(max_threads)
     {
         const auto threads = std::size_t(omp_get_num_threads());
         const auto t = std::size_t(omp_get_thread_num());
         const std::size_t b = n * t / threads, e = n * (t + 1) / threads;
         index_t* mine = ws.counts.data() + t * n_keys;
         for (std::size_t i = b; i < e; ++i) ++mine[std::size_t(key(i))];
-        #pragma omp barrier
-        // per key: each thread's first position relative to the key's start
-        #pragma omp for schedule(static)
+#pragma omp barrier
+// per key: each thread's first position relative to the key's start
+#pragma omp for schedule(static)
         for (std::size_t c = 0; c < n_keys; ++c) {
             index_t sum = 0;
             for (std::size_t u = 0; u < threads; ++u) {
@@ -58,7 +58,7 @@ void counting_sort(std::size_t n, std::size_t n_keys, Key&& key, std::vector<ind
             }
             start[c + 1] = sum;
         }
-        #pragma omp single
+#pragma omp single
         for (std::size_t c = 0; c < n_keys; ++c) start[c + 1] += start[c];
         for (std::size_t i = b; i < e; ++i) {
             const auto c = std::size_t(key(i));

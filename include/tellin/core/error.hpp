@@ -28,8 +28,7 @@ template <class... Args>
 
 /// Require lo <= value <= hi, naming the quantity in the error.
 inline void require_range(const char* name, double value, double lo, double hi) {
-    if (!(value >= lo && value <= hi))
-        fail("{} = {} is out of range [{}, {}]", name, value, lo, hi);
+    if (!(value >= lo && value <= hi)) fail("{} = {} is out of range [{}, {}]", name, value, lo, hi);
 }
 inline void require_positive(const char* name, double value) {
     if (!(value > 0.0)) fail("{} = {} must be > 0", name, value);

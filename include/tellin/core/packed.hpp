@@ -56,7 +56,7 @@ TELLIN_INLINE void stage_block(const quad* __restrict packed, const index_t* __r
     // per 8 lanes and group: rows r0..r7 = lane t's {a b c d}; pairs of rows
     // into zmm, unpack within 128-bit lanes, then one two-source permute per
     // component (see the layout comments)
-    const __m512i pick_ac_lo = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);   // a0..a7 / b0..b7
+    const __m512i pick_ac_lo = _mm512_set_epi64(13, 9, 12, 8, 5, 1, 4, 0);    // a0..a7 / b0..b7
     const __m512i pick_ac_hi = _mm512_set_epi64(15, 11, 14, 10, 7, 3, 6, 2);  // c0..c7 / d0..d7
     for (std::size_t t0 = 0; t0 < Lanes; t0 += 8) {
         const quad* p[8];
@@ -112,7 +112,7 @@ TELLIN_INLINE void unstage_loads(const real (&rows)[Width == 8 ? 9 : 3][Lanes], 
 #if defined(__AVX512F__)
     // an 8 x 8 transposition: rows r0..r7 (one component, 8 lanes each) to
     // columns (one lane, 8 components each), in three rounds of shuffles
-    auto transpose8 = [](const __m512d (&r)[8], load_row<Width>* out) {
+    auto transpose8 = [](const __m512d(&r)[8], load_row<Width>* out) {
         __m512d t[8], u[8];
         for (int a = 0; a < 8; a += 2) {
             t[a] = _mm512_unpacklo_pd(r[a], r[a + 1]);      // r_a[0] r_a+1[0] r_a[2] r_a+1[2] ...
@@ -124,7 +124,8 @@ TELLIN_INLINE void unstage_loads(const real (&rows)[Width == 8 ? 9 : 3][Lanes], 
                 u[a + b + 2] = _mm512_shuffle_f64x2(t[a + b], t[a + b + 2], 0xdd);  // lanes 1, 3
             }
         for (int c = 0; c < 4; ++c) {
-            const __m512d lo = _mm512_shuffle_f64x2(u[c], u[c + 4], 0x88), hi = _mm512_shuffle_f64x2(u[c], u[c + 4], 0xdd);
+            const __m512d lo = _mm512_shuffle_f64x2(u[c], u[c + 4], 0x88),
+                          hi = _mm512_shuffle_f64x2(u[c], u[c + 4], 0xdd);
             if constexpr (Width == 8) {
                 _mm512_store_pd(out[c].v, lo);
                 _mm512_store_pd(out[c + 4].v, hi);
@@ -192,14 +193,18 @@ struct load_sum {
     };
     decltype(std::conditional_t<Width == 8, wide, narrow>::r) r;
     TELLIN_INLINE explicit load_sum(const load_row<Width>& a) {
-        if constexpr (Width == 8) r = _mm512_load_pd(a.v);
-        else r = _mm256_load_pd(a.v);
+        if constexpr (Width == 8)
+            r = _mm512_load_pd(a.v);
+        else
+            r = _mm256_load_pd(a.v);
     }
     /// Adds {x, y, z} to the force part.
     TELLIN_INLINE void add_force(real x, real y, real z) {
         const __m256d f = _mm256_set_pd(0, z, y, x);
-        if constexpr (Width == 8) r = _mm512_add_pd(r, _mm512_zextpd256_pd512(f));
-        else r = _mm256_add_pd(r, f);
+        if constexpr (Width == 8)
+            r = _mm512_add_pd(r, _mm512_zextpd256_pd512(f));
+        else
+            r = _mm256_add_pd(r, f);
     }
     /// force[0..2] = the first three components; torque[0..2] = components 4..6 (Width 8).
     /// Plain 128- and 64-bit stores: a masked store would not forward to a later load.

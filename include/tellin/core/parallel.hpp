@@ -57,7 +57,8 @@ public:
         reserve(shares);
         shares_ = shares;
         for (int s = 0; s < shares; ++s)
-            ranges_[std::size_t(s)].front_back.store(pack(starts[std::size_t(s)], starts[std::size_t(s) + 1]), std::memory_order_relaxed);
+            ranges_[std::size_t(s)].front_back.store(pack(starts[std::size_t(s)], starts[std::size_t(s) + 1]),
+                                                     std::memory_order_relaxed);
         std::atomic_thread_fence(std::memory_order_release);
     }
 
@@ -125,7 +126,7 @@ void for_chunks(chunk_queue& q, std::size_t n, std::size_t chunk, bool threaded,
         return;
     }
     q.reset(chunks, threads, starts);
-    #pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads)
     for_chunks_in_region(q, n, chunk, body);
 }
 

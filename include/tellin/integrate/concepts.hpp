@@ -29,6 +29,8 @@ concept Integrator = requires(vec3& x, vec3& v, const vec3& a, real& s, real& sd
 /// An integrator may ask that velocity-dependent forces see a predicted
 /// velocity v + a dt/2 instead of the stored one (velocity_verlet_predictor).
 template <class I>
-inline constexpr bool predicts_velocity_v = requires { requires I::predicts_velocity; };
+inline constexpr bool predicts_velocity_v = requires {
+    requires I::predicts_velocity;
+};
 
 }  // namespace tellin::integrate

@@ -65,8 +65,10 @@ struct kick_drift {
         [[maybe_unused]] v3 wi{};
         if constexpr (Rotation) {
             const v3 alpha = load(tq, i) * inv_i[i];
-            if constexpr (FromPacked) wi = Rows::spin(packed, i);
-            else wi = load(w, i);
+            if constexpr (FromPacked)
+                wi = Rows::spin(packed, i);
+            else
+                wi = load(w, i);
             if constexpr (Fuse) Int::end_spin(wi, alpha, dt);
             Int::begin_spin(wi, alpha, dt);
             if constexpr (!FromPacked) store(w, i, wi);
@@ -77,7 +79,8 @@ struct kick_drift {
             // and a store to a line that another core holds waits for
             // that copy's invalidation (+3-5 % on 2 threads).
             // (an address, not a pointer into the array: near the end it lies past it)
-            const auto ahead = reinterpret_cast<std::uintptr_t>(packed) + (i + claim_ahead) * Rows::groups * sizeof(quad);
+            const auto ahead =
+                reinterpret_cast<std::uintptr_t>(packed) + (i + claim_ahead) * Rows::groups * sizeof(quad);
             __builtin_prefetch(reinterpret_cast<const void*>(ahead), 1, 3);
             __builtin_prefetch(reinterpret_cast<const void*>(ahead + 64), 1, 3);
             Rows::pack(packed, i, xi, vi, wi, r[i], m[i]);

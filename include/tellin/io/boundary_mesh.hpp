@@ -27,8 +27,8 @@ namespace tellin::io {
 
 struct triangle_mesh {
     std::vector<vec3> vertex;
-    std::vector<index_t> triangle;  // 3 vertex indices per triangle
-    std::vector<index_t> boundary;  // per triangle
+    std::vector<index_t> triangle;   // 3 vertex indices per triangle
+    std::vector<index_t> boundary;   // per triangle
     std::vector<std::string> names;  // per boundary index
 
     [[nodiscard]] std::size_t triangles() const { return boundary.size(); }
@@ -41,7 +41,8 @@ struct triangle_mesh {
     void add_polygon(const std::vector<vec3>& poly, index_t id) {
         const index_t first = index_t(vertex.size());
         vertex.insert(vertex.end(), poly.begin(), poly.end());
-        for (std::size_t k = 1; k + 1 < poly.size(); ++k) add_triangle(first, first + index_t(k), first + index_t(k + 1), id);
+        for (std::size_t k = 1; k + 1 < poly.size(); ++k)
+            add_triangle(first, first + index_t(k), first + index_t(k + 1), id);
     }
 };
 
@@ -90,7 +91,9 @@ inline void add_cylinder(triangle_mesh& m, const vec3& origin, const mat3& rotat
 /// (empty if it misses the box).
 inline std::vector<vec3> plane_in_box(const vec3& point, const vec3& normal, const vec3& lo, const vec3& hi) {
     std::vector<vec3> pts;
-    auto corner = [&](int c) { return vec3(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z()); };
+    auto corner = [&](int c) {
+        return vec3(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+    };
     auto add_unique = [&](const vec3& p) {
         for (const auto& q : pts)
             if ((q - p).norm() <= 1e-12 * (1 + (hi - lo).norm())) return;
@@ -112,7 +115,8 @@ inline std::vector<vec3> plane_in_box(const vec3& point, const vec3& normal, con
     const vec3 n = normal.normalized();
     const vec3 u = (pts[0] - centre).normalized(), v = n.cross(u);
     std::sort(pts.begin(), pts.end(), [&](const vec3& p, const vec3& q) {
-        return std::atan2((p - centre).dot(v), (p - centre).dot(u)) < std::atan2((q - centre).dot(v), (q - centre).dot(u));
+        return std::atan2((p - centre).dot(v), (p - centre).dot(u)) <
+               std::atan2((q - centre).dot(v), (q - centre).dot(u));
     });
     return pts;
 }
@@ -123,29 +127,40 @@ template <class Scene>
 triangle_mesh boundary_mesh(const Scene& s) {
     triangle_mesh m;
     index_t id = 0;
-    if constexpr (requires { s.walls; s.config.domain.lo; })
+    if constexpr (requires {
+                      s.walls;
+                      s.config.domain.lo;
+                  })
         for (const auto& w : s.walls) {
             m.names.push_back(w.name);
             m.add_polygon(plane_in_box(w.point, w.normal, s.config.domain.lo, s.config.domain.hi), id++);
         }
-    if constexpr (requires { s.bodies; }) std::apply([&](const auto&... body) {
-        (std::apply([&](const auto&... part) {
-             ((
-                  [&] {
-                      using S = typename std::decay_t<decltype(part)>::shape_type;
-                      m.names.push_back(part.name);
-                      if constexpr (requires { part.shape.half; })
-                          add_box(m, part.origin, part.rotation, part.shape.half, id);
-                      else if constexpr (requires { part.shape.radius; part.shape.half_height; })
-                          add_cylinder(m, part.origin, part.rotation, part.shape.radius, part.shape.half_height, id);
-                      else
-                          static_assert(sizeof(S) == 0, "boundary_mesh: a shape without a mesh");
-                      ++id;
-                  }()),
-              ...);
-         }, body.parts),
-         ...);
-    }, s.bodies);
+    if constexpr (requires { s.bodies; })
+        std::apply(
+            [&](const auto&... body) {
+                (std::apply(
+                     [&](const auto&... part) {
+                         (([&] {
+                              using S = typename std::decay_t<decltype(part)>::shape_type;
+                              m.names.push_back(part.name);
+                              if constexpr (requires { part.shape.half; })
+                                  add_box(m, part.origin, part.rotation, part.shape.half, id);
+                              else if constexpr (requires {
+                                                     part.shape.radius;
+                                                     part.shape.half_height;
+                                                 })
+                                  add_cylinder(m, part.origin, part.rotation, part.shape.radius, part.shape.half_height,
+                                               id);
+                              else
+                                  static_assert(sizeof(S) == 0, "boundary_mesh: a shape without a mesh");
+                              ++id;
+                          }()),
+                          ...);
+                     },
+                     body.parts),
+                 ...);
+            },
+            s.bodies);
     return m;
 }
 

@@ -57,9 +57,9 @@ template <class T>
 inline constexpr bool checkpoint_scalar_v = std::is_same_v<T, double> || std::is_same_v<T, bool> ||
                                             (std::is_integral_v<T> && (sizeof(T) == 4 || sizeof(T) == 8));
 template <class T>
-inline constexpr bool checkpoint_element_v = std::is_same_v<T, double> || std::is_same_v<T, vec3> ||
-                                             std::is_same_v<T, index_t> || std::is_same_v<T, particle_id> ||
-                                             std::is_same_v<T, std::int8_t>;
+inline constexpr bool checkpoint_element_v =
+    std::is_same_v<T, double> || std::is_same_v<T, vec3> || std::is_same_v<T, index_t> ||
+    std::is_same_v<T, particle_id> || std::is_same_v<T, std::int8_t>;
 }  // namespace detail
 
 /// Archive that writes a scene's state (Scene::serialize with loading() == false).
@@ -117,15 +117,16 @@ class checkpoint_reader {
 public:
     explicit checkpoint_reader(const std::string& path, const std::string& expect_tag = "") : path_(path) {
         std::error_code ec;
-        if (!std::filesystem::exists(path, ec))
-            throw io_error(fmt::format("checkpoint '{}' does not exist", path));
+        if (!std::filesystem::exists(path, ec)) throw io_error(fmt::format("checkpoint '{}' does not exist", path));
         std::string why;
         file_ = hdf5_file::try_open(path, open_mode::read, &why);
         if (!file_.is_open())
-            throw io_error(fmt::format("checkpoint '{}' cannot be read: truncated, corrupt, unreadable or not an "
-                                       "HDF5 file (HDF5: {})",
-                                       path, why));
-        if (!file_.has_attribute("/", "format") || file_.read_attribute<std::string>("/", "format") != checkpoint_format_name)
+            throw io_error(
+                fmt::format("checkpoint '{}' cannot be read: truncated, corrupt, unreadable or not an "
+                            "HDF5 file (HDF5: {})",
+                            path, why));
+        if (!file_.has_attribute("/", "format") ||
+            file_.read_attribute<std::string>("/", "format") != checkpoint_format_name)
             throw io_error(fmt::format("'{}' is an HDF5 file but not a tellin checkpoint (no format = '{}' attribute)",
                                        path, checkpoint_format_name));
         version_ = file_.read_attribute<int>("/", "format_version");
@@ -133,9 +134,10 @@ public:
             throw io_error(fmt::format("checkpoint '{}' has format version {}; this build reads versions 1 to {}", path,
                                        version_, checkpoint_format_version));
         if (!file_.has_attribute("/", "complete"))
-            throw io_error(fmt::format("checkpoint '{}' is incomplete (no 'complete' marker: its writer stopped "
-                                       "before finishing)",
-                                       path));
+            throw io_error(
+                fmt::format("checkpoint '{}' is incomplete (no 'complete' marker: its writer stopped "
+                            "before finishing)",
+                            path));
         if (version_ >= 2) {
             if (!file_.has_attribute("/", "checksum"))
                 throw io_error(fmt::format("checkpoint '{}' has no checksum attribute (format version {} requires one)",
@@ -143,9 +145,10 @@ public:
             const auto stored = file_.read_attribute<std::string>("/", "checksum");
             const auto actual = content_digest(file_, {"checksum", "complete"});
             if (stored != actual)
-                throw io_error(fmt::format("checkpoint '{}' is corrupt: its contents hash to {}, its checksum says {} "
-                                           "(a changed or damaged byte; the file is left as it is)",
-                                           path, actual, stored));
+                throw io_error(
+                    fmt::format("checkpoint '{}' is corrupt: its contents hash to {}, its checksum says {} "
+                                "(a changed or damaged byte; the file is left as it is)",
+                                path, actual, stored));
         }
         tag_ = file_.read_attribute<std::string>("/", "scene");
         if (!expect_tag.empty() && tag_ != expect_tag)

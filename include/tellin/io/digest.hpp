@@ -134,7 +134,8 @@ inline std::string content_digest(const hdf5_file& f, const std::set<std::string
         static_cast<std::vector<std::string>*>(out)->emplace_back(name);
         return 0;
     };
-    if (H5Lvisit(f.id(), H5_INDEX_NAME, H5_ITER_INC, collect, &paths) < 0) f.fail("cannot list the objects to verify them");
+    if (H5Lvisit(f.id(), H5_INDEX_NAME, H5_ITER_INC, collect, &paths) < 0)
+        f.fail("cannot list the objects to verify them");
     for (const auto& p : paths) {
         H5O_info_t info;
 #if H5_VERSION_GE(1, 12, 0)
@@ -143,8 +144,10 @@ inline std::string content_digest(const hdf5_file& f, const std::set<std::string
         const herr_t st = H5Oget_info_by_name2(f.id(), p.c_str(), &info, H5O_INFO_BASIC, H5P_DEFAULT);
 #endif
         if (st < 0) f.fail(fmt::format("cannot inspect object '{}'", p));
-        if (info.type == H5O_TYPE_DATASET) detail::digest_dataset(d, f, p);
-        else d.text(p);  // a group: its name
+        if (info.type == H5O_TYPE_DATASET)
+            detail::digest_dataset(d, f, p);
+        else
+            d.text(p);  // a group: its name
         detail::digest_attributes(d, f, p, {});
     }
     return d.hex();

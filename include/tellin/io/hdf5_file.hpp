@@ -132,7 +132,8 @@ inline void fix_superblock_checksum(std::vector<unsigned char>& image) {
     const std::size_t covered = 12 + 4 * std::size_t(image[9]);
     if (image.size() < covered + 4) return;
     const std::uint32_t sum = H5_checksum_metadata(image.data(), covered, 0);
-    for (std::size_t k = 0; k < 4; ++k) image[covered + k] = static_cast<unsigned char>(sum >> (8 * k));  // little-endian
+    for (std::size_t k = 0; k < 4; ++k)
+        image[covered + k] = static_cast<unsigned char>(sum >> (8 * k));  // little-endian
 }
 
 /// Write `n` bytes to `path` (created or truncated), every call checked: a
@@ -155,28 +156,39 @@ inline constexpr bool is_h5_integer_v = std::is_integral_v<T> && !std::is_same_v
 /// The HDF5 memory type of a C++ scalar type.
 template <class T>
 hid_t native_type() {
-    if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-    else if constexpr (std::is_same_v<T, float>) return H5T_NATIVE_FLOAT;
-    else if constexpr (std::is_same_v<T, bool>) return H5T_NATIVE_UINT8;  // stored as 0/1
+    if constexpr (std::is_same_v<T, double>)
+        return H5T_NATIVE_DOUBLE;
+    else if constexpr (std::is_same_v<T, float>)
+        return H5T_NATIVE_FLOAT;
+    else if constexpr (std::is_same_v<T, bool>)
+        return H5T_NATIVE_UINT8;  // stored as 0/1
     else if constexpr (is_h5_integer_v<T>) {
         constexpr bool s = std::is_signed_v<T>;
-        if constexpr (sizeof(T) == 1) return s ? H5T_NATIVE_INT8 : H5T_NATIVE_UINT8;
-        else if constexpr (sizeof(T) == 2) return s ? H5T_NATIVE_INT16 : H5T_NATIVE_UINT16;
-        else if constexpr (sizeof(T) == 4) return s ? H5T_NATIVE_INT32 : H5T_NATIVE_UINT32;
+        if constexpr (sizeof(T) == 1)
+            return s ? H5T_NATIVE_INT8 : H5T_NATIVE_UINT8;
+        else if constexpr (sizeof(T) == 2)
+            return s ? H5T_NATIVE_INT16 : H5T_NATIVE_UINT16;
+        else if constexpr (sizeof(T) == 4)
+            return s ? H5T_NATIVE_INT32 : H5T_NATIVE_UINT32;
         else {
             static_assert(sizeof(T) == 8, "tellin::io: unsupported integer size");
             return s ? H5T_NATIVE_INT64 : H5T_NATIVE_UINT64;
         }
-    } else static_assert(sizeof(T) == 0, "tellin::io: unsupported HDF5 element type");
+    } else
+        static_assert(sizeof(T) == 0, "tellin::io: unsupported HDF5 element type");
 }
 
 /// Human-readable element type, for error messages.
 template <class T>
 std::string type_name() {
-    if constexpr (std::is_same_v<T, double>) return "float64";
-    else if constexpr (std::is_same_v<T, float>) return "float32";
-    else if constexpr (std::is_same_v<T, bool>) return "bool (uint8)";
-    else return fmt::format("{}int{}", std::is_signed_v<T> ? "" : "u", 8 * sizeof(T));
+    if constexpr (std::is_same_v<T, double>)
+        return "float64";
+    else if constexpr (std::is_same_v<T, float>)
+        return "float32";
+    else if constexpr (std::is_same_v<T, bool>)
+        return "bool (uint8)";
+    else
+        return fmt::format("{}int{}", std::is_signed_v<T> ? "" : "u", 8 * sizeof(T));
 }
 
 /// Element type of a stored array: vec3 is stored as rows of 3 doubles.
@@ -260,8 +272,7 @@ public:
     static hdf5_file try_open(const std::string& path, open_mode mode, std::string* why = nullptr) {
         detail::quiet_hdf5();
         h5_handle fapl = access_plist(path);
-        const hid_t id =
-            H5Fopen(path.c_str(), mode == open_mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, fapl.get());
+        const hid_t id = H5Fopen(path.c_str(), mode == open_mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, fapl.get());
         if (id < 0) {
             if (why) {
                 *why = detail::hdf5_reason();
@@ -331,9 +342,9 @@ public:
             prefix += (prefix.empty() ? "" : "/") + part;
             const htri_t e = H5Lexists(id(), prefix.c_str(), H5P_DEFAULT);
             if (e < 0) fail(fmt::format("cannot look up group '{}'", prefix));
-            const hid_t gid = e > 0 ? H5Gopen2(id(), prefix.c_str(), H5P_DEFAULT)
-                                    : H5Gcreate2(id(), prefix.c_str(), H5P_DEFAULT, untimed(H5P_GROUP_CREATE).get(),
-                                                 H5P_DEFAULT);
+            const hid_t gid =
+                e > 0 ? H5Gopen2(id(), prefix.c_str(), H5P_DEFAULT)
+                      : H5Gcreate2(id(), prefix.c_str(), H5P_DEFAULT, untimed(H5P_GROUP_CREATE).get(), H5P_DEFAULT);
             if (gid < 0) fail(fmt::format("cannot create or open group '{}'", prefix));
             g = h5_group_handle(gid);
         }
@@ -427,8 +438,8 @@ public:
             if (!a || H5Awrite(a.get(), type.get(), s.empty() ? "" : s.c_str()) < 0)
                 fail(fmt::format("cannot write attribute '{}' of '{}'", attr, object_name(object)));
         } else {
-            h5_handle a = h5_attribute_handle(H5Acreate2(obj.get(), attr.c_str(), detail::native_type<T>(),
-                                                         space.get(), H5P_DEFAULT, H5P_DEFAULT));
+            h5_handle a = h5_attribute_handle(
+                H5Acreate2(obj.get(), attr.c_str(), detail::native_type<T>(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
             const auto stored = to_stored(value);
             if (!a || H5Awrite(a.get(), detail::native_type<T>(), &stored) < 0)
                 fail(fmt::format("cannot write attribute '{}' of '{}'", attr, object_name(object)));
@@ -485,8 +496,8 @@ public:
         const hsize_t n = values.size();
         h5_handle space = h5_dataspace_handle(H5Screate_simple(1, &n, nullptr));
         h5_handle type = string_type(len);
-        h5_handle a = h5_attribute_handle(
-            H5Acreate2(obj.get(), attr.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
+        h5_handle a =
+            h5_attribute_handle(H5Acreate2(obj.get(), attr.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT));
         if (!a || (n > 0 && H5Awrite(a.get(), type.get(), buf.data()) < 0))
             fail(fmt::format("cannot write attribute '{}' of '{}'", attr, object_name(object)));
     }
@@ -630,7 +641,8 @@ private:
     template <class T>
     static bool same_type(hid_t t) {
         const H5T_class_t c = H5Tget_class(t);
-        if constexpr (std::is_floating_point_v<T>) return c == H5T_FLOAT && H5Tget_size(t) == sizeof(T);
+        if constexpr (std::is_floating_point_v<T>)
+            return c == H5T_FLOAT && H5Tget_size(t) == sizeof(T);
         else {
             using U = std::conditional_t<std::is_same_v<T, bool>, std::uint8_t, T>;
             const H5T_sign_t want = std::is_signed_v<U> ? H5T_SGN_2 : H5T_SGN_NONE;
@@ -641,13 +653,17 @@ private:
     // bool has no fixed size in C++: it travels as a uint8 0/1.
     template <class T>
     static auto to_stored(const T& v) {
-        if constexpr (std::is_same_v<T, bool>) return std::uint8_t(v ? 1 : 0);
-        else return v;
+        if constexpr (std::is_same_v<T, bool>)
+            return std::uint8_t(v ? 1 : 0);
+        else
+            return v;
     }
     template <class T, class S>
     static T from_stored(const S& s) {
-        if constexpr (std::is_same_v<T, bool>) return s != 0;
-        else return s;
+        if constexpr (std::is_same_v<T, bool>)
+            return s != 0;
+        else
+            return s;
     }
 
     std::string path_;

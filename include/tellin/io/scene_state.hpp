@@ -54,7 +54,8 @@ public:
         ar.array("list/first", first);
         ar.array("list/second", second);
         ar.array("list/reference_positions", xref);
-        if constexpr (!is_empty_state_v<typename Scene::pair_history_type>) ar.array("list/history", s.pair_history_.values);
+        if constexpr (!is_empty_state_v<typename Scene::pair_history_type>)
+            ar.array("list/history", s.pair_history_.values);
         std::uint64_t nw = s.walls.size();
         ar.value("wall_count", nw);
         if (ar.loading() && nw != s.walls.size())
@@ -70,16 +71,18 @@ public:
             serialize_contacts(ar, p, s.wall_contacts_[w], false);
         }
         std::size_t bi = 0;
-        std::apply([&](auto&... b) {
-            (([&] {
-                 const std::string p = "bodies/" + std::to_string(bi++) + "/";
-                 ar.value(p + "s", b.s);
-                 ar.value(p + "s_dot", b.s_dot);
-                 ar.value(p + "axial_force", b.axial_force);
-                 ar.value(p + "free", b.free);  // a prescribed body would be moved back to its s(t)
-             }()),
-             ...);
-        }, s.bodies);
+        std::apply(
+            [&](auto&... b) {
+                (([&] {
+                     const std::string p = "bodies/" + std::to_string(bi++) + "/";
+                     ar.value(p + "s", b.s);
+                     ar.value(p + "s_dot", b.s_dot);
+                     ar.value(p + "axial_force", b.axial_force);
+                     ar.value(p + "free", b.free);  // a prescribed body would be moved back to its s(t)
+                 }()),
+                 ...);
+            },
+            s.bodies);
         std::size_t pi = 0;
         s.for_each_part([&](auto&, auto& bc, auto& ref) {
             const std::string p = "parts/" + std::to_string(pi++) + "/";
@@ -101,7 +104,8 @@ public:
             s.list_.skin = s.config.skin;
             s.list_.restore(std::move(first), std::move(second), std::move(xref));
             if constexpr (!is_empty_state_v<typename Scene::pair_history_type>)
-                if (s.pair_history_.values.size() != s.list_.size()) throw io_error("checkpoint pair history size mismatch");
+                if (s.pair_history_.values.size() != s.list_.size())
+                    throw io_error("checkpoint pair history size mismatch");
             s.resize_pair_loads();  // pair forces are not kept: the next step records them if asked
             s.place_boundaries();
             s.ready_ = true;

@@ -72,8 +72,8 @@ struct snapshot_layout {
 inline snapshot_layout read_snapshot_layout(const std::string& h5_path) {
     const hdf5_file f = hdf5_file::open(h5_path);
     if (!f.has_attribute("/", "format") || f.read_attribute<std::string>("/", "format") != snapshot_format_name)
-        throw io_error(fmt::format("'{}' is not a tellin snapshot (no format = '{}' attribute)", h5_path,
-                                   snapshot_format_name));
+        throw io_error(
+            fmt::format("'{}' is not a tellin snapshot (no format = '{}' attribute)", h5_path, snapshot_format_name));
     snapshot_layout l;
     l.particles = f.dims("particles/position").at(0);
     l.pair_contacts = f.dims("contacts/pair/point").at(0);
@@ -94,12 +94,23 @@ inline std::string xml_escape(const std::string& s) {
     std::string out;
     for (char c : s) {
         switch (c) {
-            case '&': out += "&amp;"; break;
-            case '<': out += "&lt;"; break;
-            case '>': out += "&gt;"; break;
-            case '"': out += "&quot;"; break;
-            case '\'': out += "&apos;"; break;
-            default: out += c;
+            case '&':
+                out += "&amp;";
+                break;
+            case '<':
+                out += "&lt;";
+                break;
+            case '>':
+                out += "&gt;";
+                break;
+            case '"':
+                out += "&quot;";
+                break;
+            case '\'':
+                out += "&apos;";
+                break;
+            default:
+                out += c;
         }
     }
     return out;
@@ -121,8 +132,9 @@ inline std::string relative_to_file(const std::string& target, const std::string
 inline std::string xdmf_item(const std::string& ind, const std::string& h5, const std::string& name, std::uint64_t n,
                              int cols, const char* number_type, int precision) {
     const std::string dims = cols ? fmt::format("{} {}", n, cols) : fmt::format("{}", n);
-    return fmt::format("{}<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:/{}</DataItem>\n",
-                       ind, dims, number_type, precision, xml_escape(h5), name);
+    return fmt::format(
+        "{}<DataItem Dimensions=\"{}\" NumberType=\"{}\" Precision=\"{}\" Format=\"HDF\">{}:/{}</DataItem>\n", ind,
+        dims, number_type, precision, xml_escape(h5), name);
 }
 
 inline std::string xdmf_attribute(const std::string& ind, const std::string& h5, const char* label,
@@ -301,17 +313,23 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
         // rigid bodies' pose: the frame origin and the free coordinate along its axis
         std::vector<vec3> body_origin;
         std::vector<double> body_s, body_s_dot;
-        if constexpr (requires { s.bodies; }) std::apply([&](const auto&... b) {
-            ((
-                 [&] {
-                     if constexpr (requires { b.s; b.s_dot; b.frame_origin(); }) {
-                         body_origin.push_back(b.frame_origin());
-                         body_s.push_back(double(b.s));
-                         body_s_dot.push_back(double(b.s_dot));
-                     }
-                 }()),
-             ...);
-        }, s.bodies);
+        if constexpr (requires { s.bodies; })
+            std::apply(
+                [&](const auto&... b) {
+                    (([&] {
+                         if constexpr (requires {
+                                           b.s;
+                                           b.s_dot;
+                                           b.frame_origin();
+                                       }) {
+                             body_origin.push_back(b.frame_origin());
+                             body_s.push_back(double(b.s));
+                             body_s_dot.push_back(double(b.s_dot));
+                         }
+                     }()),
+                     ...);
+                },
+                s.bodies);
         if (!body_s.empty()) {
             put("bodies/frame_origin", "m", body_origin);
             put("bodies/s", "m", body_s);

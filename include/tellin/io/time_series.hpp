@@ -47,8 +47,10 @@ public:
         : columns_(std::move(columns)), buffer_rows_(std::max<std::size_t>(buffer_rows, 1)) {
         check_columns(path);
         std::error_code ec;
-        if (std::filesystem::exists(path, ec)) open_existing(path);
-        else create_new(path, in_memory);
+        if (std::filesystem::exists(path, ec))
+            open_existing(path);
+        else
+            create_new(path, in_memory);
         buffer_.assign(columns_.size(), {});
         if (resume_from_time) truncate_after(*resume_from_time);
     }

@@ -29,15 +29,15 @@ public:
         }
         const std::size_t ncell = std::size_t(dims_[0]) * dims_[1] * dims_[2];
         cell_of_.resize(n);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(x[i]);
-        counting_sort(n, ncell, [&](std::size_t i) { return cell_of_[i]; }, start_, particles_, sort_ws_);
+        counting_sort(
+            n, ncell, [&](std::size_t i) { return cell_of_[i]; }, start_, particles_, sort_ws_);
     }
 
     [[nodiscard]] std::array<int, 3> coords(const vec3& p) const {
         std::array<int, 3> c{};
-        for (int d = 0; d < 3; ++d)
-            c[d] = std::clamp(int(std::floor((p[d] - lo_[d]) * inv_size_[d])), 0, dims_[d] - 1);
+        for (int d = 0; d < 3; ++d) c[d] = std::clamp(int(std::floor((p[d] - lo_[d]) * inv_size_[d])), 0, dims_[d] - 1);
         return c;
     }
     [[nodiscard]] index_t cell_index(const vec3& p) const {

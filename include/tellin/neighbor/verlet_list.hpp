@@ -28,8 +28,8 @@ class verlet_list {
 public:
     real skin = 0;
 
-    void build(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local,
-               const aabb& domain, real r_max) {
+    void build(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local, const aabb& domain,
+               real r_max) {
         const std::size_t n = x.size();
         cells_.build(x, n, domain, 2 * r_max + skin);
         bin_positions(x, r);
@@ -39,7 +39,7 @@ public:
         // (the same list, in the same order, for any thread count).
         const int max_threads = parallel_worth(n) ? omp_get_max_threads() : 1;
         if (partners_.size() < std::size_t(max_threads)) partners_.resize(std::size_t(max_threads));
-        #pragma omp parallel num_threads(max_threads)
+#pragma omp parallel num_threads(max_threads)
         {
             const auto threads = std::size_t(omp_get_num_threads());
             const auto t = std::size_t(omp_get_thread_num());
@@ -51,15 +51,17 @@ public:
                 scan(x[i], r[i], n_local, i, mine, used);
                 row_[i + 1] = index_t(used - before);
             }
-            #pragma omp barrier
-            #pragma omp single
+#pragma omp barrier
+#pragma omp single
             {
                 for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
                 first_.resize(std::size_t(row_[n]));
                 second_.resize(std::size_t(row_[n]));
             }
-            for (std::size_t i = b; i < e; ++i) std::fill(first_.begin() + row_[i], first_.begin() + row_[i + 1], index_t(i));
-            std::copy(mine.begin(), mine.begin() + std::ptrdiff_t(used), second_.begin() + row_[b]);  // mine keeps its size
+            for (std::size_t i = b; i < e; ++i)
+                std::fill(first_.begin() + row_[i], first_.begin() + row_[i + 1], index_t(i));
+            std::copy(mine.begin(), mine.begin() + std::ptrdiff_t(used),
+                      second_.begin() + row_[b]);  // mine keeps its size
         }
         build_transpose(n);
         x_ref_.assign(x.begin(), x.end());
@@ -84,8 +86,9 @@ public:
         if (x.size() != x_ref_.size()) return true;
         const real lim2 = real(0.25) * skin * skin;
         bool any = false;
-        #pragma omp parallel for schedule(static) if (parallel_worth(x.size() - std::min(from, x.size()))) reduction(|| : any)
-        for (std::size_t i = from; i < x.size(); ++i) any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
+#pragma omp parallel for schedule(static) if (parallel_worth(x.size() - std::min(from, x.size()))) reduction(|| : any)
+        for (std::size_t i = from; i < x.size(); ++i)
+            any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
         return any;
     }
 
@@ -99,7 +102,8 @@ public:
     [[nodiscard]] const cell_list& cells() const { return cells_; }
     [[nodiscard]] std::size_t builds() const { return builds_; }
     [[nodiscard]] std::size_t bytes() const {
-        std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
+        std::size_t ints =
+            first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
         for (const auto& p : partners_) ints += p.list.capacity();
         return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() +
                (bin_x_.capacity() + bin_y_.capacity() + bin_z_.capacity() + bin_r_.capacity()) * sizeof(real);
@@ -113,7 +117,7 @@ private:
         const auto& order = cells_.particles();
         const std::size_t n = order.size();
         for (auto* a : {&bin_x_, &bin_y_, &bin_z_, &bin_r_}) a->resize(n);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t k = 0; k < n; ++k) {
             const auto j = std::size_t(order[k]);
             bin_x_[k] = x[j].x();
@@ -146,7 +150,8 @@ private:
         const real *bx = bin_x_.data(), *by = bin_y_.data(), *bz = bin_z_.data(), *br = bin_r_.data();
         cells_.for_each_near_range(cells_.coords(xi), [&](index_t kb, index_t ke) {
             const std::size_t room = std::size_t(ke - kb);
-            if (used + room > out.size()) out.resize(std::max(2 * out.size(), used + room));  // room for every candidate
+            if (used + room > out.size())
+                out.resize(std::max(2 * out.size(), used + room));  // room for every candidate
             index_t* dst = out.data() + used;
             std::size_t count = 0;
             index_t k = kb;
@@ -160,7 +165,8 @@ private:
                 const __m512d dy = _mm512_sub_pd(py, _mm512_maskz_loadu_pd(lanes, by + k));
                 const __m512d dz = _mm512_sub_pd(pz, _mm512_maskz_loadu_pd(lanes, bz + k));
                 const __m512d cut = _mm512_add_pd(reach, _mm512_maskz_loadu_pd(lanes, br + k));
-                const __m512d d2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
+                const __m512d d2 =
+                    _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
                 __mmask8 in = _mm512_mask_cmp_pd_mask(lanes, d2, _mm512_mul_pd(cut, cut), _CMP_LT_OQ);
                 in &= _mm256_cmpgt_epi32_mask(j, self);
                 if (i_ghost) in &= _mm256_cmpgt_epi32_mask(locals, j);
@@ -184,7 +190,8 @@ private:
         });
     }
     void build_transpose(std::size_t n) {
-        counting_sort(second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_);
+        counting_sort(
+            second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_);
     }
 
     cell_list cells_;
@@ -193,7 +200,7 @@ private:
     struct alignas(64) thread_partners {  // aligned: one thread's vector per cache line
         std::vector<index_t> list;
     };
-    std::vector<thread_partners> partners_;  // per thread, during build
+    std::vector<thread_partners> partners_;            // per thread, during build
     std::vector<real> bin_x_, bin_y_, bin_z_, bin_r_;  // positions and radii in cell order, during build
     counting_sort_workspace sort_ws_;
     std::size_t builds_ = 0;

@@ -23,7 +23,9 @@ struct polydisperse_spheres {
     }
 
     /// Next radius (m).
-    real radius() { return real(0.5) * rng_.uniform(p_.mean_diameter - p_.half_width, p_.mean_diameter + p_.half_width); }
+    real radius() {
+        return real(0.5) * rng_.uniform(p_.mean_diameter - p_.half_width, p_.mean_diameter + p_.half_width);
+    }
     [[nodiscard]] real max_radius() const { return real(0.5) * (p_.mean_diameter + p_.half_width); }
     [[nodiscard]] real min_radius() const { return real(0.5) * (p_.mean_diameter - p_.half_width); }
     [[nodiscard]] const parameters& params() const { return p_; }

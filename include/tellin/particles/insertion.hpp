@@ -34,7 +34,8 @@ insertion_report insert_random(Store& store, polydisperse_spheres& gen, const aa
     const real cell = 2 * gen.max_radius();
     auto key = [&](const vec3& p) {
         const auto c = ((p - region.lo) / cell).array().floor().template cast<std::int64_t>();
-        return (c[0] + (1 << 20)) * (std::int64_t(1) << 42) + (c[1] + (1 << 20)) * (std::int64_t(1) << 21) + (c[2] + (1 << 20));
+        return (c[0] + (1 << 20)) * (std::int64_t(1) << 42) + (c[1] + (1 << 20)) * (std::int64_t(1) << 21) +
+               (c[2] + (1 << 20));
     };
     std::unordered_map<std::int64_t, std::vector<std::size_t>> grid;
     const aabb near{region.lo - vec3::Constant(cell), region.hi + vec3::Constant(cell)};
@@ -59,7 +60,8 @@ insertion_report insert_random(Store& store, polydisperse_spheres& gen, const aa
         const real r = gen.radius();
         bool placed = false;
         for (int a = 0; a < attempts && !placed; ++a) {
-            const vec3 p(g.uniform(region.lo.x() + r, region.hi.x() - r), g.uniform(region.lo.y() + r, region.hi.y() - r),
+            const vec3 p(g.uniform(region.lo.x() + r, region.hi.x() - r),
+                         g.uniform(region.lo.y() + r, region.hi.y() - r),
                          g.uniform(region.lo.z() + r, region.hi.z() - r));
             if (!free_at(p, r) || !accept(p, r)) continue;
             const std::size_t i = store.add(p, velocity, r, gen.params().density);

@@ -24,8 +24,8 @@ namespace tellin {
 namespace detail {
 template <bool Rotation>
 struct rotation_fields {
-    std::vector<vec3> w;           // angular velocity (rad/s)
-    std::vector<vec3> t;           // torque (N m)
+    std::vector<vec3> w;            // angular velocity (rad/s)
+    std::vector<vec3> t;            // torque (N m)
     std::vector<real> inv_inertia;  // 1 / (2/5 m r^2) for a solid sphere
     template <class F>
     void for_each(F&& f) {
@@ -172,8 +172,10 @@ private:
     }
     template <class T>
     std::vector<T>& spare_for(const std::vector<T>&) {
-        if constexpr (std::is_same_v<T, vec3>) return spare_vec3_;
-        else if constexpr (std::is_same_v<T, real>) return spare_real_;
+        if constexpr (std::is_same_v<T, vec3>)
+            return spare_vec3_;
+        else if constexpr (std::is_same_v<T, real>)
+            return spare_real_;
         else {
             static_assert(std::is_same_v<T, particle_id>, "particle_store: a field type without a spare array");
             return spare_id_;

@@ -64,14 +64,16 @@ public:
     [[nodiscard]] real body_kinetic_energy() const {
         const auto& s = self();
         real e = 0;
-        std::apply([&](const auto&... b) { ((e += b.free ? real(0.5) * b.mass * b.s_dot * b.s_dot : real(0)), ...); }, s.bodies);
+        std::apply([&](const auto&... b) { ((e += b.free ? real(0.5) * b.mass * b.s_dot * b.s_dot : real(0)), ...); },
+                   s.bodies);
         return e;
     }
     /// The conserved sum of the energy budget (see energy_budget).
     [[nodiscard]] real energy_balance() const {
         const auto& s = self();
-        return s.kinetic_energy() + s.body_kinetic_energy() + s.potential_energy() + s.elastic_energy() + s.energy.tangential_stored +
-               s.energy.dissipated_normal + s.energy.dissipated_tangential - s.energy.prescribed_work;
+        return s.kinetic_energy() + s.body_kinetic_energy() + s.potential_energy() + s.elastic_energy() +
+               s.energy.tangential_stored + s.energy.dissipated_normal + s.energy.dissipated_tangential -
+               s.energy.prescribed_work;
     }
 
     /// Number of touching particle pairs.
@@ -90,8 +92,9 @@ public:
     void for_each_pair_contact(F&& f) const {
         const auto& s = self();
         if (!s.pair_forces_recorded_)
-            throw error("for_each_pair_contact: the last step did not record pair forces; set "
-                        "config.record_pair_forces = true before the step whose contacts you want");
+            throw error(
+                "for_each_pair_contact: the last step did not record pair forces; set "
+                "config.record_pair_forces = true before the step whose contacts you want");
         s.for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t k, const vec3& n, real xi) {
             const vec3 fn = s.pair_force_[k].dot(n) * n;
             f(i, j, vec3(s.particles.x[i] - (s.particles.radius[i] - xi / 2) * n), fn, vec3(s.pair_force_[k] - fn));
@@ -126,20 +129,22 @@ public:
                 if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
             ++b;
         }
-        std::apply([&](const auto&... per_body) {
-            (std::apply([&](const auto&... bcs) {
-                 ((
-                      [&] {
-                          for (std::size_t k = 0; k < bcs.size(); ++k)
-                              if (bcs.force[k].squaredNorm() > 0) f(std::size_t(bcs.particle[k]), b, bcs.force[k]);
-                          ++b;
-                      }()),
-                  ...);
-             }, per_body),
-             ...);
-        }, s.body_contacts_);
+        std::apply(
+            [&](const auto&... per_body) {
+                (std::apply(
+                     [&](const auto&... bcs) {
+                         (([&] {
+                              for (std::size_t k = 0; k < bcs.size(); ++k)
+                                  if (bcs.force[k].squaredNorm() > 0) f(std::size_t(bcs.particle[k]), b, bcs.force[k]);
+                              ++b;
+                          }()),
+                          ...);
+                     },
+                     per_body),
+                 ...);
+            },
+            s.body_contacts_);
     }
-
 
 private:
     [[nodiscard]] const Scene& self() const { return static_cast<const Scene&>(*this); }

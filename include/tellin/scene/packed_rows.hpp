@@ -19,8 +19,8 @@ struct packed_rows {
     static constexpr bool has_spin = Spin;
     static constexpr std::size_t groups = Spin ? 3 : 2;  // quads per particle
 
-    TELLIN_INLINE static void pack(quad* q, std::size_t i, const v3& x, const v3& v, [[maybe_unused]] const v3& w, real r,
-                                   real m) {
+    TELLIN_INLINE static void pack(quad* q, std::size_t i, const v3& x, const v3& v, [[maybe_unused]] const v3& w,
+                                   real r, real m) {
         quad* p = q + i * groups;
         p[0] = {x.x_, x.y_, x.z_, r};
         p[1] = {v.x_, v.y_, v.z_, m};

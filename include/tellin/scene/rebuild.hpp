@@ -42,10 +42,15 @@ protected:
         const auto& fi = sc.list_.first();
         const auto& se = sc.list_.second();
         const std::size_t bound = id_bound();
-        sc.pair_history_.save_into([&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; }, s.pairs, sc.history_sort_, bound);
+        sc.pair_history_.save_into(
+            [&](std::size_t k) {
+                return std::pair{id[fi[k]], id[se[k]]};
+            },
+            s.pairs, sc.history_sort_, bound);
         s.walls.resize(sc.wall_contacts_.size());
         for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
-            sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w], sc.history_sort_, bound);
+            sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w], sc.history_sort_,
+                                                   bound);
         s.parts = save_part_histories();
         return s;
     }
@@ -93,11 +98,11 @@ protected:
                 first += fmt::format("{}id {} at ({:.4g}, {:.4g}, {:.4g}) m", first.empty() ? "" : ", ", P.id[i],
                                      P.x[i].x(), P.x[i].y(), P.x[i].z());
         if (n == 0) return;
-        const std::string what = fmt::format("{} particle(s) left the domain [({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, "
-                                             "{:.4g})] m at step {} (t = {} s): {}{}",
-                                             n, sc.config.domain.lo.x(), sc.config.domain.lo.y(), sc.config.domain.lo.z(),
-                                             sc.config.domain.hi.x(), sc.config.domain.hi.y(), sc.config.domain.hi.z(),
-                                             sc.step_count, sc.time, first, n > 3 ? ", ..." : "");
+        const std::string what = fmt::format(
+            "{} particle(s) left the domain [({:.4g}, {:.4g}, {:.4g}), ({:.4g}, {:.4g}, "
+            "{:.4g})] m at step {} (t = {} s): {}{}",
+            n, sc.config.domain.lo.x(), sc.config.domain.lo.y(), sc.config.domain.lo.z(), sc.config.domain.hi.x(),
+            sc.config.domain.hi.y(), sc.config.domain.hi.z(), sc.step_count, sc.time, first, n > 3 ? ", ..." : "");
         if (sc.config.on_leaving_domain == policy::fail) throw error(what);
         fmt::print(stderr, "tellin: warning: {}; removed ({} removed so far)\n", what, sc.removed_outside + n);
     }
@@ -109,9 +114,10 @@ protected:
         auto& P = sc.particles;
         for (std::size_t i = 0; i < P.local_count(); ++i)
             if (!P.x[i].allFinite() || !P.v[i].allFinite())
-                throw error(fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
-                                        "the time step is too large for this contact stiffness or speed",
-                                        P.id[i], sc.step_count, sc.time));
+                throw error(
+                    fmt::format("particle id {} has a non-finite position or velocity at step {} (t = {} s): "
+                                "the time step is too large for this contact stiffness or speed",
+                                P.id[i], sc.step_count, sc.time));
         report_leaving_domain();
         sc.removed_outside += P.remove_if([&](std::size_t i) { return !sc.config.domain.contains(P.x[i]); });
         real r_max = 0;
@@ -125,7 +131,9 @@ protected:
         const auto& id = P.id;
         const auto& fi = sc.list_.first();
         const auto& se = sc.list_.second();
-        sc.pair_history_.restore(saved.pairs, sc.list_.size(), [&](std::size_t k) { return std::pair{id[fi[k]], id[se[k]]}; });
+        sc.pair_history_.restore(saved.pairs, sc.list_.size(), [&](std::size_t k) {
+            return std::pair{id[fi[k]], id[se[k]]};
+        });
         sc.resize_pair_loads();
 
         const real skin = sc.config.skin;
@@ -192,13 +200,12 @@ protected:
         auto& sc = self();
         const std::size_t n = sc.particles.local_count();
         sc.flags_.assign(n, 0);
-        #pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
         for (std::size_t i = 0; i < n; ++i) sc.flags_[i] = near(i);
         bc.particle.clear();
         for (std::size_t i = 0; i < n; ++i)
             if (sc.flags_[i]) bc.particle.push_back(index_t(i));
     }
-
 
 private:
     [[nodiscard]] Scene& self() { return static_cast<Scene&>(*this); }

@@ -155,18 +155,18 @@ public:
     static constexpr std::size_t body_count = sizeof...(Bodies);
 
     struct settings {
-        real dt = 1e-5;                   // s
-        real skin = 0.1e-3;               // m, Verlet skin
+        real dt = 1e-5;                                      // s
+        real skin = 0.1e-3;                                  // m, Verlet skin
         aabb domain{vec3::Constant(-1), vec3::Constant(1)};  // particles leaving it are removed and counted
         // what a particle leaving the domain does: removed and counted in
         // removed_outside, with a warning on stderr (warn), silently (count),
         // or the step throws naming it (fail)
         enum class outside_policy { warn, count, fail } on_leaving_domain = outside_policy::warn;
-        bool sort_on_rebuild = true;      // spatial (Morton-order) sort at each rebuild
-        real safe_fraction = 0.1;         // of the collision time, see contact/time_step.hpp
+        bool sort_on_rebuild = true;  // spatial (Morton-order) sort at each rebuild
+        real safe_fraction = 0.1;     // of the collision time, see contact/time_step.hpp
         bool allow_unsafe_dt = false;
-        real characteristic_speed = 0;    // m/s, impact/boundary speed for the time-step check
-        bool track_energy = false;        // accumulate the energy budget (a few % slower)
+        real characteristic_speed = 0;  // m/s, impact/boundary speed for the time-step check
+        bool track_energy = false;      // accumulate the energy budget (a few % slower)
         // keep each pair's force of the step, for for_each_pair_contact and
         // snapshots (~5 % slower: 24 bytes per list entry written each step)
         bool record_pair_forces = false;
@@ -261,20 +261,20 @@ public:
     /// pass (their loads go through memory; see pair_pass_blocks).
     [[nodiscard]] std::size_t cross_tile_entries() const { return crossing_.size(); }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
-    [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const { return wall_contacts_; }
+    [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const {
+        return wall_contacts_;
+    }
 
     /// Bytes held per owned particle (store, lists, histories, per-pair loads,
     /// the kernel's packed copy and the per-thread tile accumulators).
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
-                        pair_force_.size() * sizeof(vec3) + crossing_.bytes() +
-                        kernel_particles_.size() * sizeof(quad);
+                        pair_force_.size() * sizeof(vec3) + crossing_.bytes() + kernel_particles_.size() * sizeof(quad);
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         // the rebuild's buffers, kept so that a rebuild does not allocate
         b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
-             morton_.perm.capacity() * sizeof(std::size_t) + history_sort_.bytes() +
-             flags_.capacity();
+             morton_.perm.capacity() * sizeof(std::size_t) + history_sort_.bytes() + flags_.capacity();
         for (const auto& w : saved_.walls) b += w.bytes();
         for (const auto& w : wall_contacts_) b += w.bytes();
         return b / n;
@@ -311,9 +311,8 @@ private:
         auto& body = std::get<B>(bodies);
         auto& contacts = std::get<B>(body_contacts_);
         auto& refs = std::get<B>(part_refs_);
-        [&]<std::size_t... P>(std::index_sequence<P...>) {
-            (f(std::get<P>(body.parts), contacts[P], refs[P]), ...);
-        }(std::make_index_sequence<std::remove_reference_t<decltype(body)>::part_count>{});
+        [&]<std::size_t... P>(std::index_sequence<P...>) { (f(std::get<P>(body.parts), contacts[P], refs[P]), ...); }
+        (std::make_index_sequence<std::remove_reference_t<decltype(body)>::part_count>{});
     }
 
     [[nodiscard]] bool touching(std::size_t k) const {
@@ -363,9 +362,19 @@ private:
     using kick_drift = integrate::kick_drift<Int, has_rotation, rows>;
     [[nodiscard]] kick_drift make_kick_drift(real dt) {
         auto& P = particles;
-        kick_drift k{P.x.data()->data(), P.v.data()->data(), P.f.data()->data(), P.inv_mass.data(),
-                     list_.reference_positions().data()->data(), P.radius.data(), P.mass.data(), nullptr, nullptr,
-                     nullptr, kernel_particles_.data(), dt, real(0.25) * config.skin * config.skin};
+        kick_drift k{P.x.data()->data(),
+                     P.v.data()->data(),
+                     P.f.data()->data(),
+                     P.inv_mass.data(),
+                     list_.reference_positions().data()->data(),
+                     P.radius.data(),
+                     P.mass.data(),
+                     nullptr,
+                     nullptr,
+                     nullptr,
+                     kernel_particles_.data(),
+                     dt,
+                     real(0.25) * config.skin * config.skin};
         if constexpr (has_rotation) {
             k.w = P.rot.w.data()->data();
             k.tq = P.rot.t.data()->data();
@@ -398,25 +407,33 @@ private:
         } else {
             for_tiles(n, [&](std::size_t b, std::size_t e) {
                 if constexpr (rows_hold_state) {
-                    if (from_packed) return pass.template operator()<true, true, true>(b, e);  // only fused steps follow a packed one
+                    if (from_packed)
+                        return pass.template operator()<true, true, true>(b,
+                                                                          e);  // only fused steps follow a packed one
                 }
                 if (fuse_previous_end) {
-                    if (pack) pass.template operator()<true, true, false>(b, e);
-                    else pass.template operator()<true, false, false>(b, e);
+                    if (pack)
+                        pass.template operator()<true, true, false>(b, e);
+                    else
+                        pass.template operator()<true, false, false>(b, e);
                 } else {
-                    if (pack) pass.template operator()<false, true, false>(b, e);
-                    else pass.template operator()<false, false, false>(b, e);
+                    if (pack)
+                        pass.template operator()<false, true, false>(b, e);
+                    else
+                        pass.template operator()<false, false, false>(b, e);
                 }
             });
         }
-        std::apply([&](auto&... b) {
-            (([&] {
-                 if (!b.free) return;
-                 if (fuse_previous_end) Int::end(b.s_dot, b.axial_force / b.mass, dt);
-                 Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt);
-             }()),
-             ...);
-        }, bodies);
+        std::apply(
+            [&](auto&... b) {
+                (([&] {
+                     if (!b.free) return;
+                     if (fuse_previous_end) Int::end(b.s_dot, b.axial_force / b.mass, dt);
+                     Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt);
+                 }()),
+                 ...);
+            },
+            bodies);
         packed_.kick_drift_done(pack, from_packed, packed_can_hold_state());
         return moved.load();
     }
@@ -513,13 +530,18 @@ private:
     // to second order; compute_forces
     // keeps a copy of it while the budget is tracked.
     [[nodiscard]] vec3 energy_velocity(std::size_t i) const {
-        if constexpr (velocity_lag == 0) return force_v_[i];
-        else return particles.v[i] + (velocity_lag * config.dt * particles.inv_mass[i]) * previous_force_[i];
+        if constexpr (velocity_lag == 0)
+            return force_v_[i];
+        else
+            return particles.v[i] + (velocity_lag * config.dt * particles.inv_mass[i]) * previous_force_[i];
     }
     [[nodiscard]] vec3 energy_spin(std::size_t i) const {
-        if constexpr (!has_rotation) return vec3::Zero();
-        else if constexpr (velocity_lag == 0) return force_w_[i];
-        else return particles.rot.w[i] + (velocity_lag * config.dt * particles.rot.inv_inertia[i]) * previous_torque_[i];
+        if constexpr (!has_rotation)
+            return vec3::Zero();
+        else if constexpr (velocity_lag == 0)
+            return force_w_[i];
+        else
+            return particles.rot.w[i] + (velocity_lag * config.dt * particles.rot.inv_inertia[i]) * previous_torque_[i];
     }
     // velocity Verlet's force velocity lags by dt/2; the predictor and
     // symplectic Euler evaluate with the velocity of the force's time
@@ -535,10 +557,11 @@ private:
             const std::size_t n = P.size();
             predicted_v_.resize(n);
             if constexpr (has_rotation) predicted_w_.resize(n);
-            #pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
             for (std::size_t i = 0; i < n; ++i) {
                 predicted_v_[i] = P.v[i] + (real(0.5) * dt * P.inv_mass[i]) * P.f[i];
-                if constexpr (has_rotation) predicted_w_[i] = P.rot.w[i] + (real(0.5) * dt * P.rot.inv_inertia[i]) * P.rot.t[i];
+                if constexpr (has_rotation)
+                    predicted_w_[i] = P.rot.w[i] + (real(0.5) * dt * P.rot.inv_inertia[i]) * P.rot.t[i];
             }
             force_v_ = predicted_v_.data();
             if constexpr (has_rotation) force_w_ = predicted_w_.data();
@@ -580,11 +603,15 @@ private:
         double in_walls = 0;
         if (config.track_energy) {
             pair_energy_.assign(m, {0, 0, 0});
-            if (record) in_walls = pair_pass_blocks<true, true>(dt);
-            else in_walls = pair_pass_blocks<true, false>(dt);
+            if (record)
+                in_walls = pair_pass_blocks<true, true>(dt);
+            else
+                in_walls = pair_pass_blocks<true, false>(dt);
         } else {
-            if (record) in_walls = pair_pass_blocks<false, true>(dt);
-            else in_walls = pair_pass_blocks<false, false>(dt);
+            if (record)
+                in_walls = pair_pass_blocks<false, true>(dt);
+            else
+                in_walls = pair_pass_blocks<false, false>(dt);
         }
         pair_forces_recorded_ = record;
         return in_walls;
@@ -636,16 +663,16 @@ private:
     static constexpr std::size_t wall_block = 32;
     using wall_lanes = tellin::wall_lanes<kernel_groups, wall_block>;
 
-    struct alignas(128) tile_scratch {  // one per thread; aligned: no false sharing between threads
-        std::vector<particle_load> acc;  // max_tile_particles + 1: the last is the sink for other tiles
+    struct alignas(128) tile_scratch {       // one per thread; aligned: no false sharing between threads
+        std::vector<particle_load> acc;      // max_tile_particles + 1: the last is the sink for other tiles
         alignas(64) block_load_rows rows{};  // one block's loads per lane, as the kernel writes them
         // the same per entry, as added to its first and its second particle (core/packed.hpp)
         std::array<particle_load, pair_block> on_i{}, on_j{};
-        staged stage_i, stage_j;  // the block's particle data per lane (core/packed.hpp)
-        wall_lanes walls;         // the same for a block of wall candidates (wall_block_at)
-        double wall_seconds = 0;  // this pass's time in tile_walls
+        staged stage_i, stage_j;   // the block's particle data per lane (core/packed.hpp)
+        wall_lanes walls;          // the same for a block of wall candidates (wall_block_at)
+        double wall_seconds = 0;   // this pass's time in tile_walls
         double ahead_seconds = 0;  // ... and in integrating ahead (close_tile)
-        bool moved = false;  // some particle it integrated ahead moved more than skin/2
+        bool moved = false;        // some particle it integrated ahead moved more than skin/2
     };
 
     template <bool Track, bool Record>
@@ -697,15 +724,16 @@ private:
         }
         tile_queue_.reset(tiles, threads, tile_shares_);
         cross_queue_.reset(tiles, threads, tile_shares_);
-        #pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads)
         {
             parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
-            #pragma omp barrier
+#pragma omp barrier
             parallel::for_chunks_in_region(cross_queue_, tiles, 1, close_tiles);
         }
         // Shares for the next passes, from the tiles' measured times. Which
         // thread does a tile does not change any result.
-        for (std::size_t t = 0; t < tiles; ++t) tile_cost_[t] += tile_cost_smoothing * (tile_seconds_[t] - tile_cost_[t]);
+        for (std::size_t t = 0; t < tiles; ++t)
+            tile_cost_[t] += tile_cost_smoothing * (tile_seconds_[t] - tile_cost_[t]);
         parallel::balance_shares(tile_cost_, threads, tile_shares_, tile_cut_);
         return totals();
     }
@@ -726,7 +754,9 @@ private:
         const particle_load* __restrict on_i = scratch.on_i.data();
         const particle_load* __restrict on_j = scratch.on_j.data();
         const auto& rows = scratch.rows;
-        auto load_at = [&rows](std::size_t c, std::size_t t) { return vec3(rows[c][t], rows[c + 1][t], rows[c + 2][t]); };
+        auto load_at = [&rows](std::size_t c, std::size_t t) {
+            return vec3(rows[c][t], rows[c + 1][t], rows[c + 2][t]);
+        };
         const std::size_t k_end = std::size_t(row[p1]);
         auto [slot, slot_end] = crossing_.tile_slots(tile);
         for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
@@ -737,8 +767,10 @@ private:
             // the block's crossing entries keep their loads in their slots
             for (; slot < slot_end && crossing_.entry(slot) < k0 + count; ++slot) {
                 const std::size_t t = crossing_.entry(slot) - k0;
-                if constexpr (pair_torques) crossing_.put(slot, load_at(pair_layout::force, t), load_at(pair_layout::torque_j, t));
-                else crossing_.put(slot, load_at(pair_layout::force, t), vec3());
+                if constexpr (pair_torques)
+                    crossing_.put(slot, load_at(pair_layout::force, t), load_at(pair_layout::torque_j, t));
+                else
+                    crossing_.put(slot, load_at(pair_layout::force, t), vec3());
             }
             unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
             for (std::size_t r = 0; r < accumulation_stride; ++r)
@@ -758,7 +790,8 @@ private:
             [[maybe_unused]] real* torque = nullptr;
             if constexpr (pair_torques) torque = P.rot.t[p].data();
             sum.store(P.f[p].data(), torque);
-            if constexpr (!pair_torques && has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+            if constexpr (!pair_torques && has_rotation)
+                P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
         }
         if (!walls.empty()) {
             const double w0 = omp_get_wtime();
@@ -842,7 +875,8 @@ private:
     // kernel, then their loads added to their particles (each appears once
     // per wall, so in any order).
     template <class BC>
-    void wall_block_at(const boundary::plane& wall, BC& bc, std::size_t k0, std::size_t k1, real dt, wall_lanes& lanes) {
+    void wall_block_at(const boundary::plane& wall, BC& bc, std::size_t k0, std::size_t k1, real dt,
+                       wall_lanes& lanes) {
         auto& P = particles;
         const std::size_t valid = k1 - k0;
         for (std::size_t t = 0; t < wall_block; ++t) {
@@ -860,7 +894,8 @@ private:
             const vec3 f(lanes.load[0][t], lanes.load[1][t], lanes.load[2][t]);
             bc.force[k0 + t] = f;
             P.f[i] += f;
-            if constexpr (pw_friction::has_friction) P.rot.t[i] += vec3(lanes.load[3][t], lanes.load[4][t], lanes.load[5][t]);
+            if constexpr (pw_friction::has_friction)
+                P.rot.t[i] += vec3(lanes.load[3][t], lanes.load[4][t], lanes.load[5][t]);
             if constexpr (stores_history_v<pw_friction>)
                 bc.history[k0 + t] = vec3(lanes.history[0][t], lanes.history[1][t], lanes.history[2][t]);
         }
@@ -934,7 +969,8 @@ private:
     }
     TELLIN_INLINE static void prefetch_history(const pair_history_type* h) {
         const char* bytes = reinterpret_cast<const char*>(h);
-        for (std::size_t b = 0; b < pair_block * sizeof(pair_history_type); b += 64) __builtin_prefetch(bytes + b, 1, 3);
+        for (std::size_t b = 0; b < pair_block * sizeof(pair_history_type); b += 64)
+            __builtin_prefetch(bytes + b, 1, 3);
     }
 
     // The velocities of the energy budget, for the pair kernel (Track only).
@@ -946,7 +982,8 @@ private:
     template <bool Track>
     void pair_block_kernel(const index_t* fi, const index_t* se, const staged& si, const staged& sj, std::size_t valid,
                            pair_outputs out, real dt) const {
-        tellin::pair_block_kernel<Track, pair_torques>(law, friction_pp, fi, se, si, sj, valid, out, dt, energy_sampler{this});
+        tellin::pair_block_kernel<Track, pair_torques>(law, friction_pp, fi, se, si, sj, valid, out, dt,
+                                                       energy_sampler{this});
     }
 
     // Position and velocities of particle i that the contact laws see, in a
@@ -959,8 +996,10 @@ private:
         return to_vec3(rows::velocity(kernel_particles_.data(), i));
     }
     [[nodiscard]] TELLIN_INLINE vec3 contact_spin(std::size_t i) const {
-        if constexpr (pair_torques) return to_vec3(rows::spin(kernel_particles_.data(), i));
-        else return force_w_[i];  // the store is current then (rows_hold_state)
+        if constexpr (pair_torques)
+            return to_vec3(rows::spin(kernel_particles_.data(), i));
+        else
+            return force_w_[i];  // the store is current then (rows_hold_state)
     }
 
     // Contact of particle i with a boundary surface: n from the surface to
@@ -968,8 +1007,8 @@ private:
     // velocity at the contact point. Adds the load to particle i and returns
     // the force on the particle.
     template <class Friction, class H>
-    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt, H& hist,
-                          const vec3& v_prescribed, std::array<real, 4>* e) {
+    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt,
+                          H& hist, const vec3& v_prescribed, std::array<real, 4>* e) {
         auto& P = particles;
         const real xi = P.radius[i] - dist;
         [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
@@ -977,7 +1016,8 @@ private:
         if constexpr (has_rotation) v_rel = surface_velocity(v_rel, a, contact_spin(i), n);
         normal_force fn;
         vec3 ft = vec3::Zero();
-        const vec3 force = contact_response(law, fr, contact_frame{n, xi, P.radius[i], P.mass[i]}, v_rel, dt, hist, fn, ft);
+        const vec3 force =
+            contact_response(law, fr, contact_frame{n, xi, P.radius[i], P.mass[i]}, v_rel, dt, hist, fn, ft);
         if (e) {
             vec3 v_e = energy_velocity(i) - v_b;
             if constexpr (has_rotation) v_e = surface_velocity(v_e, a, energy_spin(i), n);
@@ -1018,7 +1058,7 @@ private:
         const mat3 rt = part.rotation.transpose();
         const bool track = config.track_energy;
         if (track) bc.energy.assign(m, {0, 0, 0, 0});
-        #pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
+#pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const vec3 x = contact_position(i);
@@ -1073,7 +1113,7 @@ private:
     std::vector<char> flags_;
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
     packed_state packed_;                 // what kernel_particles_ holds (scene/packed_state.hpp)
-    double ahead_seconds_ = 0;       // its time in integrating (a thread average)
+    double ahead_seconds_ = 0;            // its time in integrating (a thread average)
     kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
     // Each thread's share of the tiles (pair pass) and of the same particles
@@ -1081,10 +1121,10 @@ private:
     // its particles in its own caches from pass to pass.
     std::vector<double> tile_cost_, tile_seconds_;
     std::vector<std::size_t> tile_shares_, tile_cut_;
-    std::vector<tile_scratch> scratch_;  // per thread
-    saved_histories saved_;              // save_histories, reused by every rebuild
-    history_sort_workspace history_sort_;  // the same for its sorts by id
-    neighbor::morton_workspace morton_;  // the same for the spatial sort
+    std::vector<tile_scratch> scratch_;      // per thread
+    saved_histories saved_;                  // save_histories, reused by every rebuild
+    history_sort_workspace history_sort_;    // the same for its sorts by id
+    neighbor::morton_workspace morton_;      // the same for the spatial sort
     crossing_loads<pair_torques> crossing_;  // the crossing entries and their loads
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};

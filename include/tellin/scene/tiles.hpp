@@ -122,14 +122,16 @@ public:
         }
         tile_particles_[tiles] = index_t(particles_.size());
         for (std::size_t t = 0; t < tiles; ++t)
-            tile_particles_[t] = index_t(std::lower_bound(particles_.begin(), particles_.end(), index_t(t * tile)) - particles_.begin());
+            tile_particles_[t] =
+                index_t(std::lower_bound(particles_.begin(), particles_.end(), index_t(t * tile)) - particles_.begin());
         dest_.resize(std::size_t(slot));
         for (std::size_t c = 0; c < particles_.size(); ++c) {
             const auto p = std::size_t(particles_[c]);
             const std::size_t p_begin = tile_begin(p);
             index_t o = row_[p];
             for (index_t s = trow[p]; s < trow[p + 1]; ++s)
-                if (const auto k = std::size_t(tent[s]); std::size_t(fi[k]) < p_begin) dest_[std::size_t(slot_of_entry_[k])] = o++;
+                if (const auto k = std::size_t(tent[s]); std::size_t(fi[k]) < p_begin)
+                    dest_[std::size_t(slot_of_entry_[k])] = o++;
         }
     }
 
@@ -142,7 +144,8 @@ public:
     /// The list entry of a slot.
     [[nodiscard]] std::size_t entry(std::size_t slot) const { return std::size_t(entry_[slot]); }
     /// Keep a slot's load (the force and, with torques, the torque on its second particle).
-    TELLIN_INLINE void put(std::size_t slot, const vec3& force_on_first, [[maybe_unused]] const vec3& torque_on_second) {
+    TELLIN_INLINE void put(std::size_t slot, const vec3& force_on_first,
+                           [[maybe_unused]] const vec3& torque_on_second) {
         const std::size_t d = std::size_t(dest_[slot]);
         force_[d] = force_on_first;
         if constexpr (Torques) torque_[d] = torque_on_second;
@@ -167,7 +170,8 @@ public:
     }
     [[nodiscard]] std::size_t bytes() const {
         return (force_.size() + torque_.size()) * sizeof(vec3) +
-               (slot_of_entry_.size() + tile_start_.size() + entry_.size() + row_.size() + dest_.size() + particles_.size()) *
+               (slot_of_entry_.size() + tile_start_.size() + entry_.size() + row_.size() + dest_.size() +
+                particles_.size()) *
                    sizeof(index_t) +
                tile_particles_.capacity() * sizeof(index_t);
     }

@@ -11,19 +11,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "support.hpp"
+
 using namespace tellin;
 namespace fs = std::filesystem;
-
-namespace {
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "";
-}
-}  // namespace
 
 TEST_CASE("directory_lock: one holder at a time; the kernel frees it when the holder dies") {
     const fs::path dir = fs::temp_directory_path() / ("tellin_lock_" + std::to_string(::getpid()));
@@ -33,7 +24,7 @@ TEST_CASE("directory_lock: one holder at a time; the kernel frees it when the ho
         CHECK(a.held());
         // flock locks belong to open file descriptions: a second open in this
         // process conflicts just as another process would
-        const std::string msg = message_of(
+        const std::string msg = test::message_of(
             [&] { app::directory_lock b(dir.string(), ".lock", app::directory_lock::mode::fail_if_held); });
         CHECK(msg.find("in use by another process") != std::string::npos);
         CHECK(msg.find(std::to_string(::getpid())) != std::string::npos);
@@ -60,11 +51,11 @@ TEST_CASE("require_writable_directory: a read-only or missing folder fails befor
     fs::create_directories(dir);
     CHECK_NOTHROW(app::require_writable_directory(dir.string(), "beds"));
     CHECK(fs::is_empty(dir));  // the probe file is gone
-    CHECK(message_of([&] { app::require_writable_directory((dir / "nope").string(), "beds"); }).find("not a directory") !=
+    CHECK(test::message_of([&] { app::require_writable_directory((dir / "nope").string(), "beds"); }).find("not a directory") !=
           std::string::npos);
     fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
     if (::geteuid() != 0) {  // root writes anywhere; the scenario test covers it with a read-only mount
-        CHECK(message_of([&] { app::require_writable_directory(dir.string(), "beds"); }).find("not writable") !=
+        CHECK(test::message_of([&] { app::require_writable_directory(dir.string(), "beds"); }).find("not writable") !=
               std::string::npos);
     }
     fs::permissions(dir, fs::perms::owner_all);

@@ -1,6 +1,7 @@
 // body/compound.hpp: part motion and a free body's momentum.
 #include <doctest/doctest.h>
 #include <tellin/body/compound.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include "support.hpp"
 

@@ -3,16 +3,12 @@
 #include <tellin/core/random.hpp>
 
 #include "support.hpp"
+#include "winged_bed.hpp"
 
 using namespace tellin;
+using test::two_wings;
+using base = test::winged_bed;
 
-namespace {
-using wing = body::part<body::plate, body::hinge_motion>;
-using two_wings = body::compound_body<wing, wing>;
-
-using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
-                   field::gravity, two_wings>;
-}  // namespace
 
 // The walls' vectorised kernel (boundary/wall_kernel.hpp) against boundary_contact,
 // the scalar path the scene takes when it tracks the energy budget: spinning

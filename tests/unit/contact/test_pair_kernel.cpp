@@ -1,6 +1,7 @@
 // contact/pair_kernel.hpp: the vectorised pair kernel against an independent per-pair evaluation.
 #include <doctest/doctest.h>
 #include <tellin/core/random.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include <omp.h>
 

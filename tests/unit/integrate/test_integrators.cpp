@@ -2,6 +2,7 @@
 #include <doctest/doctest.h>
 #include <tellin/integrate/symplectic_euler.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
+#include <tellin/scene/scene.hpp>
 
 #include "support.hpp"
 

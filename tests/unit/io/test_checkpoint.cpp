@@ -18,82 +18,12 @@
 #include <omp.h>
 #include <unistd.h>
 
+#include "drop_scene.hpp"
+#include "io_support.hpp"
+
 using namespace tellin;
+using namespace tellin::test;
 namespace fs = std::filesystem;
-
-namespace {
-using frictional_scene = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
-
-/// A fresh folder per test case, removed at the end.
-struct temp_dir {
-    fs::path path;
-    explicit temp_dir(const std::string& name)
-        : path(fs::temp_directory_path() / ("tellin_io_" + name + "_" + std::to_string(::getpid()))) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~temp_dir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-/// Walls, domain, time step and law parameters: everything a restarted run
-/// sets up again before reading the checkpoint.
-frictional_scene configured_scene(bool closed_top = false) {
-    frictional_scene s;
-    s.law = plugins::hertz_viscoelastic({1.0e6, 0.34, 1.63e-5, true});
-    s.friction_pp = plugins::mindlin_coulomb({0.4});
-    s.friction_pw = plugins::mindlin_coulomb({0.3});
-    s.config.dt = 1e-5;
-    s.config.skin = 0.1e-3;
-    s.config.characteristic_speed = 0.5;
-    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(10.2e-3, 10.2e-3, 20e-3)};
-    s.walls = boundary::box_container({vec3(0, 0, 0), vec3(9.2e-3, 9.2e-3, 15e-3)}, closed_top);
-    return s;
-}
-
-/// 8 x 8 x 5 polydisperse spheres on a 1.15 mm lattice just above the floor,
-/// thrown with random velocities: within a few tens of steps they collide
-/// with each other and with the floor and side walls (normal, friction and
-/// rolling all active, several list rebuilds with re-sorting).
-frictional_scene dropped_scene() {
-    frictional_scene s = configured_scene();
-    rng random(42);
-    const real h = 1.15e-3;
-    for (int k = 0; k < 5; ++k)
-        for (int j = 0; j < 8; ++j)
-            for (int i = 0; i < 8; ++i) {
-                const vec3 x(0.575e-3 + i * h, 0.575e-3 + j * h, 0.575e-3 + k * h);
-                const vec3 v(random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3), random.uniform(-0.4, 0.1));
-                s.particles.add(x, v, random.uniform(0.44e-3, 0.56e-3), 1050.0);
-            }
-    return s;
-}
-
-/// Number of particles whose position, velocity, angular velocity or id
-/// differ in any bit (not approximately: exactly).
-std::size_t mismatches(const frictional_scene& a, const frictional_scene& b) {
-    if (a.particles.local_count() != b.particles.local_count()) return std::size_t(-1);
-    std::size_t bad = 0;
-    for (std::size_t i = 0; i < a.particles.local_count(); ++i) {
-        const bool same = a.particles.id[i] == b.particles.id[i] && a.particles.x[i] == b.particles.x[i] &&
-                          a.particles.v[i] == b.particles.v[i] && a.particles.rot.w[i] == b.particles.rot.w[i];
-        bad += !same;
-    }
-    return bad;
-}
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const io_error& e) {
-        return e.what();
-    }
-    return "(no io_error)";
-}
-}  // namespace
 
 TEST_CASE("checkpoint: a restart reproduces the original run bit for bit") {
     temp_dir dir("restart");
@@ -179,7 +109,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         const std::string p = dir.file("nope.h5");
         frictional_scene t = configured_scene();
         CHECK_THROWS_AS(io::read_checkpoint(t, p), io_error);
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("does not exist") != std::string::npos);
     }
@@ -187,7 +117,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         const std::string p = dir.file("garbage.h5");
         std::ofstream(p, std::ios::binary) << "this is not an HDF5 file, just some bytes\n";
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("cannot be read") != std::string::npos);
         CHECK(t.particles.local_count() == 0);
@@ -197,7 +127,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         fs::copy_file(good, p);
         fs::resize_file(p, fs::file_size(p) / 2);
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("truncated") != std::string::npos);
         CHECK(t.particles.local_count() == 0);
@@ -206,7 +136,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
         const std::string p = dir.file("empty.h5");
         std::ofstream(p, std::ios::binary).close();
         frictional_scene t = configured_scene();
-        CHECK(message_of([&] { io::read_checkpoint(t, p); }).find(p) != std::string::npos);
+        CHECK(io_error_message([&] { io::read_checkpoint(t, p); }).find(p) != std::string::npos);
     }
     SUBCASE("no 'complete' marker (writer stopped before finishing)") {
         const std::string p = dir.file("incomplete.h5");
@@ -216,13 +146,13 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
             w.file().close();  // no finish(): no marker
         }
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p, "drop-test"); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p, "drop-test"); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("incomplete") != std::string::npos);
     }
     SUBCASE("another scene's checkpoint") {
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, good, "couette"); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, good, "couette"); });
         CHECK(msg.find(good) != std::string::npos);
         CHECK(msg.find("drop-test") != std::string::npos);
         CHECK(msg.find("couette") != std::string::npos);
@@ -235,7 +165,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
             f.write_scalar("time", 1.0);
         }
         frictional_scene t = configured_scene();
-        CHECK(message_of([&] { io::read_checkpoint(t, p); }).find("not a tellin checkpoint") != std::string::npos);
+        CHECK(io_error_message([&] { io::read_checkpoint(t, p); }).find("not a tellin checkpoint") != std::string::npos);
     }
     SUBCASE("a removed dataset: the checksum no longer matches") {
         const std::string p = dir.file("holed.h5");
@@ -245,7 +175,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
             REQUIRE(H5Ldelete(f.id(), "list/history", H5P_DEFAULT) >= 0);
         }
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("corrupt") != std::string::npos);
         CHECK(t.particles.local_count() == 0);
@@ -259,7 +189,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
             f.write_attribute("/", "checksum", io::content_digest(f, {"checksum", "complete"}));
         }
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("list/history") != std::string::npos);
         CHECK(t.particles.local_count() == 0);  // all-or-nothing load
@@ -275,7 +205,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
             f.write("particles/velocity", v);
         }
         frictional_scene t = configured_scene();
-        const std::string msg = message_of([&] { io::read_checkpoint(t, p); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, p); });
         CHECK(msg.find("corrupt") != std::string::npos);
         CHECK(t.particles.local_count() == 0);
     }
@@ -314,7 +244,7 @@ TEST_CASE("checkpoint: bad files are refused with an io_error naming the path an
     }
     SUBCASE("a scene with other walls: refused, the scene left as it was") {
         frictional_scene t = configured_scene(/*closed_top=*/true);
-        const std::string msg = message_of([&] { io::read_checkpoint(t, good); });
+        const std::string msg = io_error_message([&] { io::read_checkpoint(t, good); });
         CHECK(msg.find(good) != std::string::npos);
         CHECK(msg.find("walls") != std::string::npos);
         CHECK(t.particles.local_count() == 0);

@@ -9,34 +9,11 @@
 
 #include <unistd.h>
 
+#include "io_support.hpp"
+
 using namespace tellin;
+using namespace tellin::test;
 namespace fs = std::filesystem;
-
-namespace {
-/// A fresh folder per test case, removed at the end.
-struct temp_dir {
-    fs::path path;
-    explicit temp_dir(const std::string& name)
-        : path(fs::temp_directory_path() / ("tellin_io_" + name + "_" + std::to_string(::getpid()))) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~temp_dir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const io_error& e) {
-        return e.what();
-    }
-    return "(no io_error)";
-}
-}  // namespace
 
 TEST_CASE("hdf5_file: round trip of every element type, strict types on read") {
     temp_dir dir("h5");
@@ -77,7 +54,7 @@ TEST_CASE("hdf5_file: round trip of every element type, strict types on read") {
     // No silent conversions: int32 is not read as uint64, 1-D not as N x 3.
     CHECK_THROWS_AS(f.read<std::uint64_t>("i32"), io_error);
     CHECK_THROWS_AS(f.read<vec3>("a/b/c/d"), io_error);
-    const std::string msg = message_of([&] { (void)f.read<double>("nothing/here"); });
+    const std::string msg = io_error_message([&] { (void)f.read<double>("nothing/here"); });
     CHECK(msg.find(p) != std::string::npos);
     CHECK(msg.find("nothing/here") != std::string::npos);
 }

@@ -18,60 +18,12 @@
 
 #include <unistd.h>
 
+#include "drop_scene.hpp"
+#include "io_support.hpp"
+
 using namespace tellin;
+using namespace tellin::test;
 namespace fs = std::filesystem;
-
-namespace {
-using frictional_scene = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
-
-/// A fresh folder per test case, removed at the end.
-struct temp_dir {
-    fs::path path;
-    explicit temp_dir(const std::string& name)
-        : path(fs::temp_directory_path() / ("tellin_io_" + name + "_" + std::to_string(::getpid()))) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~temp_dir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-/// Walls, domain, time step and law parameters: everything a restarted run
-/// sets up again before reading the checkpoint.
-frictional_scene configured_scene(bool closed_top = false) {
-    frictional_scene s;
-    s.law = plugins::hertz_viscoelastic({1.0e6, 0.34, 1.63e-5, true});
-    s.friction_pp = plugins::mindlin_coulomb({0.4});
-    s.friction_pw = plugins::mindlin_coulomb({0.3});
-    s.config.dt = 1e-5;
-    s.config.skin = 0.1e-3;
-    s.config.characteristic_speed = 0.5;
-    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(10.2e-3, 10.2e-3, 20e-3)};
-    s.walls = boundary::box_container({vec3(0, 0, 0), vec3(9.2e-3, 9.2e-3, 15e-3)}, closed_top);
-    return s;
-}
-
-/// 8 x 8 x 5 polydisperse spheres on a 1.15 mm lattice just above the floor,
-/// thrown with random velocities: within a few tens of steps they collide
-/// with each other and with the floor and side walls (normal, friction and
-/// rolling all active, several list rebuilds with re-sorting).
-frictional_scene dropped_scene() {
-    frictional_scene s = configured_scene();
-    rng random(42);
-    const real h = 1.15e-3;
-    for (int k = 0; k < 5; ++k)
-        for (int j = 0; j < 8; ++j)
-            for (int i = 0; i < 8; ++i) {
-                const vec3 x(0.575e-3 + i * h, 0.575e-3 + j * h, 0.575e-3 + k * h);
-                const vec3 v(random.uniform(-0.3, 0.3), random.uniform(-0.3, 0.3), random.uniform(-0.4, 0.1));
-                s.particles.add(x, v, random.uniform(0.44e-3, 0.56e-3), 1050.0);
-            }
-    return s;
-}
-}  // namespace
 
 TEST_CASE("snapshot: HDF5 file with particles and contacts, XDMF sidecar by relative name") {
     temp_dir dir("snap");

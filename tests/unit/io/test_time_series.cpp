@@ -13,34 +13,11 @@
 
 #include <unistd.h>
 
+#include "io_support.hpp"
+
 using namespace tellin;
+using namespace tellin::test;
 namespace fs = std::filesystem;
-
-namespace {
-/// A fresh folder per test case, removed at the end.
-struct temp_dir {
-    fs::path path;
-    explicit temp_dir(const std::string& name)
-        : path(fs::temp_directory_path() / ("tellin_io_" + name + "_" + std::to_string(::getpid()))) {
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~temp_dir() {
-        std::error_code ec;
-        fs::remove_all(path, ec);
-    }
-    [[nodiscard]] std::string file(const std::string& name) const { return (path / name).string(); }
-};
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const io_error& e) {
-        return e.what();
-    }
-    return "(no io_error)";
-}
-}  // namespace
 
 TEST_CASE("time_series: append, reopen to append, refuse other columns, truncate on resume") {
     temp_dir dir("series");
@@ -65,7 +42,7 @@ TEST_CASE("time_series: append, reopen to append, refuse other columns, truncate
         CHECK(f.read_string_list_attribute("/", "columns") == cols);
     }
     SUBCASE("other columns are refused and the file kept") {
-        const std::string msg = message_of([&] { io::time_series ts(p, {"t", "E_kin"}); });
+        const std::string msg = io_error_message([&] { io::time_series ts(p, {"t", "E_kin"}); });
         CHECK(msg.find(p) != std::string::npos);
         CHECK(msg.find("E_el") != std::string::npos);
         io::time_series ts(p, cols);

@@ -6,24 +6,10 @@
 #include <algorithm>
 #include <set>
 
+#include "clouds.hpp"
+
 using namespace tellin;
-
-namespace {
-struct cloud {
-    std::vector<vec3> x;
-    std::vector<real> r;
-};
-
-cloud random_cloud(int n, real box, std::uint64_t seed) {
-    rng g(seed);
-    cloud c;
-    for (int i = 0; i < n; ++i) {
-        c.x.emplace_back(g.uniform(0, box), g.uniform(0, box), g.uniform(0, box));
-        c.r.push_back(g.uniform(0.2e-3, 0.8e-3));  // strongly polydisperse
-    }
-    return c;
-}
-}  // namespace
+using namespace tellin::test;
 
 TEST_CASE("cell_list: for_each_near visits exactly the particles of the 27 cells around a cell") {
     const auto c = random_cloud(800, 6e-3, 11);

@@ -6,24 +6,12 @@
 #include <algorithm>
 #include <set>
 
+#include "clouds.hpp"
+
 using namespace tellin;
+using namespace tellin::test;
 
 namespace {
-struct cloud {
-    std::vector<vec3> x;
-    std::vector<real> r;
-};
-
-cloud random_cloud(int n, real box, std::uint64_t seed) {
-    rng g(seed);
-    cloud c;
-    for (int i = 0; i < n; ++i) {
-        c.x.emplace_back(g.uniform(0, box), g.uniform(0, box), g.uniform(0, box));
-        c.r.push_back(g.uniform(0.2e-3, 0.8e-3));  // strongly polydisperse
-    }
-    return c;
-}
-
 std::set<std::pair<int, int>> brute_force(const cloud& c, real skin) {
     std::set<std::pair<int, int>> s;
     for (std::size_t i = 0; i < c.x.size(); ++i)

@@ -10,24 +10,15 @@
 #include <string>
 #include <vector>
 
-using namespace tellin;
+#include "support.hpp"
 
-namespace {
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "";
-}
-}  // namespace
+using namespace tellin;
 
 TEST_CASE("insert_random: a region smaller than a sphere is an error, not a sphere sticking out") {
     particle_store<false> store;
     polydisperse_spheres gen({.mean_diameter = 30e-3, .half_width = 0, .density = 1000, .seed = 1});
     const aabb box{vec3::Zero(), vec3::Constant(20e-3)};
-    const std::string msg = message_of([&] { insert_random(store, gen, box, 1); });
+    const std::string msg = test::message_of([&] { insert_random(store, gen, box, 1); });
     CHECK(msg.find("cannot hold a sphere of diameter") != std::string::npos);
     CHECK(store.local_count() == 0);
     polydisperse_spheres small({.mean_diameter = 5e-3, .half_width = 0, .density = 1000, .seed = 1});

@@ -14,16 +14,13 @@
 #include <omp.h>
 
 #include "support.hpp"
+#include "winged_bed.hpp"
 
 using namespace tellin;
 
 namespace {
-using wing = body::part<body::plate, body::hinge_motion>;
-using two_wings = body::compound_body<wing, wing>;
-
-using base = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
-                   field::gravity, two_wings>;
-
+using test::two_wings;
+using base = test::winged_bed;
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
 using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
 
@@ -80,15 +77,6 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
         out.push_back(vec3(b.s, b.s_dot, b.axial_force));
     }
     return out;
-}
-
-std::string message_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const std::exception& e) {
-        return e.what();
-    }
-    return "";
 }
 }  // namespace
 
@@ -224,7 +212,7 @@ TEST_CASE("scene: a domain with lo > hi is refused; particles leaving it are cou
     bed s;
     s.config.domain = {vec3::Constant(1), vec3::Constant(-1)};
     s.particles.add(vec3::Zero(), vec3::Zero(), 1e-3, 1000);
-    CHECK(message_of([&] { s.initialize(); }).find("must be below hi") != std::string::npos);
+    CHECK(test::message_of([&] { s.initialize(); }).find("must be below hi") != std::string::npos);
     bed t;
     t.config.domain = {vec3::Constant(-0.01), vec3::Constant(0.01)};
     t.config.on_leaving_domain = bed::settings::outside_policy::count;
@@ -240,5 +228,5 @@ TEST_CASE("scene: a domain with lo > hi is refused; particles leaving it are cou
     u.config.on_leaving_domain = bed::settings::outside_policy::fail;
     u.particles.add(vec3(0.0095, 0, 0), vec3(10, 0, 0), 1e-3, 1000);
     u.initialize();
-    CHECK(message_of([&] { u.run(200); }).find("left the domain") != std::string::npos);
+    CHECK(test::message_of([&] { u.run(200); }).find("left the domain") != std::string::npos);
 }

@@ -16,8 +16,8 @@ namespace tellin::plugins {
 struct linear_spring_dashpot {
     static constexpr const char* name = "linear_spring_dashpot";
     struct parameters {
-        real stiffness = 100.0;    // k_n (N/m)
-        real restitution = 0.7;    // e in (0, 1]
+        real stiffness = 100.0;  // k_n (N/m)
+        real restitution = 0.7;  // e in (0, 1]
         real kt_over_kn = 2.0 / 7.0;
         bool clamp_attractive = false;
     };

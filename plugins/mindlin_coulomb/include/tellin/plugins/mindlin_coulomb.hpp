@@ -39,8 +39,8 @@ struct mindlin_coulomb {
     // branch-free (selects only): the scene evaluates it inside a vectorised
     // loop over contacts.
     template <class V>
-    TELLIN_INLINE V tangential(const normal_force& fn, const basic_contact_frame<V>& c, const std::type_identity_t<V>& v_t,
-                               real dt, std::type_identity_t<V>& delta) const {
+    TELLIN_INLINE V tangential(const normal_force& fn, const basic_contact_frame<V>& c,
+                               const std::type_identity_t<V>& v_t, real dt, std::type_identity_t<V>& delta) const {
         // rotate the spring into the current tangent plane, keeping its length
         const real len2 = delta.squaredNorm();
         const V p = delta - delta.dot(c.n) * c.n;
