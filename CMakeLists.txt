@@ -122,6 +122,7 @@ if(TELLIN_INSTALL)
 endif()
 
 if(TELLIN_BUILD_TESTS)
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)  # for the tidy_check test (and editors)
   enable_testing()
   add_subdirectory(tests)
 endif()

@@ -105,6 +105,27 @@ if(TELLIN_CLANG_FORMAT)
   endif()
 endif()
 
+# Static checks (.clang-tidy) on every header of include/ and plugins/ at
+# once: one translation unit includes them all (not built by `all`; its
+# compile command comes from compile_commands.json). clang-tidy 14 only.
+find_program(TELLIN_CLANG_TIDY NAMES clang-tidy-14 clang-tidy)
+if(TELLIN_CLANG_TIDY AND CMAKE_EXPORT_COMPILE_COMMANDS)
+  execute_process(COMMAND ${TELLIN_CLANG_TIDY} --version OUTPUT_VARIABLE _ct_version)
+  if(_ct_version MATCHES "version 14\\.")
+    set(_all ${CMAKE_CURRENT_BINARY_DIR}/alone/all_headers.cpp)
+    set(_all_text "")
+    foreach(id IN LISTS _ids)
+      string(APPEND _all_text "#include <${_inc_${id}}>\n")
+    endforeach()
+    file(WRITE ${_all}.in "${_all_text}")
+    configure_file(${_all}.in ${_all} COPYONLY)
+    add_library(tellin_all_headers OBJECT EXCLUDE_FROM_ALL ${_all})
+    target_link_libraries(tellin_all_headers PRIVATE tellin::app tellin_project_flags)
+    add_test(NAME tidy_check COMMAND ${TELLIN_CLANG_TIDY} -p ${PROJECT_BINARY_DIR} --quiet ${_all})
+    set_tests_properties(tidy_check PROPERTIES WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  endif()
+endif()
+
 # The installed package works from a consumer project, via find_package and
 # via add_subdirectory (fmt's habit).
 add_test(NAME package_consumer

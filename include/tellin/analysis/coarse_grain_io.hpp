@@ -198,7 +198,7 @@ inline coarse_fields read_fields(const std::string& h5_path, double* time = null
     f.frames = std::size_t(h.read_attribute<std::uint64_t>("/", "frames"));
     if (time) *time = h.read_attribute<double>("/", "time");
     const std::size_t cells = f.grid.size();
-    auto block = [&](const char* name, hid_t type, void* out, std::vector<hsize_t> want) {
+    auto block = [&](const char* name, hid_t type, void* out, const std::vector<hsize_t>& want) {
         if (h.dims(name) != want) h.fail(fmt::format("'{}' does not have the grid's shape", name));
         auto d = h.open_dataset(name);
         if (H5Dread(d.get(), type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out) < 0)

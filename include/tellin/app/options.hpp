@@ -131,7 +131,12 @@ public:
         std::string out;
         for (const auto& [t, kv] : tables) {
             if (!t.empty()) out += "\n[" + t + "]\n";
-            for (const auto& [k, v] : kv) out += k + " = " + v + "\n";
+            for (const auto& [k, v] : kv) {
+                out += k;
+                out += " = ";
+                out += v;
+                out += "\n";
+            }
         }
         return out;
     }

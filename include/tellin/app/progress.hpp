@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -37,7 +38,7 @@ public:
     [[nodiscard]] double elapsed() const { return seconds(clock::now() - start_); }
 
     static std::string hms(double s) {
-        const long t = long(s + 0.5);
+        const long t = std::lround(s);  // s >= 0
         return fmt::format("{:02}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60);
     }
 

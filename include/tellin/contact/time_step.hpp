@@ -61,7 +61,8 @@ time_step_report assess_time_step(const Law& law, real dt, real r_min, real m_mi
     const real pair = law.collision_time(r_min / 2, m_min / 2, rep.speed);
     const real wall = law.collision_time(r_min, m_min, rep.speed);
     rep.collision_time = std::min(pair, wall);
-    for (auto [r, m] : {std::pair{r_min / 2, m_min / 2}, std::pair{r_min, m_min}}) {
+    for (const auto& pm : {std::pair{r_min / 2, m_min / 2}, std::pair{r_min, m_min}}) {
+        const real r = pm.first, m = pm.second;  // not a structured binding: clang 14 cannot use one in `requires`
         // deepest overlap of the impact: the law's own formula, else the
         // elastic estimate v t_c / pi (exact for a linear spring)
         real xi = rep.speed * law.collision_time(r, m, rep.speed) / std::numbers::pi;

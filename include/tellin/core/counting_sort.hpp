@@ -62,7 +62,7 @@ void counting_sort(std::size_t n, std::size_t n_keys, Key&& key, std::vector<ind
         for (std::size_t c = 0; c < n_keys; ++c) start[c + 1] += start[c];
         for (std::size_t i = b; i < e; ++i) {
             const auto c = std::size_t(key(i));
-            items[std::size_t(start[c] + mine[c]++)] = index_t(i);
+            items[std::size_t(start[c]) + std::size_t(mine[c]++)] = index_t(i);
         }
     }
 }
