@@ -71,18 +71,16 @@ double deposit_front(const column_scene& s, double d) {
     return double(b) * d;
 }
 
-/// Mean kinetic energy per free sphere behind x_max, over m g d:
-/// the "at rest" measure.
+/// Mean kinetic energy per free sphere behind x_max over its mean m g d
+/// (the 1/n of both means cancels): the "at rest" measure.
 double rest_measure(const column_scene& s, double d, double x_max) {
     double e = 0, m = 0;
-    std::size_t n = 0;
     for (std::size_t i = 0; i < s.particles.local_count(); ++i) {
         if (s.particles.fixed(i) || s.particles.x[i].x() > x_max) continue;
         e += 0.5 * s.particles.mass[i] * s.particles.v[i].squaredNorm();
         m += s.particles.mass[i];
-        ++n;
     }
-    return n ? e / double(n) / (m / double(n) * 9.81 * d) : 0;
+    return m > 0 ? e / (m * s.field.g.norm() * d) : 0;
 }
 
 /// Run until the spheres behind the deposit's front are at rest (checked
@@ -169,7 +167,7 @@ int main(int argc, char** argv) {
         const auto report = tellin::insert_random(s.particles, gen, fill, n);
         if (report.inserted < n)
             throw tellin::error(fmt::format("only {} of {} spheres fitted the fill region", report.inserted, n));
-        s.config.characteristic_speed = std::max(c.gate_speed, std::sqrt(2 * 9.81 * fill.hi.z()));
+        s.config.characteristic_speed = std::max(c.gate_speed, std::sqrt(2 * s.field.g.norm() * fill.hi.z()));
         s.initialize();
 
         if (!run_to_rest(s, c, 1.0, "the column")) return 4;

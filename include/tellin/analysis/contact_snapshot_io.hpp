@@ -5,6 +5,7 @@
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 #include <tellin/io/hdf5_file.hpp>
+#include <tellin/io/snapshot.hpp>
 
 #include <cstddef>
 #include <string>
@@ -16,8 +17,7 @@ namespace tellin::analysis {
 /// particles by id, mapped here to the row of /particles/position.
 inline contact_snapshot read_contacts(const std::string& path) {
     const io::hdf5_file f = io::hdf5_file::open(path);
-    if (!f.has_attribute("/", "format") || f.read_attribute<std::string>("/", "format") != "tellin-snapshot")
-        throw io_error("'" + path + "' is not a tellin snapshot");
+    io::require_snapshot_format(f, path);
     contact_snapshot c;
     c.time = f.read_scalar<double>("time");
     c.position = f.read<vec3>("particles/position");

@@ -69,11 +69,16 @@ struct snapshot_layout {
 };
 
 /// Read the sizes and time of a snapshot file written by write_snapshot.
-inline snapshot_layout read_snapshot_layout(const std::string& h5_path) {
-    const hdf5_file f = hdf5_file::open(h5_path);
+/// Refuse an open file that is not a snapshot (every snapshot reader's first step).
+inline void require_snapshot_format(const hdf5_file& f, const std::string& h5_path) {
     if (!f.has_attribute("/", "format") || f.read_attribute<std::string>("/", "format") != snapshot_format_name)
         throw io_error(
             fmt::format("'{}' is not a tellin snapshot (no format = '{}' attribute)", h5_path, snapshot_format_name));
+}
+
+inline snapshot_layout read_snapshot_layout(const std::string& h5_path) {
+    const hdf5_file f = hdf5_file::open(h5_path);
+    require_snapshot_format(f, h5_path);
     snapshot_layout l;
     l.particles = f.dims("particles/position").at(0);
     l.pair_contacts = f.dims("contacts/pair/point").at(0);
