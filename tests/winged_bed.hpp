@@ -1,6 +1,6 @@
 #pragma once
 // The scene the scene and wall-kernel tests run: a flapping two-winged body
-// over a frictional bed.
+// over a frictional bed in a box open at the top.
 #include <tellin/body/compound.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
@@ -11,6 +11,6 @@ namespace tellin::test {
 using wing = body::part<body::plate, body::hinge_motion>;
 using two_wings = body::compound_body<wing, wing>;
 using winged_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
-                         field::gravity, two_wings>;
+                         field::gravity, boundary::box<>, two_wings>;
 
 }  // namespace tellin::test

@@ -37,7 +37,8 @@
 using namespace tellin;
 
 namespace {
-using frictional_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
+using frictional_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
+                             field::gravity, boundary::box<>>;
 using frictionless_bed = rebind_friction_t<frictional_bed, friction::frictionless>;
 
 struct config {
@@ -166,7 +167,7 @@ int run(const config& c) {
     }
     const double top = 2 * box + 0.05;
     s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(box + 1e-3, box + 1e-3, top)};
-    s.walls = boundary::box_container({vec3::Zero(), vec3(box, box, top)});
+    s.walls.place({vec3::Zero(), vec3(box, box, top)});
     s.initialize();
     const std::size_t n = s.particles.size();
     if (c.lammps_data.empty()) {

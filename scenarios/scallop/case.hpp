@@ -138,7 +138,7 @@ void configure(Scene& s, const run_config& c, const preset& p, const geometry& g
     const double half_w = g.width / 2;
     const aabb container{vec3(-half_w, -half_w, 0), vec3(half_w, half_w, 2.6 * g.height)};
     s.config.domain = {container.lo - vec3::Constant(p.diameter), container.hi + vec3::Constant(p.diameter)};
-    s.walls = boundary::box_container(container);
+    s.walls.place(container);
     s.config.characteristic_speed = st->omega() * g.wing_length;
     build_swimmer(s, g, st, c.mass);
 }

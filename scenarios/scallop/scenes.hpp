@@ -34,10 +34,11 @@ using mid_body = body::part<body::plate, body::fixed_motion>;
 using rod = body::part<body::cylinder, body::hinge_motion>;
 
 /// Medium friction F for particle-particle and particle-swimmer contacts;
-/// container walls are always frictional (mu = 0.4, paper section 2).
+/// container walls are always frictional (mu = 0.4, paper section 2). The
+/// container is a box open at the top.
 template <class F, class... Parts>
 using swimmer_scene = scene<contact_model<law, F, frictional, F>, integrate::velocity_verlet, field::gravity,
-                            body::compound_body<Parts...>>;
+                            boundary::box<>, body::compound_body<Parts...>>;
 
 using base_swimmer = swimmer_scene<frictional, wing, wing>;
 using frictionless_swimmer = rebind_friction_t<base_swimmer, friction::frictionless>;

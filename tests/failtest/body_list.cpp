@@ -10,6 +10,6 @@ using body = plate_part;  // a part, not a body made of parts
 using body = tellin::body::compound_body<plate_part>;
 #endif
 using bed = tellin::scene<tellin::contact_model<tellin::plugins::hertz_viscoelastic>, tellin::integrate::velocity_verlet,
-                          tellin::field::gravity, body>;
+                          tellin::field::gravity, tellin::boundary::planes, body>;
 static_assert(sizeof(bed) > 0);
 int main() {}

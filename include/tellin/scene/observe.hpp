@@ -47,11 +47,12 @@ public:
             const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
             if (xi > 0) e += s.law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
         }
-        for (std::size_t w = 0; w < s.walls.size(); ++w)
-            for (auto i : s.wall_contacts_[w].particle) {
-                const real xi = r[i] - s.walls[w].distance(x[i]);
-                if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
-            }
+        if constexpr (Scene::has_walls)
+            for (std::size_t w = 0; w < s.walls.size(); ++w)
+                for (auto i : s.wall_contacts_[w].particle) {
+                    const real xi = r[i] - s.walls[w].distance(x[i]);
+                    if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
+                }
         s.for_each_part([&](auto& part, auto& bc, auto&) {
             for (auto i : bc.particle) {
                 const real xi = r[i] - part.shape.closest(part.rotation.transpose() * (x[i] - part.origin)).distance;

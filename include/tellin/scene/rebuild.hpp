@@ -29,8 +29,9 @@ protected:
         auto& sc = self();
         if (sc.list_.needs_rebuild(sc.particles.x, sc.particles.local_count())) return true;
         const real half = real(0.5) * sc.config.skin;
-        for (std::size_t w = 0; w < sc.walls.size(); ++w)
-            if ((sc.walls[w].point - sc.wall_ref_[w]).norm() > half) return true;
+        if constexpr (Scene::has_walls)
+            for (std::size_t w = 0; w < sc.walls.size(); ++w)
+                if ((sc.walls[w].point - sc.wall_ref_[w]).norm() > half) return true;
         return false;
     }
 
@@ -47,10 +48,12 @@ protected:
                 return std::pair{id[fi[k]], id[se[k]]};
             },
             s.pairs, sc.history_sort_, bound);
-        s.walls.resize(sc.wall_contacts_.size());
-        for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
-            sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w], sc.history_sort_,
-                                                   bound);
+        if constexpr (Scene::has_walls) {
+            s.walls.resize(sc.wall_contacts_.size());
+            for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
+                sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w],
+                                                       sc.history_sort_, bound);
+        }
         s.parts = save_part_histories();
         return s;
     }
@@ -137,16 +140,18 @@ protected:
         sc.resize_pair_loads();
 
         const real skin = sc.config.skin;
-        sc.wall_contacts_.resize(sc.walls.size());
-        sc.wall_ref_.resize(sc.walls.size());
-        for (std::size_t w = 0; w < sc.walls.size(); ++w) {
-            const auto& wall = sc.walls[w];
-            auto& bc = sc.wall_contacts_[w];
-            select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
-            bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
-                               boundary_keys(bc));
-            bc.resize_loads(bc.size(), false);
-            sc.wall_ref_[w] = wall.point;
+        if constexpr (Scene::has_walls) {
+            sc.wall_contacts_.resize(sc.walls.size());
+            sc.wall_ref_.resize(sc.walls.size());
+            for (std::size_t w = 0; w < sc.walls.size(); ++w) {
+                const auto& wall = sc.walls[w];
+                auto& bc = sc.wall_contacts_[w];
+                select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
+                bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
+                                   boundary_keys(bc));
+                bc.resize_loads(bc.size(), false);
+                sc.wall_ref_[w] = wall.point;
+            }
         }
         select_part_contacts(saved.parts);
     }

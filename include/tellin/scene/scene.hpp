@@ -1,16 +1,19 @@
 #pragma once
 // The scene: one compile-time composition of a contact law, a friction
 // policy per interaction class (particle-particle, particle-wall,
-// particle-body), an integrator, a body-force field and a list of body types.
+// particle-body), an integrator, a body-force field, a container and a list
+// of body types.
 //
 //   using my_scene = tellin::scene<
 //       tellin::contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>,
-//       integrate::velocity_verlet, field::gravity, my_swimmer>;
+//       integrate::velocity_verlet, field::gravity, boundary::box<>, my_swimmer>;
 //
 // What a scene does not use is not stored or computed: with frictionless
-// classes the pair/wall/body histories are empty types, and when no class has
+// classes the pair/wall/body histories are empty types, when no class has
 // friction the particle store has no angular velocity or torque arrays and
-// the step has no rotation update (static_asserts in tests/unit/scene).
+// the step has no rotation update, and a scene whose container is
+// boundary::none has no wall storage and no wall code in its step
+// (static_asserts in tests/unit/scene).
 //
 // One step (velocity Verlet shown; other integrators fill the same hooks):
 //   begin:  v += a dt/2, x += v dt (particles and free body coordinates)
@@ -26,6 +29,7 @@
 // Where the parts are:
 //   contact/response.hpp      the one contact response (law + friction + torque arms)
 //   contact/pair_kernel.hpp   a block of list entries through it (vectorised)
+//   boundary/container.hpp    the container policies (none, planes, box)
 //   boundary/wall_kernel.hpp  a block of a wall's candidates through it
 //   integrate/kick_drift.hpp  the opening kick-drift pass
 //   scene/packed_rows.hpp     the kernels' packed copy of x, r, v, m, w
@@ -38,6 +42,7 @@
 // This file keeps the composition, settings, state and the step: advance,
 // compute_forces, the tiled pair pass, walls, bodies.
 #include <tellin/body/compound.hpp>
+#include <tellin/boundary/container.hpp>
 #include <tellin/boundary/plane.hpp>
 #include <tellin/boundary/wall_kernel.hpp>
 #include <tellin/contact/boundary_contacts.hpp>
@@ -115,10 +120,11 @@ struct is_contact_model : std::false_type {};
 template <class L, class PP, class PW, class PB>
 struct is_contact_model<contact_model<L, PP, PW, PB>> : std::true_type {};
 
-template <class Model, class Int = integrate::velocity_verlet, class Field = field::gravity, class... Bodies>
-class scene : public scene_observers<scene<Model, Int, Field, Bodies...>>,
-              public scene_state_io<scene<Model, Int, Field, Bodies...>>,
-              public scene_rebuild<scene<Model, Int, Field, Bodies...>> {
+template <class Model, class Int = integrate::velocity_verlet, class Field = field::gravity,
+          class Container = boundary::planes, class... Bodies>
+class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies...>>,
+              public scene_state_io<scene<Model, Int, Field, Container, Bodies...>>,
+              public scene_rebuild<scene<Model, Int, Field, Container, Bodies...>> {
     static_assert(is_contact_model<Model>::value,
                   "tellin::scene: the first argument must be a tellin::contact_model<Law, Friction...> (a contact "
                   "law alone is not a model)");
@@ -128,6 +134,9 @@ class scene : public scene_observers<scene<Model, Int, Field, Bodies...>>,
     static_assert(field::BodyField<Field>,
                   "tellin::scene: the third argument is not a body-force field (it needs ::active and "
                   "acceleration() -> vec3; scene/fields.hpp)");
+    static_assert(boundary::Container<Container>,
+                  "tellin::scene: the fourth argument is the container (boundary::none, boundary::planes or "
+                  "boundary::box<>; boundary/container.hpp); the body types follow it");
     static_assert((body::is_compound_body<Bodies>::value && ...),
                   "tellin::scene: every body type must be a tellin::body::compound_body<Parts...>");
 
@@ -146,11 +155,15 @@ public:
     using pb_friction = typename Model::particle_body;
     using integrator_type = Int;
     using field_type = Field;
-    static constexpr bool has_rotation =
-        pp_friction::has_friction || pw_friction::has_friction || pb_friction::has_friction;
+    using container_type = Container;
+    static constexpr bool has_walls = Container::has_walls;
+    static constexpr bool has_rotation = pp_friction::has_friction || (has_walls && pw_friction::has_friction) ||
+                                         (sizeof...(Bodies) > 0 && pb_friction::has_friction);
     using store_type = particle_store<has_rotation>;
     using pair_history_type = typename pp_friction::history_type;
-    using wall_history_type = typename pw_friction::history_type;
+    using wall_history_type = std::conditional_t<has_walls, typename pw_friction::history_type, empty>;
+    using walls_type = typename Container::template walls<pw_friction>;
+    using wall_contact_list = typename Container::template per_wall<boundary_contacts<wall_history_type>>;
     using body_history_type = typename pb_friction::history_type;
     static constexpr std::size_t body_count = sizeof...(Bodies);
 
@@ -182,7 +195,7 @@ public:
     Field field{};
     settings config{};
     store_type particles;
-    std::vector<boundary::plane> walls;
+    [[no_unique_address]] walls_type walls;  // the container's planes (boundary/container.hpp)
     std::tuple<Bodies...> bodies;
 
     real time = 0;
@@ -198,6 +211,7 @@ public:
                  config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
                  config.domain.hi.y(), config.domain.hi.z());
         enforce(time_step(), config.allow_unsafe_dt);
+        if constexpr (has_walls) boundary::check_placed(walls);
         place_boundaries();
         rebuild();
         compute_forces(0);
@@ -218,7 +232,8 @@ public:
     [[nodiscard]] real characteristic_speed() const {
         real v = config.characteristic_speed;
         for (std::size_t i = 0; i < particles.local_count(); ++i) v = std::max(v, particles.v[i].norm());
-        for (const auto& w : walls) v = std::max(v, w.velocity.norm());
+        if constexpr (has_walls)
+            for (const auto& w : walls) v = std::max(v, w.velocity.norm());
         std::apply([&](const auto&... b) { ((v = std::max(v, b.max_speed())), ...); }, bodies);
         return v;
     }
@@ -261,8 +276,10 @@ public:
     /// pass (their loads go through memory; see pair_pass_blocks).
     [[nodiscard]] std::size_t cross_tile_entries() const { return crossing_.size(); }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
-    [[nodiscard]] const std::vector<boundary_contacts<wall_history_type>>& wall_contacts() const {
-        return wall_contacts_;
+    [[nodiscard]] const wall_contact_list& wall_contacts() const { return wall_contacts_; }
+    /// The friction of wall w: a box face's own if it has one, else friction_pw.
+    [[nodiscard]] const pw_friction& wall_friction(std::size_t w) const {
+        return boundary::friction_of(walls, w, friction_pw);
     }
 
     /// Bytes held per owned particle (store, lists, histories, per-pair loads,
@@ -333,7 +350,8 @@ private:
         const bool moved = integrate_begin(dt, fuse_previous_end);
         time += dt;
         ++step_count;
-        for (auto& w : walls) w.advance(dt);
+        if constexpr (has_walls)
+            for (auto& w : walls) w.advance(dt);
         place_boundaries();
         double t1 = omp_get_wtime();
         timers.integrate += t1 - t0;
@@ -482,7 +500,7 @@ private:
 
     struct saved_histories {
         typename contact_history<pair_history_type>::saved_set pairs;
-        std::vector<typename contact_history<wall_history_type>::saved_set> walls;
+        typename Container::template per_wall<typename contact_history<wall_history_type>::saved_set> walls;
         std::vector<typename contact_history<body_history_type>::saved_set> parts;
     };
 
@@ -506,8 +524,9 @@ private:
             previous_force_ = particles.f;
             if constexpr (has_rotation) previous_torque_ = particles.rot.t;
         }
-        if (config.track_energy)
-            for (auto& bc : wall_contacts_) bc.energy.assign(bc.size(), {0, 0, 0, 0});
+        if constexpr (has_walls)
+            if (config.track_energy)
+                for (auto& bc : wall_contacts_) bc.energy.assign(bc.size(), {0, 0, 0, 0});
         // per-pair loads and their per-particle sums, and each tile's wall contacts
         const double in_walls = pair_pass(dt);
         double t1 = omp_get_wtime();
@@ -571,7 +590,8 @@ private:
     // Serial, fixed-order sums of the per-contact terms of this evaluation.
     void accumulate_energy() {
         energy.add_evaluation(pair_energy_, [&](auto&& add) {
-            for (const auto& bc : wall_contacts_) add(bc.energy);
+            if constexpr (has_walls)
+                for (const auto& bc : wall_contacts_) add(bc.energy);
             for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
         });
     }
@@ -793,11 +813,12 @@ private:
             if constexpr (!pair_torques && has_rotation)
                 P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
         }
-        if (!walls.empty()) {
-            const double w0 = omp_get_wtime();
-            tile_walls(p0, p1, dt, scratch.walls);
-            scratch.wall_seconds += omp_get_wtime() - w0;
-        }
+        if constexpr (has_walls)
+            if (!walls.empty()) {
+                const double w0 = omp_get_wtime();
+                tile_walls(p0, p1, dt, scratch.walls);
+                scratch.wall_seconds += omp_get_wtime() - w0;
+            }
     }
 
     // Once no tile adds to tile t any more (on one thread right after its
@@ -857,11 +878,11 @@ private:
             if constexpr (vector_walls) {
                 if (!config.track_energy) {
                     for (std::size_t k0 = kb; k0 < ke; k0 += wall_block)
-                        wall_block_at(walls[w], bc, k0, std::min(ke, k0 + wall_block), dt, lanes);
+                        wall_block_at(walls[w], wall_friction(w), bc, k0, std::min(ke, k0 + wall_block), dt, lanes);
                     continue;
                 }
             }
-            wall_contacts_in(walls[w], bc, kb, ke, dt);
+            wall_contacts_in(walls[w], wall_friction(w), bc, kb, ke, dt);
         }
     }
 
@@ -875,8 +896,8 @@ private:
     // kernel, then their loads added to their particles (each appears once
     // per wall, so in any order).
     template <class BC>
-    void wall_block_at(const boundary::plane& wall, BC& bc, std::size_t k0, std::size_t k1, real dt,
-                       wall_lanes& lanes) {
+    void wall_block_at(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t k0, std::size_t k1,
+                       real dt, wall_lanes& lanes) {
         auto& P = particles;
         const std::size_t valid = k1 - k0;
         for (std::size_t t = 0; t < wall_block; ++t) {
@@ -888,7 +909,7 @@ private:
             }
         }
         stage_block(kernel_particles_.data(), lanes.index, lanes.particle);
-        wall_block_kernel(law, friction_pw, wall, valid, lanes, dt);
+        wall_block_kernel(law, friction, wall, valid, lanes, dt);
         for (std::size_t t = 0; t < valid; ++t) {
             const std::size_t i = std::size_t(lanes.index[t]);
             const vec3 f(lanes.load[0][t], lanes.load[1][t], lanes.load[2][t]);
@@ -1035,7 +1056,8 @@ private:
 
     // Wall contacts [kb, ke) of bc (the candidates of one tile, tile_walls).
     template <class BC>
-    void wall_contacts_in(const boundary::plane& wall, BC& bc, std::size_t kb, std::size_t ke, real dt) {
+    void wall_contacts_in(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t kb,
+                          std::size_t ke, real dt) {
         auto& P = particles;
         const bool track = config.track_energy;
         for (std::size_t k = kb; k < ke; ++k) {
@@ -1046,7 +1068,7 @@ private:
                 if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
                 continue;
             }
-            bc.force[k] = boundary_contact(friction_pw, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
+            bc.force[k] = boundary_contact(friction, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
                                            wall.velocity, track ? &bc.energy[k] : nullptr);
         }
     }
@@ -1106,8 +1128,8 @@ private:
     std::vector<vec3> predicted_v_, predicted_w_;         // predicting integrators only
     const vec3* force_v_ = nullptr;                       // velocities the contact laws see
     const vec3* force_w_ = nullptr;  // per entry: dissipated normal, tangential work, stored tangential
-    std::vector<boundary_contacts<wall_history_type>> wall_contacts_;
-    std::vector<vec3> wall_ref_;
+    [[no_unique_address]] wall_contact_list wall_contacts_;
+    [[no_unique_address]] typename Container::template per_wall<vec3> wall_ref_;
     std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
     std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
     std::vector<char> flags_;
@@ -1135,9 +1157,9 @@ private:
 /// and particle-body); the walls keep theirs, as in the paper's mu = 0 cases.
 template <class Scene, class F>
 struct rebind_friction;
-template <class L, class PP, class PW, class PB, class I, class Fd, class... B, class F>
-struct rebind_friction<scene<contact_model<L, PP, PW, PB>, I, Fd, B...>, F> {
-    using type = scene<contact_model<L, F, PW, F>, I, Fd, B...>;
+template <class L, class PP, class PW, class PB, class I, class Fd, class C, class... B, class F>
+struct rebind_friction<scene<contact_model<L, PP, PW, PB>, I, Fd, C, B...>, F> {
+    using type = scene<contact_model<L, F, PW, F>, I, Fd, C, B...>;
 };
 template <class Scene, class F>
 using rebind_friction_t = typename rebind_friction<Scene, F>::type;
@@ -1145,9 +1167,9 @@ using rebind_friction_t = typename rebind_friction<Scene, F>::type;
 /// The same scene with another integrator.
 template <class Scene, class I2>
 struct rebind_integrator;
-template <class M, class I, class Fd, class... B, class I2>
-struct rebind_integrator<scene<M, I, Fd, B...>, I2> {
-    using type = scene<M, I2, Fd, B...>;
+template <class M, class I, class Fd, class C, class... B, class I2>
+struct rebind_integrator<scene<M, I, Fd, C, B...>, I2> {
+    using type = scene<M, I2, Fd, C, B...>;
 };
 template <class Scene, class I2>
 using rebind_integrator_t = typename rebind_integrator<Scene, I2>::type;

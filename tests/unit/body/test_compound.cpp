@@ -29,7 +29,7 @@ TEST_CASE("hinge motion: contact-point velocity is s_dot e_y + omega x r") {
 TEST_CASE("a free body hit by a sphere: momentum along the free axis is conserved") {
     using plate_part = body::part<body::plate, body::fixed_motion>;
     using block = body::compound_body<plate_part>;
-    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::no_field, block> s;
+    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::no_field, boundary::none, block> s;
     s.config.domain = test::big_domain();
     auto& b = std::get<0>(s.bodies);
     b.mass = 2e-6;

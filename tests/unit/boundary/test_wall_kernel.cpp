@@ -19,8 +19,8 @@ TEST_CASE("vectorised wall contacts agree with the scalar boundary_contact") {
         s.config.domain = {vec3::Constant(-1e-3), vec3::Constant(8e-3)};
         s.config.track_energy = scalar;
         s.config.characteristic_speed = 0.1;
-        s.walls = boundary::box_container(box);
-        s.walls[1].velocity = vec3(0, 0.05, 0.02);  // x_lo slides within its plane
+        s.walls.place(box);
+        s.walls[boundary::x_lo].velocity = vec3(0, 0.05, 0.02);  // x_lo slides within its plane
         std::get<0>(s.bodies).origin0 = vec3(3e-3, 3e-3, 30e-3);  // the wings far above the box
         tellin::rng rng(11);
         for (int k = 0; k < 40; ++k) {

@@ -22,7 +22,8 @@ namespace {
 using test::two_wings;
 using base = test::winged_bed;
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
-using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, two_wings>;
+using all_frictionless =
+    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, boundary::box<>, two_wings>;
 
 // no bodies: its pair pass integrates ahead within run(n)
 using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
@@ -32,7 +33,10 @@ template <class Scene>
 void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
     const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
     s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
-    s.walls = boundary::box_container(box);
+    if constexpr (Scene::container_type::has_walls && requires { s.walls.place(box); })
+        s.walls.place(box);  // a boundary::box container
+    else
+        s.walls = boundary::box_container(box);  // boundary::planes
     polydisperse_spheres gen({.seed = seed});
     insert_random(s.particles, gen, box, n);
 }
@@ -164,7 +168,7 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
     base s;
     const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
     s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
-    s.walls = boundary::box_container(box);
+    s.walls.place(box);
     auto& b = std::get<0>(s.bodies);
     b.free = false;
     b.origin0 = vec3(3e-3, 3e-3, 3e-3);
