@@ -351,7 +351,7 @@ def main():
     per_step = np.median([r["wall_time_s"] / r["total_steps"] for r in visco])
     w(f"The wall time per collision is proportional to the number of steps (median {per_step * 1e6:.2f} us per "
       "step for both policies). In a two-sphere scene nearly all of it is OpenMP: each of the step's "
-      "`#pragma omp parallel for ... if (parallel_worth(n))` loops (integrate begin/end, `needs_rebuild`, pair "
+      "`#pragma omp parallel for ... if (config.parallel.worth(n))` loops (integrate begin/end, `needs_rebuild`, pair "
       "pass, gather pass) still enters the OpenMP runtime when the `if` is false, about 1 us each on this "
       "machine (perf: libgomp and the kernel calls it makes take about 85 % of the samples). In a bed of "
       "10^4-10^5 particles this is negligible, and the ranking of the schemes does not depend on it.")

@@ -351,14 +351,11 @@ TEST_CASE("coarse-graining: phase average over frames, thread count does not mat
         R.radius.push_back((0.3 + 1.5 * u(gen)) * mm);
         R.id.push_back(p);
     }
-    const std::size_t saved = parallel_min_items;
-    parallel_min_items = 0;
     std::vector<analysis::coarse_fields> out;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
-        out.push_back(analysis::coarse_grain(R, L.g));
+        out.push_back(analysis::coarse_grain(R, L.g, vec3::Zero(), 0, {.min_items = 0}));  // threaded however small
     }
-    parallel_min_items = saved;
     CHECK(std::memcmp(out[0].phi.data(), out[1].phi.data(), out[0].phi.size() * sizeof(double)) == 0);
     CHECK(std::memcmp(out[0].velocity.data(), out[1].velocity.data(), out[0].velocity.size() * sizeof(vec3)) == 0);
     // Total solid inside the grid: every sphere here lies inside it... up to

@@ -156,6 +156,8 @@ inline std::vector<mat3> strain_rate_tensors(const grid& g, const std::vector<ve
 /// frames; finish() turns them into fields.
 class field_accumulator {
 public:
+    parallel_policy parallel{};  // threads the overlap pass (results do not depend on it)
+
     explicit field_accumulator(const analysis::grid& g)
         : grid_(g), volume_(g.size(), 0.0), momentum_(g.size(), vec3::Zero()) {
         for (int a = 0; a < 3; ++a)
@@ -208,7 +210,7 @@ public:
         // (particle, bin) pair.
         slot_.resize(offset_[n]);
         const auto np = std::ptrdiff_t(n);
-#pragma omp parallel for schedule(dynamic, 256) if (parallel_worth(n))
+#pragma omp parallel for schedule(dynamic, 256) if (parallel.worth(n))
         for (std::ptrdiff_t p = 0; p < np; ++p) fill_slots(std::size_t(p), x[std::size_t(p)], r[std::size_t(p)], o);
 
         // Pass 3 (serial, particle order): the sums.
@@ -316,8 +318,9 @@ private:
 
 /// One frame's fields in one call.
 inline coarse_fields coarse_grain(const particle_frame& f, const grid& g, const vec3& shift = vec3::Zero(),
-                                  real min_phi = 0) {
+                                  real min_phi = 0, const parallel_policy& parallel = {}) {
     field_accumulator acc(g);
+    acc.parallel = parallel;
     acc.add(f, shift);
     return acc.finish(min_phi);
 }

@@ -100,7 +100,8 @@ public:
     /// its saves. `id_bound`, when not 0, bounds every id from above (it
     /// saves a pass).
     template <class PairIds>
-    void save_into(PairIds&& pair_ids, saved_set& out, history_sort_workspace& ws, std::size_t id_bound = 0) const {
+    void save_into(PairIds&& pair_ids, saved_set& out, history_sort_workspace& ws, std::size_t id_bound = 0,
+                   const parallel_policy& parallel = {}) const {
         out.entries.clear();
         out.start.clear();
         const std::size_t m = values.size();
@@ -109,7 +110,7 @@ public:
             return std::size_t(std::min(a, b));
         };
         if (id_bound == 0) {
-#pragma omp parallel for schedule(static) if (parallel_worth(m)) reduction(max : id_bound)
+#pragma omp parallel for schedule(static) if (parallel.worth(m)) reduction(max : id_bound)
             for (std::size_t k = 0; k < m; ++k)
                 if (!detail::is_fresh(values[k])) id_bound = std::max(id_bound, group_of(k) + 1);
             if (id_bound == 0) return;  // no active entry
@@ -117,12 +118,12 @@ public:
         const std::size_t inactive = id_bound;
         counting_sort(
             m, inactive + 1, [&](std::size_t k) { return detail::is_fresh(values[k]) ? inactive : group_of(k); },
-            ws.start, ws.order, ws.counts);
+            ws.start, ws.order, ws.counts, parallel);
         const auto active = std::size_t(ws.start[inactive]);
         if (active > out.entries.capacity()) out.entries.reserve(active + active / 8);
         out.entries.resize(active);
         out.start.assign(ws.start.begin(), ws.start.begin() + std::ptrdiff_t(inactive) + 1);
-#pragma omp parallel for schedule(static) if (parallel_worth(active))
+#pragma omp parallel for schedule(static) if (parallel.worth(active))
         for (std::size_t s = 0; s < active; ++s) {
             const auto k = std::size_t(ws.order[s]);
             auto [a, b] = pair_ids(k);
@@ -131,10 +132,10 @@ public:
     }
     /// Re-attach saved entries to a rebuilt list of m entries.
     template <class PairIds>
-    void restore(const saved_set& old, std::size_t m, PairIds&& pair_ids) {
+    void restore(const saved_set& old, std::size_t m, PairIds&& pair_ids, const parallel_policy& parallel = {}) {
         resize(m);
         if (old.empty()) return;
-#pragma omp parallel for schedule(static) if (parallel_worth(m))
+#pragma omp parallel for schedule(static) if (parallel.worth(m))
         for (std::size_t k = 0; k < m; ++k) {
             auto [a, b] = pair_ids(k);
             const bool flip = a > b;
@@ -161,9 +162,9 @@ public:
         return {};
     }
     template <class P>
-    void save_into(P&&, saved_set&, history_sort_workspace&, std::size_t = 0) const {}
+    void save_into(P&&, saved_set&, history_sort_workspace&, std::size_t = 0, const parallel_policy& = {}) const {}
     template <class P>
-    void restore(const saved_set&, std::size_t, P&&) {}
+    void restore(const saved_set&, std::size_t, P&&, const parallel_policy& = {}) {}
 
 private:
     [[no_unique_address]] empty e_;

@@ -27,10 +27,10 @@ struct counting_sort_workspace {
 /// written to items[start[c]..]; keys must lie in [0, n_keys).
 template <class Key>
 void counting_sort(std::size_t n, std::size_t n_keys, Key&& key, std::vector<index_t>& start,
-                   std::vector<index_t>& items, counting_sort_workspace& ws) {
+                   std::vector<index_t>& items, counting_sort_workspace& ws, const parallel_policy& parallel = {}) {
     start.assign(n_keys + 1, 0);
     items.resize(n);
-    const int max_threads = parallel_worth(n) ? omp_get_max_threads() : 1;
+    const int max_threads = parallel.worth(n) ? omp_get_max_threads() : 1;
     if (max_threads <= 1) {
         for (std::size_t i = 0; i < n; ++i) ++start[std::size_t(key(i)) + 1];
         for (std::size_t c = 0; c < n_keys; ++c) start[c + 1] += start[c];

@@ -37,13 +37,18 @@ TELLIN_INLINE empty select(bool, empty, empty) { return {}; }
 template <class T>
 inline constexpr bool is_empty_state_v = std::is_same_v<T, empty>;
 
-/// Loops over fewer items than this run on one thread: a parallel region
-/// costs more than it saves on small scenes (and stalls badly when the
-/// machine is oversubscribed). Set to 0 to force threading (tests do).
-inline std::size_t parallel_min_items = 4096;
-inline bool parallel_worth(std::size_t n) { return n >= parallel_min_items; }
-/// The same for loops over contacts, each worth about eight simple items.
-inline bool parallel_worth_contacts(std::size_t m) { return parallel_worth(8 * m); }
+/// When a loop is worth a parallel region: loops over fewer than min_items
+/// items run on one thread, since a region costs more than it saves on small
+/// scenes (and stalls badly when the machine is oversubscribed). A setting
+/// of the scene (config.parallel) and of the neighbour list, passed to the
+/// helpers they call; min_items = 0 threads every loop (the tests' check of
+/// thread-count independence). Results do not depend on it.
+struct parallel_policy {
+    std::size_t min_items = 4096;
+    [[nodiscard]] bool worth(std::size_t n) const { return n >= min_items; }
+    /// The same for loops over contacts, each worth about eight simple items.
+    [[nodiscard]] bool worth_contacts(std::size_t m) const { return worth(8 * m); }
+};
 
 /// v.assign(n, value), growing the capacity with headroom when it must
 /// grow. Per-entry arrays are refilled at every list rebuild with a count

@@ -104,6 +104,7 @@ public:
             if (first.size() != second.size() || xref.size() != s.particles.size())
                 throw io_error("checkpoint neighbour list does not match its particles");
             s.list_.skin = s.config.skin;
+            s.list_.parallel = s.config.parallel;
             s.list_.restore(std::move(first), std::move(second), std::move(xref));
             if constexpr (!is_empty_state_v<typename Scene::pair_history_type>)
                 if (s.pair_history_.values.size() != s.list_.size())

@@ -17,7 +17,8 @@ namespace tellin::neighbor {
 
 class cell_list {
 public:
-    void build(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real min_cell_size) {
+    void build(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real min_cell_size,
+               const parallel_policy& parallel = {}) {
         require_positive("cell size", min_cell_size);
         lo_ = domain.lo;
         for (int d = 0; d < 3; ++d) {
@@ -29,10 +30,10 @@ public:
         }
         const std::size_t ncell = std::size_t(dims_[0]) * dims_[1] * dims_[2];
         cell_of_.resize(n);
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel.worth(n))
         for (std::size_t i = 0; i < n; ++i) cell_of_[i] = cell_index(x[i]);
         counting_sort(
-            n, ncell, [&](std::size_t i) { return cell_of_[i]; }, start_, particles_, sort_ws_);
+            n, ncell, [&](std::size_t i) { return cell_of_[i]; }, start_, particles_, sort_ws_, parallel);
     }
 
     [[nodiscard]] std::array<int, 3> coords(const vec3& p) const {

@@ -45,12 +45,12 @@ struct morton_workspace {
 /// Permutation of the first n positions along the Morton curve of cells of
 /// size `cell` over `domain` (positions outside are clamped to its border):
 /// new index k holds old particle ws.perm[k].
-inline void morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell,
-                         morton_workspace& ws) {
+inline void morton_order(const std::vector<vec3>& x, std::size_t n, const aabb& domain, real cell, morton_workspace& ws,
+                         const parallel_policy& parallel = {}) {
     auto& keyed = ws.keyed;
     keyed.resize(n);
     const real inv = 1 / cell;
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel.worth(n))
     for (std::size_t i = 0; i < n; ++i) {
         std::uint64_t c[3];
         for (int d = 0; d < 3; ++d) {

@@ -27,17 +27,18 @@ namespace tellin::neighbor {
 class verlet_list {
 public:
     real skin = 0;
+    parallel_policy parallel{};  // which of its loops are threaded
 
     void build(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local, const aabb& domain,
                real r_max) {
         const std::size_t n = x.size();
-        cells_.build(x, n, domain, 2 * r_max + skin);
+        cells_.build(x, n, domain, 2 * r_max + skin, parallel);
         bin_positions(x, r);
         row_.assign(n + 1, 0);
         // One scan: each thread lists the partners of its contiguous share
         // of particles in a buffer of its own, then copies it to its place
         // (the same list, in the same order, for any thread count).
-        const int max_threads = parallel_worth(n) ? omp_get_max_threads() : 1;
+        const int max_threads = parallel.worth(n) ? omp_get_max_threads() : 1;
         if (partners_.size() < std::size_t(max_threads)) partners_.resize(std::size_t(max_threads));
 #pragma omp parallel num_threads(max_threads)
         {
@@ -86,7 +87,7 @@ public:
         if (x.size() != x_ref_.size()) return true;
         const real lim2 = real(0.25) * skin * skin;
         bool any = false;
-#pragma omp parallel for schedule(static) if (parallel_worth(x.size() - std::min(from, x.size()))) reduction(|| : any)
+#pragma omp parallel for schedule(static) if (parallel.worth(x.size() - std::min(from, x.size()))) reduction(|| : any)
         for (std::size_t i = from; i < x.size(); ++i)
             any = any || !((x[i] - x_ref_[i]).squaredNorm() <= lim2);  // NaN counts as moved
         return any;
@@ -117,7 +118,7 @@ private:
         const auto& order = cells_.particles();
         const std::size_t n = order.size();
         for (auto* a : {&bin_x_, &bin_y_, &bin_z_, &bin_r_}) a->resize(n);
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (parallel.worth(n))
         for (std::size_t k = 0; k < n; ++k) {
             const auto j = std::size_t(order[k]);
             bin_x_[k] = x[j].x();
@@ -191,7 +192,7 @@ private:
     }
     void build_transpose(std::size_t n) {
         counting_sort(
-            second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_);
+            second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_, parallel);
     }
 
     cell_list cells_;

@@ -47,12 +47,12 @@ protected:
             [&](std::size_t k) {
                 return std::pair{id[fi[k]], id[se[k]]};
             },
-            s.pairs, sc.history_sort_, bound);
+            s.pairs, sc.history_sort_, bound, sc.config.parallel);
         if constexpr (Scene::has_walls) {
             s.walls.resize(sc.wall_contacts_.size());
             for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
                 sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w],
-                                                       sc.history_sort_, bound);
+                                                       sc.history_sort_, bound, sc.config.parallel);
         }
         s.parts = save_part_histories();
         return s;
@@ -72,7 +72,7 @@ protected:
         std::vector<typename contact_history<typename Scene::body_history_type>::saved_set> saved;
         const std::size_t bound = id_bound();
         sc.for_each_part([&](auto&, auto& bc, auto&) {
-            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), sc.history_sort_, bound);
+            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), sc.history_sort_, bound, sc.config.parallel);
         });
         return saved;
     }
@@ -126,17 +126,22 @@ protected:
         real r_max = 0;
         for (auto r : P.radius) r_max = std::max(r_max, r);
         sc.list_.skin = sc.config.skin;
+        sc.list_.parallel = sc.config.parallel;
         if (sc.config.sort_on_rebuild && P.local_count() > 1) {
-            neighbor::morton_order(P.x, P.local_count(), sc.config.domain, 2 * r_max + sc.config.skin, sc.morton_);
+            neighbor::morton_order(P.x, P.local_count(), sc.config.domain, 2 * r_max + sc.config.skin, sc.morton_,
+                                   sc.config.parallel);
             P.permute(sc.morton_.perm);
         }
         sc.list_.build(P.x, P.radius, P.local_count(), sc.config.domain, r_max);
         const auto& id = P.id;
         const auto& fi = sc.list_.first();
         const auto& se = sc.list_.second();
-        sc.pair_history_.restore(saved.pairs, sc.list_.size(), [&](std::size_t k) {
-            return std::pair{id[fi[k]], id[se[k]]};
-        });
+        sc.pair_history_.restore(
+            saved.pairs, sc.list_.size(),
+            [&](std::size_t k) {
+                return std::pair{id[fi[k]], id[se[k]]};
+            },
+            sc.config.parallel);
         sc.resize_pair_loads();
 
         const real skin = sc.config.skin;
@@ -148,7 +153,7 @@ protected:
                 auto& bc = sc.wall_contacts_[w];
                 select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
                 bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
-                                   boundary_keys(bc));
+                                   boundary_keys(bc), sc.config.parallel);
                 bc.resize_loads(bc.size(), false);
                 sc.wall_ref_[w] = wall.point;
             }
@@ -178,7 +183,7 @@ protected:
                 return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
             });
             bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : sc.no_saved_parts_, bc.size(),
-                               boundary_keys(bc));
+                               boundary_keys(bc), sc.config.parallel);
             bc.resize_loads(bc.size(), true);
             ref.origin = part.origin;
             ref.rotation = part.rotation;
@@ -205,7 +210,7 @@ protected:
         auto& sc = self();
         const std::size_t n = sc.particles.local_count();
         sc.flags_.assign(n, 0);
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (sc.config.parallel.worth(n))
         for (std::size_t i = 0; i < n; ++i) sc.flags_[i] = near(i);
         bc.particle.clear();
         for (std::size_t i = 0; i < n; ++i)

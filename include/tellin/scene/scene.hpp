@@ -183,6 +183,7 @@ public:
         // keep each pair's force of the step, for for_each_pair_contact and
         // snapshots (~5 % slower: 24 bytes per list entry written each step)
         bool record_pair_forces = false;
+        parallel_policy parallel{};  // which loops are threaded (core/types.hpp); results do not depend on it
     };
 
     using energy_budget = tellin::energy_budget;  // scene/energy.hpp
@@ -576,7 +577,7 @@ private:
             const std::size_t n = P.size();
             predicted_v_.resize(n);
             if constexpr (has_rotation) predicted_w_.resize(n);
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
+#pragma omp parallel for schedule(static) if (config.parallel.worth(n))
             for (std::size_t i = 0; i < n; ++i) {
                 predicted_v_[i] = P.v[i] + (real(0.5) * dt * P.inv_mass[i]) * P.f[i];
                 if constexpr (has_rotation)
@@ -675,8 +676,8 @@ private:
     // pass to pass (the integration, the packing, sync_store).
     template <class Body>
     void for_tiles(std::size_t n, Body&& body) {
-        parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), parallel_worth(n), tile_shares_,
-                             std::forward<Body>(body));
+        parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), config.parallel.worth(n),
+                             tile_shares_, std::forward<Body>(body));
     }
 
     // A block of wall candidates (boundary/wall_kernel.hpp).
@@ -861,7 +862,7 @@ private:
     [[nodiscard]] bool can_integrate_in_pair_pass() const {
         return rows_hold_state && packed_.holds_state() && body_count == 0;
     }
-    [[nodiscard]] int pair_threads() const { return parallel_worth(list_.size()) ? omp_get_max_threads() : 1; }
+    [[nodiscard]] int pair_threads() const { return config.parallel.worth(list_.size()) ? omp_get_max_threads() : 1; }
 
     // The wall contacts of particles [p0, p1), done by the thread that just
     // summed their pair loads: their data are still in its cache, and no
@@ -1080,7 +1081,7 @@ private:
         const mat3 rt = part.rotation.transpose();
         const bool track = config.track_energy;
         if (track) bc.energy.assign(m, {0, 0, 0, 0});
-#pragma omp parallel for schedule(static) if (parallel_worth_contacts(m))
+#pragma omp parallel for schedule(static) if (config.parallel.worth_contacts(m))
         for (std::size_t k = 0; k < m; ++k) {
             const std::size_t i = std::size_t(bc.particle[k]);
             const vec3 x = contact_position(i);

@@ -28,9 +28,7 @@ TEST_CASE("contact_history: carried across reordering by ids, orientation kept")
 }
 
 TEST_CASE("contact_history::save_into: grouped by the smaller id in list order, the same on 1 and 2 threads") {
-    const std::size_t min_items = parallel_min_items;
     const int max_threads = omp_get_max_threads();
-    parallel_min_items = 0;
     std::mt19937 gen(3);
     const std::size_t m = 20000, ids = 3000;
     contact_history<vec3> h;
@@ -54,7 +52,7 @@ TEST_CASE("contact_history::save_into: grouped by the smaller id in list order, 
             omp_set_num_threads(threads);
             contact_history<vec3>::saved_set out;
             history_sort_workspace ws;
-            h.save_into([&](std::size_t k) { return pairs[k]; }, out, ws, bound);
+            h.save_into([&](std::size_t k) { return pairs[k]; }, out, ws, bound, {.min_items = 0});
             REQUIRE(out.size() == expected.size());
             bool same = true;
             for (std::size_t s = 0; s < expected.size(); ++s)
@@ -70,5 +68,4 @@ TEST_CASE("contact_history::save_into: grouped by the smaller id in list order, 
         }
     }
     omp_set_num_threads(max_threads);
-    parallel_min_items = min_items;
 }

@@ -54,11 +54,10 @@ void jittered_lattice(bed& s, int side, std::uint64_t seed) {
 }  // namespace
 
 TEST_CASE("vectorised pair kernel = independent per-pair evaluation (forces, caps, gather), 1 and 2 threads") {
-    const std::size_t min_items = parallel_min_items;
-    parallel_min_items = 0;
     for (int threads : {1, 2}) {
         omp_set_num_threads(threads);
         bed s;
+        s.config.parallel.min_items = 0;  // thread every loop, however small
         jittered_lattice(s, 9, 17);
         s.config.sort_on_rebuild = false;  // keep indices: the reference below uses them
         s.config.record_pair_forces = true;
@@ -100,7 +99,6 @@ TEST_CASE("vectorised pair kernel = independent per-pair evaluation (forces, cap
                         << " of the largest, worst particle-force difference " << worst_sum / fscale);
     }
     omp_set_num_threads(2);
-    parallel_min_items = min_items;
 }
 
 TEST_CASE("unstage_loads: the kernel's per-lane rows become per-entry rows {f,0,t_i,0} and {-f,0,t_j,0}") {

@@ -10,8 +10,6 @@
 using namespace tellin;
 
 TEST_CASE("counting_sort: stable, the same on 1, 2 and 3 threads, against std::stable_sort") {
-    const std::size_t min_items = parallel_min_items;
-    parallel_min_items = 0;
     std::mt19937 gen(7);
     for (std::size_t n : {0u, 1u, 5u, 1000u, 20000u}) {
         for (std::size_t keys : {1u, 3u, 500u, 40000u}) {
@@ -25,7 +23,7 @@ TEST_CASE("counting_sort: stable, the same on 1, 2 and 3 threads, against std::s
                 omp_set_num_threads(threads);
                 std::vector<index_t> start, items;
                 counting_sort_workspace ws;
-                counting_sort(n, keys, [&](std::size_t i) { return key[i]; }, start, items, ws);
+                counting_sort(n, keys, [&](std::size_t i) { return key[i]; }, start, items, ws, {.min_items = 0});
                 REQUIRE(start.size() == keys + 1);
                 CHECK(items == expected);
                 CHECK(start.back() == index_t(n));
@@ -37,5 +35,4 @@ TEST_CASE("counting_sort: stable, the same on 1, 2 and 3 threads, against std::s
         }
     }
     omp_set_num_threads(2);
-    parallel_min_items = min_items;
 }

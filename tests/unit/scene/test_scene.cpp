@@ -44,10 +44,9 @@ void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
 template <class Scene>
 std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_step_at_a_time = false) {
     const int before = omp_get_max_threads();
-    const std::size_t min_items = parallel_min_items;
-    parallel_min_items = 0;  // thread every loop, however small
     omp_set_num_threads(threads);
     Scene s;
+    s.config.parallel.min_items = 0;  // thread every loop, however small
     small_bed(s, 400);
     if constexpr (Scene::body_count > 0) {
         auto& b = std::get<0>(s.bodies);
@@ -65,7 +64,6 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
         s.run(steps);
     }
     omp_set_num_threads(before);
-    parallel_min_items = min_items;
     // positions, velocities and spins: within run(n) the store's copy of
     // them lags behind the packed rows and must be current again after it
     const std::size_t n = s.particles.size();
