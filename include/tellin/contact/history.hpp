@@ -93,9 +93,9 @@ public:
     ///
     /// On all threads: the entries are counting-sorted by group (the smaller
     /// id; inactive entries go to one group past the largest id and are
-    /// dropped), which is stable, so a group keeps list order as the serial
-    /// version did. Serial, this was 9 ms of a 66 ms rebuild at 128k
-    /// particles, with the other thread waiting.
+    /// dropped), which is stable, so a group keeps list order whatever the
+    /// thread count (serial, it would be a seventh of a rebuild at 128k
+    /// particles, with the other thread waiting).
     /// `ws` is the sort's workspace, which one caller can share between all
     /// its saves. `id_bound`, when not 0, bounds every id from above (it
     /// saves a pass).

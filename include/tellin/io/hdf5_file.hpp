@@ -592,7 +592,7 @@ private:
         H5Pset_fclose_degree(fapl.get(), H5F_CLOSE_STRONG);
 #if H5_VERSION_GE(1, 10, 7)
         // Keep HDF5's file locking, but do not fail on file systems that do
-        // not support it (NFS, Lustre), where it used to abort every open.
+        // not support it (NFS, Lustre), where it would abort every open.
         H5Pset_file_locking(fapl.get(), true, true);
 #endif
         return fapl;

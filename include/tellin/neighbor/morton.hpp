@@ -4,10 +4,8 @@
 // Sorting particles by cell index (x fastest, z slowest) puts neighbours
 // along z a whole layer of cells apart in memory; along the Morton curve
 // most neighbours are close in index at every scale, whatever the shape
-// of the bed, so the per-pair data they share stays in cache. (Measured:
-// no gain beside the kernel's gather, session 2; a cell order with its
-// slowest axis along a flat bed's longest extent and 32k tiles measured
-// +2-4 % at 512k in session 10, not yet adopted: docs/performance/README.md.)
+// of the bed, so the per-pair data they share stays in cache. (Other cell
+// orders measured against it: docs/performance/README.md.)
 // Ties (particles of one cell) keep their previous order: the result is
 // deterministic.
 #include <tellin/core/types.hpp>

@@ -161,7 +161,7 @@ public:
 private:
     // Each field is gathered into a spare array of its type, which then
     // takes the field's old buffer: after the first permutation no field
-    // allocates (a sort at every rebuild used to fault in fresh pages).
+    // allocates (fresh pages at every rebuild's sort would cost a fault each).
     void gather(const std::vector<std::size_t>& src) {
         for_each_field([&](const char*, auto& a) {
             auto& out = spare_for(a);

@@ -850,15 +850,13 @@ private:
     // tile's loads or reads its rows in this evaluation any more
     // (close_tile): on one thread right after the tile, whose loads, rows
     // and state are still in the cache; on several, after the barrier, with
-    // the tile's crossing loads, in the same parallel region. The separate
-    // pass over all particles goes: on one thread +8 % at 512k and +3.5 %
-    // at 128k particles, the same within noise at 8k and 32k (session 8);
-    // on two threads +2.3 % at 32k and +2 % at 8k, 128k the same within
-    // noise (-0.6 %, 15 pairs; session 9). Body parts add their loads after
-    // the pair pass, so scenes with bodies keep the pass. Closing a tile
-    // on two threads as soon as the tiles that cross into it were done
-    // (per-tile flags) left the rest to the second thread after the
-    // barrier: 8k 6 % slower (session 8).
+    // the tile's crossing loads, in the same parallel region. It saves the
+    // separate pass over all particles, which matters most out of the cache
+    // (the pairings are in docs/performance/README.md). Body parts add their
+    // loads after the pair pass, so scenes with bodies keep the pass. Tiles
+    // are closed after the barrier rather than as soon as the tiles that
+    // cross into them are done: per-tile flags left the closing to one
+    // thread, which was slower.
     [[nodiscard]] bool can_integrate_in_pair_pass() const {
         return rows_hold_state && packed_.holds_state() && body_count == 0;
     }
@@ -978,12 +976,11 @@ private:
     // for writing while this block computes. In beds whose histories exceed
     // the cache their stream (read and written, 24 bytes per entry with
     // Mindlin friction) is the largest of the pair pass, and the hardware
-    // prefetcher alone left the kernel waiting for it: at 512k particles
-    // +5.5 % on one thread, at 128k +3.7 % / +2.3 % on one / two threads
-    // (paired, session 9; one block ahead +4.6 %, three +2.6 % at 512k).
-    // In a bed whose histories fit (32k: 2.8 MB) the prefetches only cost
-    // instructions (-0.5 % / -1.5 %), so they are made above
-    // history_prefetch_bytes of histories (32k: 2.8 MB, 128k: 11 MB).
+    // prefetcher alone left the kernel waiting for it; two blocks ahead was
+    // the best distance. In a bed whose histories fit in the cache the
+    // prefetches only cost instructions, so they are made above
+    // history_prefetch_bytes of histories (32k: 2.8 MB, 128k: 11 MB;
+    // measurements in docs/performance/README.md).
     static constexpr std::size_t history_ahead_blocks = 2;
     static constexpr std::size_t history_prefetch_bytes = std::size_t(8) << 20;
     [[nodiscard]] bool prefetches_history() const {

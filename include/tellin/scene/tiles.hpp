@@ -25,10 +25,10 @@ namespace tellin {
 // bit-identical for any thread count. Tiles go to threads through
 // parallel::chunk_queue (own share first, then stealing).
 //
-// This replaced per-pair buffers for all loads plus a gather pass,
-// which moved 72 bytes per entry through memory three times. No load
-// of an entry inside a tile goes through memory now, unless the step
-// records pair forces for output (Record).
+// No load of an entry inside a tile goes through memory, unless the step
+// records pair forces for output (Record): per-pair buffers for all loads
+// plus a gather pass would move 72 bytes per entry through memory three
+// times.
 //
 // A particle's accumulator is one row {f, 0, t, 0} (core/packed.hpp:
 // load_row): an entry adds one row to each of its particles, where
@@ -36,19 +36,15 @@ namespace tellin {
 // the entries are added in the order t = 0, 8, 16, ..., 1, 9, ...: the
 // entries of one particle are consecutive in the list, and added one
 // after the other each waited for the previous add to its accumulator
-// to reach memory. Measured at 32k particles on 1 thread (session 5):
-// the rows alone +2 %, the order alone 0 %, both +12 %; a stride of 16
-// is as good as 8, 4 is worse.
+// to reach memory; the two together gain what neither gains alone
+// (a stride of 16 is as good as 8, 4 is worse).
 // Larger tiles leave fewer entries crossing into a later tile, and a
 // tile's accumulators need not fit in the cache: the entries reach
-// them in Morton order, so only a window is in use at a time. Against
-// tiles of at most 2048 (session 8, paired, medians of 3-5): 8192 was
-// +8.5 % / +3.5 % at 128k on 1 / 2 threads and +4 % at 512k, 16384
-// another +3.7 % at 512k on one thread. But two threads need enough
-// tiles to balance: 32k in 4 tiles was 4.6 % slower on two threads than
-// in 16 (9 pairs). So a bed is cut into at least min_tiles tiles (when
-// they hold at least min_tile_particles) and tiles of at most
-// max_tile_particles.
+// them in Morton order, so only a window is in use at a time. But two
+// threads need enough tiles to balance their shares. So a bed is cut into
+// at least min_tiles tiles (when they hold at least min_tile_particles)
+// and tiles of at most max_tile_particles. (The pairings behind these
+// numbers: docs/performance/README.md.)
 inline constexpr std::size_t max_tile_particles = 16384;
 inline constexpr std::size_t min_tiles = 16;
 inline constexpr std::size_t min_tile_particles = 2048;
@@ -93,7 +89,7 @@ public:
         // An entry crosses when its second particle lies beyond its first's
         // tile (second > first always): compared with the tile's bounds, not
         // by dividing indices by the tile size (a 64-bit division per entry
-        // and pass was most of this function's 8 ms at 128k particles).
+        // and pass would be most of this function's time).
         assign_with_headroom(slot_of_entry_, list.size(), 0);
         tile_start_.assign(tiles + 1, 0);
         entry_.clear();

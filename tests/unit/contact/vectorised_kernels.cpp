@@ -1,8 +1,8 @@
 // Compiled with GCC's vectorisation report (tests/CMakeLists.txt): the
 // contact kernels as the scenes instantiate them. check_vectorised.cmake
 // then requires "loop vectorized" for each, since a kernel that stays scalar
-// gives the same results 2 times slower (docs/performance/README.md,
-// session 13) and no other test would notice.
+// gives the same results 2 times slower (docs/performance/README.md) and
+// no other test would notice.
 #include <tellin/boundary/wall_kernel.hpp>
 #include <tellin/contact/pair_kernel.hpp>
 #include <tellin/friction/frictionless.hpp>
