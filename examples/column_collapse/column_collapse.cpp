@@ -13,6 +13,7 @@
 // ParaView, and options from the command line or a TOML file.
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
+#include <tellin/app/parameters.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/particles/insertion.hpp>
@@ -43,7 +44,7 @@ struct settings {
     double column_length = 10e-3;   // L0 (m)
     double channel_width = 6e-3;    // W (m)
     double diameter = 1e-3;         // mean sphere diameter (m), +/- 12 %
-    double mu = 0.4;                // friction, particles and walls
+    tellin::plugins::mindlin_coulomb::parameters friction{};  // of particles and walls (contact.mu)
     double dt = 1e-5;               // s
     double gate_speed = 2.0;        // m/s, the gate's retreat
     double rest_energy = 1e-5;      // at rest when the mean kinetic energy < this x m g d
@@ -115,7 +116,8 @@ int main(int argc, char** argv) {
         opt.add("column_length", c.column_length, "column length L0 (m)", 1e-3, 1);
         opt.add("channel_width", c.channel_width, "channel width W (m)", 1e-3, 1);
         opt.add("diameter", c.diameter, "mean sphere diameter d (m)", 1e-4, 1e-1);
-        opt.add("mu", c.mu, "Coulomb friction of particles and walls", 0, 10);
+        tellin::app::add_parameters(opt, c.friction, "contact.{}");  // particles and walls
+        opt.alias("mu", "contact.mu");
         opt.add("dt", c.dt, "time step (s)", 1e-8, 1e-3);
         opt.add("gate_speed", c.gate_speed, "speed of the gate's retreat (m/s)", 0.1, 100);
         opt.add("rest_energy", c.rest_energy, "at rest below this mean kinetic energy / (m g d)", 1e-12, 1);
@@ -137,8 +139,7 @@ int main(int argc, char** argv) {
         column_scene s;
         s.config.dt = c.dt;
         s.config.domain = {channel.lo - tellin::vec3::Constant(2 * d), channel.hi + tellin::vec3::Constant(2 * d)};
-        s.friction_pp.params.friction_coefficient = c.mu;
-        s.friction_pw.params.friction_coefficient = c.mu;
+        s.friction_pp = s.friction_pw = tellin::plugins::mindlin_coulomb(c.friction);
         s.walls = tellin::boundary::box_container(channel);
         // The gate: a wall at x = L0 facing the column (normal -x).
         s.walls.emplace_back(tellin::vec3(L0, 0, 0), -tellin::vec3::UnitX(), "gate");

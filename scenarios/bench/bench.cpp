@@ -9,13 +9,14 @@
 // does) or read from a LAMMPS data file (--lammps-data), so both codes time
 // the same particles. After --warmup steps, --steps steps are timed.
 //
-//   tellin-bench --n 32000 --threads 2 --mu 0.4
+//   tellin-bench --n 32000 --threads 2 --contact.mu 0.4
 //   tellin-bench --lammps-data /tmp/lmp_bench/N32000_mu0.4.data --threads 1
 //
 // Prints particle-steps/s, the split of the step time, bytes per particle,
 // and one machine-readable line: particle_steps_per_s=<number>.
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
+#include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/io/checkpoint.hpp>
@@ -43,7 +44,7 @@ using frictionless_bed = rebind_friction_t<frictional_bed, friction::frictionles
 
 struct config {
     std::int64_t n = 32000;
-    double mu = 0.4;
+    plugins::mindlin_coulomb::parameters friction{};  // contact.mu; 0 = the frictionless bed
     int threads = 0;  // 0 = OpenMP default
     std::int64_t steps = 2000, warmup = 500, settle = 20000;
     std::int64_t seed = 12345;
@@ -51,6 +52,7 @@ struct config {
     std::string table;  // append a row to this CSV
     std::string write_data;  // write the settled bed here (LAMMPS data format)
     bool state_digest = false;  // print the digest of the state after the timed steps
+    [[nodiscard]] double mu() const { return friction.friction_coefficient; }
 };
 
 /// Read positions, radii (diameter / 2) and velocities of an `atom_style sphere`
@@ -143,8 +145,9 @@ int run(const config& c) {
     std::ofstream tab;
     if (!c.table.empty()) tab = open_table(c.table, fresh_table);
     Scene s;
-    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = plugins::mindlin_coulomb({.friction_coefficient = c.mu});
-    s.friction_pw = plugins::mindlin_coulomb({.friction_coefficient = c.mu > 0 ? c.mu : 0.4});
+    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = plugins::mindlin_coulomb(c.friction);
+    // the walls keep the default friction in the frictionless bed
+    s.friction_pw = c.mu() > 0 ? plugins::mindlin_coulomb(c.friction) : plugins::mindlin_coulomb{};
     s.config.dt = 1e-5;
     s.config.skin = 1e-4;  // as the LAMMPS input (neighbor 1.0e-4 bin)
     double box = 0;
@@ -187,7 +190,7 @@ int run(const config& c) {
     const double rate = double(n) * double(c.steps) / wall;
     const auto& t = s.timers;
     const double tot = t.total();
-    fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, {} steps in {:.3f} s\n", n, c.mu,
+    fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, {} steps in {:.3f} s\n", n, c.mu(),
                omp_get_max_threads(), box * 1e3, c.steps, wall);
     fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
                100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
@@ -203,7 +206,7 @@ int run(const config& c) {
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
     if (!c.table.empty()) {
         if (fresh_table) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
-        tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu, omp_get_max_threads(),
+        tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu(), omp_get_max_threads(),
                            c.steps, wall, rate, t.integrate / wall, t.neighbor / wall, t.pairs / wall, t.boundaries / wall,
                            s.bytes_per_particle());
         tab.close();
@@ -218,7 +221,8 @@ int main(int argc, char** argv) {
     app::options opt("tellin-bench", "Dense-bed throughput benchmark (the LAMMPS comparison scene)");
     // Below 27 the box formula gives no lattice cell across (nx = 0).
     opt.add("n", c.n, "particle count when tellin settles the bed", 27, 1e8);
-    opt.add("mu", c.mu, "particle friction (0 = frictionless medium; walls keep 0.4)", 0, 10);
+    app::add_parameters(opt, c.friction, "contact.{}");  // 0: the frictionless bed (walls keep the default)
+    opt.alias("mu", "contact.mu");
     opt.add("threads", c.threads, "OpenMP threads (0 = default)", 0, 1024);
     opt.add("steps", c.steps, "timed steps", 1, 1e9);
     opt.add("warmup", c.warmup, "steps before timing", 0, 1e9);
@@ -231,6 +235,6 @@ int main(int argc, char** argv) {
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);
-        return c.mu > 0 ? run<frictional_bed>(c) : run<frictionless_bed>(c);
+        return c.mu() > 0 ? run<frictional_bed>(c) : run<frictionless_bed>(c);
     });
 }

@@ -2,8 +2,8 @@
 //
 //   tellin-probe                                   # paper parameters: d = 1 mm sphere on a wall at 4 mm/s
 //   tellin-probe --radius2 0.5e-3 --json           # sphere-sphere, one JSON object
-//   tellin-probe --A 0 --angle 60 --mu 0.4 --speed 0.01
-//   tellin-probe --law linear_spring_dashpot --stiffness 100 --restitution 0.7
+//   tellin-probe --contact.dissipation 0 --angle 60 --contact.mu 0.4 --speed 0.01
+//   tellin-probe --law linear_spring_dashpot --contact.stiffness 100 --restitution 0.7
 //   tellin-probe --restitution 0.7 --at-speed 0.004   # A_gamma from e (Hertz), as the paper's text intends
 //
 // The law / friction / integrator flags select one of the compile-time scene
@@ -18,6 +18,7 @@
 // time step), 1 anything else (e.g. the contact never ended).
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
+#include <tellin/app/parameters.hpp>
 #include <tellin/contact/restitution.hpp>
 #include <tellin/integrate/symplectic_euler.hpp>
 #include <tellin/integrate/velocity_verlet_predictor.hpp>
@@ -44,13 +45,11 @@ struct probe_config {
     std::string friction = "mindlin_coulomb";
     std::string integrator = "velocity_verlet";
     std::string radius2 = "wall";
-    double youngs = 1.0e6;        // E (Pa), table 1
-    double poisson = 0.34;        // nu
-    double dissipation = 1.63e-5;  // A_gamma (s), eq. (2.2)
+    plugins::hertz_viscoelastic::parameters hertz{};              // contact.youngs_modulus, ...
+    plugins::linear_spring_dashpot::parameters spring_dashpot{};  // contact.stiffness, contact.kt_over_kn
+    plugins::mindlin_coulomb::parameters coulomb{};               // contact.mu
     double restitution = unset;   // Hertz: converted to A_gamma; linear_spring_dashpot: its e (default 0.7)
     double at_speed = 0;          // m/s, speed at which --restitution holds (Hertz); 0 = the normal impact speed
-    double stiffness = 100;       // k_n (N/m), linear_spring_dashpot
-    double mu = 0.4;              // eq. (2.3)
     double density = 1050;
     double radius1 = 0.5e-3;
     double speed = 0.004;
@@ -66,15 +65,19 @@ void add_options(app::options& opt, probe_config& c) {
     opt.add("law", c.law, "normal contact law: hertz_viscoelastic (eqs 2.1-2.2) | linear_spring_dashpot");
     opt.add("friction", c.friction, "friction: mindlin_coulomb (eqs 2.3-2.5) | frictionless");
     opt.add("integrator", c.integrator, "velocity_verlet | symplectic_euler | velocity_verlet_predictor");
-    opt.add("E", c.youngs, "Young's modulus E (Pa), > 0 (Hertz)");
-    opt.add("nu", c.poisson, "Poisson ratio nu, in (-1, 0.5) (Hertz)");
-    opt.add("A", c.dissipation, "dissipation constant A_gamma (s) of eq. (2.2), >= 0 (Hertz)");
+    // the plugins' own declarations (help, unit, range); the probe's restitution is its own key below
+    app::add_parameters(opt, c.hertz, "contact.{}");
+    app::add_parameters(opt, c.spring_dashpot, "contact.{}", {"stiffness", "kt_over_kn"});
+    app::add_parameters(opt, c.coulomb, "contact.{}");
+    opt.alias("E", "contact.youngs_modulus");
+    opt.alias("nu", "contact.poisson_ratio");
+    opt.alias("A", "contact.dissipation");
+    opt.alias("stiffness", "contact.stiffness");
+    opt.alias("mu", "contact.mu");
     opt.add("restitution", c.restitution,
             "restitution e in (0, 1]: Hertz -> A_gamma via dissipation_for_restitution at --at-speed (overrides --A); "
             "linear_spring_dashpot -> its e (default 0.7). -1 = not given");
     opt.add("at-speed", c.at_speed, "impact speed (m/s) at which --restitution holds (Hertz); 0 = the normal impact speed");
-    opt.add("stiffness", c.stiffness, "k_n (N/m), > 0 (linear_spring_dashpot)");
-    opt.add("mu", c.mu, "friction coefficient mu of eq. (2.3), >= 0");
     opt.add("rho", c.density, "particle density (kg/m^3), > 0");
     opt.add("radius1", c.radius1, "radius of sphere 1 (m), > 0");
     opt.add("radius2", c.radius2, "radius of sphere 2 (m), > 0, or 'wall'");
@@ -92,11 +95,6 @@ void add_options(app::options& opt, probe_config& c) {
 
 /// Non-physical values are errors that name the value (input_error -> exit 2).
 void validate(const probe_config& c, app::options& opt) {
-    require_positive("E", c.youngs);
-    if (!(c.poisson > -1 && c.poisson < 0.5)) fail("nu = {} must be in (-1, 0.5)", c.poisson);
-    require_non_negative("A", c.dissipation);
-    require_positive("stiffness", c.stiffness);
-    require_non_negative("mu", c.mu);
     require_positive("rho", c.density);
     require_positive("radius1", c.radius1);
     require_positive("speed", c.speed);
@@ -137,8 +135,7 @@ probe::collision_setup make_setup(const probe_config& c) {
 }
 
 plugins::hertz_viscoelastic make_law(const probe_config& c, const probe::collision_setup& s, plugins::hertz_viscoelastic) {
-    plugins::hertz_viscoelastic::parameters p{.youngs_modulus = c.youngs, .poisson_ratio = c.poisson,
-                                              .dissipation = c.dissipation};
+    plugins::hertz_viscoelastic::parameters p = c.hertz;
     if (c.restitution != unset) {
         const auto e = probe::effective(s);
         const real v = c.at_speed > 0 ? c.at_speed : probe::normal_speed(s);
@@ -147,8 +144,7 @@ plugins::hertz_viscoelastic make_law(const probe_config& c, const probe::collisi
     return plugins::hertz_viscoelastic(p);
 }
 plugins::linear_spring_dashpot make_law(const probe_config& c, const probe::collision_setup&, plugins::linear_spring_dashpot) {
-    plugins::linear_spring_dashpot::parameters p;
-    p.stiffness = c.stiffness;
+    plugins::linear_spring_dashpot::parameters p = c.spring_dashpot;
     if (c.restitution != unset) p.restitution = c.restitution;
     return plugins::linear_spring_dashpot(p);
 }
@@ -171,7 +167,7 @@ int run(const probe_config& c) {
     probe::collision_setup setup = make_setup(c);
     s.law = make_law(c, setup, Law{});
     if constexpr (Friction::has_friction) {
-        s.friction_pp = s.friction_pw = plugins::mindlin_coulomb({.friction_coefficient = c.mu});
+        s.friction_pp = s.friction_pw = plugins::mindlin_coulomb(c.coulomb);
     }
     const real tc = probe::collision_time(s.law, setup);
     if (!(std::isfinite(tc) && tc > 0))
@@ -201,7 +197,7 @@ int run(const probe_config& c) {
     const std::string partner = setup.wall ? "a wall" : fmt::format("a sphere of radius {:g} m at rest", setup.radius2);
     fmt::print("tellin-probe: {} + {}, {}\n", Law::name, Friction::name, Int::name);
     fmt::print("  law: {}{}\n", law_summary(s.law),
-               Friction::has_friction ? fmt::format(", mu = {:g}", c.mu) : std::string());
+               Friction::has_friction ? fmt::format(", mu = {:g}", c.coulomb.friction_coefficient) : std::string());
     fmt::print("  sphere of radius {:g} m (rho = {:g} kg/m^3) on {}\n", setup.radius1, setup.density, partner);
     fmt::print("  impact: {:g} m/s at {:g} deg from the normal, spin {:g} rad/s\n", setup.speed, setup.angle_deg,
                setup.spin);

@@ -4,6 +4,7 @@
 // scenario tests.
 #include <tellin/app/interrupt.hpp>
 #include <tellin/app/options.hpp>
+#include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/particles/insertion.hpp>
 
@@ -28,12 +29,14 @@ struct run_config {
     int cycles = 0;         // 0 = preset
     double tail = 0;        // periods the stroke continues after the last cycle
     double theta_c_deg = 20, theta_o_deg = 80;
-    double gap = 11e-3;  // S (m)
-    double mu = 0.4;     // particle-particle and particle-swimmer (frictional variants)
-    double wall_mu = 0.4;
-    double youngs = 1e6, poisson = 0.34, dissipation = 1.63e-5, density = 1050;
+    double gap = geometry{}.gap;                  // S (m)
+    double wing_length = geometry{}.wing_length;  // L (m)
+    law::parameters contact{};                // E, nu, A_gamma (defaults: the paper's table 1)
+    frictional::parameters friction{};        // particle-particle and particle-swimmer (frictional variants)
+    frictional::parameters wall_friction{};   // container walls, frictional in every variant
+    double density = 1050;
     double dt = 0;  // 0 = preset
-    double rod_diameter = 2e-3;
+    double rod_diameter = geometry{}.rod_diameter;
     double ke_threshold = 1e-5;        // equilibrium: mean KE per particle < this x m g d
     double output_interval = 0.002;    // in units of T
     double checkpoint_interval = 120;  // s of wall time
@@ -52,17 +55,17 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("beds", c.beds, "directory of prepared beds (reused across cases)");
     opt.add("swimmer.mass", c.mass, "swimmer mass m_s (kg)", 1e-9, 1e4);
     opt.add("swimmer.gap", c.gap, "hub gap S (m)", 0, 0.1);
+    opt.add("swimmer.wing_length", c.wing_length, "wing length L (m), hinge to tip", value_range{0, 0.1, true, false});
     opt.add("swimmer.rod_diameter", c.rod_diameter, "mounting rod diameter (m), rods variant", 1e-5, 0.02);
     opt.add("stroke.period", c.period, "period T (s), 0 = preset", 0, 100);
     opt.add("stroke.cycles", c.cycles, "number of cycles, 0 = preset", 0, 1000);
     opt.add("stroke.tail", c.tail, "periods the stroke goes on after the last cycle (for its last retardation)", 0, 0.99);
     opt.add("stroke.theta_c", c.theta_c_deg, "closed angle (deg)", 0, 90);
     opt.add("stroke.theta_o", c.theta_o_deg, "open angle (deg)", 0, 90);
-    opt.add("contact.mu", c.mu, "particle-particle / particle-swimmer friction (frictional variants)", 0, 10);
-    opt.add("contact.wall_mu", c.wall_mu, "container wall friction", 0, 10);
-    opt.add("contact.youngs_modulus", c.youngs, "E (Pa)", 1e3, 1e12);
-    opt.add("contact.poisson_ratio", c.poisson, "nu", 0, 0.5);
-    opt.add("contact.dissipation", c.dissipation, "A_gamma (s)", 0, 1);
+    // the plugins' declarations: help, unit, range and default written once (contact.mu, contact.wall_mu, ...)
+    tellin::app::add_parameters(opt, c.contact, "contact.{}");
+    tellin::app::add_parameters(opt, c.friction, "contact.{}");
+    tellin::app::add_parameters(opt, c.wall_friction, "contact.wall_{}");
     opt.add("particles.density", c.density, "rho (kg/m^3)", 1, 1e5);
     opt.add("particles.seed", c.seed, "random seed of the bed", 0, 1e15);
     opt.add("run.dt", c.dt, "time step (s), 0 = preset", 0, 1);
@@ -76,7 +79,10 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("analysis.probe_angles", c.probe_angles,
             "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of every cycle");
     opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
-    // Every other key changes the result and is part of the run's identity.
+    // Every other key changes the result and is part of the run's identity;
+    // keys declared after the first runs keep those runs' identities at their
+    // defaults (the behaviour those runs had).
+    opt.added_later({"contact.clamp_attractive", "swimmer.wing_length"});
     using tellin::app::key_role;
     opt.role(key_role::extent, {"stroke.cycles", "stroke.tail"});
     opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles", "analysis.probe_angles"});
@@ -92,7 +98,8 @@ inline void resolve_defaults(run_config& c, const preset& p) {
     if (c.period == 0) c.period = p.period;
     if (c.dt == 0) c.dt = p.dt;
     if (c.cycles == 0) c.cycles = p.cycles;
-    if (c.variant == "frictionless") c.mu = 0;  // particle-particle and -swimmer friction do not exist there
+    // particle-particle and -swimmer friction do not exist there
+    if (c.variant == "frictionless") c.friction.friction_coefficient = 0;
 }
 
 inline geometry make_geometry(const run_config& c, const preset& p) {
@@ -101,6 +108,7 @@ inline geometry make_geometry(const run_config& c, const preset& p) {
     g.height = p.height;
     g.depth = p.depth;
     g.gap = c.gap;
+    g.wing_length = c.wing_length;
     g.rod_diameter = c.rod_diameter;
     return g;
 }
@@ -129,10 +137,10 @@ inline void validate_case(const run_config& c, const preset& p, const geometry& 
 
 template <class Scene>
 void configure(Scene& s, const run_config& c, const preset& p, const geometry& g, std::shared_ptr<const stroke> st) {
-    s.law = law({.youngs_modulus = c.youngs, .poisson_ratio = c.poisson, .dissipation = c.dissipation});
-    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = frictional({.friction_coefficient = c.mu});
-    if constexpr (Scene::pb_friction::has_friction) s.friction_pb = frictional({.friction_coefficient = c.mu});
-    s.friction_pw = frictional({.friction_coefficient = c.wall_mu});
+    s.law = law(c.contact);
+    if constexpr (Scene::pp_friction::has_friction) s.friction_pp = frictional(c.friction);
+    if constexpr (Scene::pb_friction::has_friction) s.friction_pb = frictional(c.friction);
+    s.friction_pw = frictional(c.wall_friction);
     s.config.dt = c.dt > 0 ? c.dt : p.dt;
     s.config.skin = 0.15 * p.diameter;
     const double half_w = g.width / 2;

@@ -303,7 +303,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     auto save = [&](const char* status) {
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
         tellin::io::write_checkpoint(s, paths.checkpoint(), tag, rec, series);
-        series.write(paths.series(), id.digest);
+        series.write(paths.series(), id.digest, id.config_toml);
         write_run_record(paths, id, status, cycles_done(), cycles);
     };
     if (!resumed) save("running");
@@ -395,7 +395,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
         "build = '{}'\ncomplete = true\n",
         c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
-        Scene::pp_friction::has_friction ? c.mu : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
+        Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
         rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
         rec.preparation_wall_s, s.removed_outside, omp_get_max_threads(), stroke_wall,
         stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(s.particles.size())) : 0.0,

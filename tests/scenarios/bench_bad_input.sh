@@ -11,7 +11,8 @@ expect 2 "n = -5 is out of range" --n -5
 expect 2 "n = 8 is out of range \[27" --n 8      # was SIGFPE (a box of 0 lattice cells)
 expect 2 "n = 26 is out of range \[27" --n 26
 expect 3 "cannot open --table '/nonexistent/t.csv'" --n 27 --settle 0 --warmup 0 --steps 1 --table /nonexistent/t.csv  # was exit 0, nothing written
-expect 2 "mu = -1 is out of range" --mu -1
+expect 2 "contact.mu = -1 is out of range" --contact.mu -1
+expect 2 "contact.mu = -1 is out of range" --mu -1  # the old spelling, accepted with a warning
 expect 2 "steps = 0 is out of range" --steps 0
 expect 2 "not expected\|command line" --bogus 1
 expect 3 "cannot open LAMMPS data file '$work/missing.data'" --lammps-data "$work/missing.data"

@@ -59,7 +59,7 @@ TEST_CASE("tellin-probe --json: exactly the documented keys") {
 
 TEST_CASE("tellin-probe: head-on elastic Hertz rebounds with e = 1 (sphere-sphere and wall)") {
     for (const char* partner : {"--radius2 0.5e-3", "--radius2 wall"}) {
-        const auto r = run_probe(std::string("--json --A 0 ") + partner);
+        const auto r = run_probe(std::string("--json --contact.dissipation 0 ") + partner);
         REQUIRE(r.code == 0);
         const auto kv = parse_flat_json(r.output);
         const double e = std::stod(kv.at("restitution_normal"));
@@ -72,9 +72,11 @@ TEST_CASE("tellin-probe: head-on elastic Hertz rebounds with e = 1 (sphere-spher
 TEST_CASE("tellin-probe: unknown flags and non-physical values exit with code 2, naming the value") {
     const std::pair<const char*, const char*> bad[] = {
         {"--no-such-flag 1", "no-such-flag"}, {"--radius1 -1e-3", "radius1"}, {"--radius2 -1e-3", "radius2"},
-        {"--E 0", "E = 0"},                    {"--nu 0.5", "nu = 0.5"},       {"--nu -1.5", "nu = -1.5"},
+        {"--contact.youngs_modulus 0", "contact.youngs_modulus = 0"},
+        {"--contact.poisson_ratio 0.6", "contact.poisson_ratio = 0.6"},
+        {"--nu -1.5", "contact.poisson_ratio = -1.5"},  // an old spelling, the new one named
         {"--speed 0", "speed = 0"},            {"--angle 90", "angle = 90"},    {"--angle -5", "angle = -5"},
-        {"--mu -0.1", "mu = -0.1"},            {"--dt 0", "dt = 0"},            {"--dt -2e-6", "dt = -2e-06"},
+        {"--contact.mu -0.1", "contact.mu = -0.1"},            {"--dt 0", "dt = 0"},            {"--dt -2e-6", "dt = -2e-06"},
         {"--law nope", "nope"},                {"--friction nope", "nope"},     {"--integrator nope", "nope"},
         {"--radius2 big", "big"},              {"--restitution 1.5", "restitution = 1.5"},
         // issue 18: an overflowing speed and a step count that cannot be stored

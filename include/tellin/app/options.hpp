@@ -19,6 +19,7 @@
 //   operational  where and how (paths, checkpoint interval, threads): free to
 //                change between a run and its resume.
 #include <tellin/core/error.hpp>
+#include <tellin/core/parameters.hpp>
 
 #include <fmt/core.h>
 #include <toml++/toml.h>
@@ -49,16 +50,23 @@ public:
         cli_.add_flag("--print-config", print_config_, "print the effective configuration as TOML and exit");
     }
 
-    /// Declare an option bound to `target` (its current value is the default).
+    /// Declare an option bound to `target` (its current value is the default),
+    /// valid in [lo, hi].
     template <class T>
     void add(const std::string& key, T& target, const std::string& help,
              double lo = -std::numeric_limits<double>::infinity(),
              double hi = std::numeric_limits<double>::infinity()) {
+        add(key, target, help, value_range{lo, hi});
+    }
+    /// The same with a range that may be open at either end.
+    template <class T>
+    void add(const std::string& key, T& target, const std::string& help, const value_range& range) {
+        if (entries_.count(key) || aliases_.count(key))
+            throw std::logic_error(fmt::format("options: key '{}' declared twice", key));
         entry e;
         e.key = key;
         e.help = help;
-        e.lo = lo;
-        e.hi = hi;
+        e.range = range;
         if constexpr (std::is_same_v<T, bool>)
             e.kind = kind_bool;
         else if constexpr (std::is_integral_v<T>)
@@ -88,11 +96,24 @@ public:
                 return std::string(target);
         };
         auto& stored = entries_[key] = std::move(e);
+        stored.declared_value = canonical_value(stored);
         std::string desc = help;
         if (stored.kind == kind_double || stored.kind == kind_int) {
-            if (std::isfinite(lo) || std::isfinite(hi)) desc += fmt::format(" [{}, {}]", lo, hi);
+            if (range.bounded()) desc += " " + range.text();
         }
         cli_.add_option("--" + key, stored.flag_text, desc)->default_str(to_text(stored.get()));
+    }
+
+    /// Accept `old_key` (flag or TOML key) for `key`, with a warning on
+    /// stderr naming the new spelling. The old spelling never enters the
+    /// effective TOML or a run's identity.
+    void alias(const std::string& old_key, const std::string& key) {
+        if (!entries_.count(key)) throw std::logic_error(fmt::format("options::alias: no key '{}'", key));
+        if (entries_.count(old_key) || aliases_.count(old_key))
+            throw std::logic_error(fmt::format("options::alias: '{}' is taken", old_key));
+        auto& a = aliases_[old_key];
+        a.key = key;
+        cli_.add_option("--" + old_key, a.flag_text)->group("");  // hidden from --help
     }
 
     /// Parse argv, then the config file, then apply flags. Returns false when
@@ -107,6 +128,12 @@ public:
             throw input_error(fmt::format("command line: {}", e.what()));
         }
         if (!config_path_.empty()) load_file(config_path_);
+        for (auto& [old_key, a] : aliases_)
+            if (!a.flag_text.empty()) {
+                auto& e = entries_.at(a.key);
+                warn_renamed("--" + old_key, "--" + a.key);
+                if (e.flag_text.empty()) e.flag_text = a.flag_text;
+            }
         for (auto& [key, e] : entries_)
             if (!e.flag_text.empty()) e.set(convert(e, e.flag_text, "--" + key));
         validate();
@@ -151,13 +178,33 @@ public:
         return *this;
     }
 
+    /// Keys declared after runs were made: while one holds the value it was
+    /// declared with, it stays out of canonical_text, so the identities of
+    /// those runs (made before the key existed, with that behaviour) still
+    /// match; any other value enters it.
+    options& added_later(std::initializer_list<const char*> keys) {
+        for (const char* k : keys) {
+            auto it = entries_.find(k);
+            if (it == entries_.end()) throw std::logic_error(fmt::format("options::added_later: no key '{}'", k));
+            it->second.added_later = true;
+        }
+        return *this;
+    }
+
     /// "key = value" lines, sorted by key, of every key with role `r`: the
     /// canonical text whose digest is a run's identity. Numbers are written
     /// in the shortest form that reads back to the same double.
     [[nodiscard]] std::string canonical_text(key_role r) const {
         std::string out;
-        for (const auto& [key, e] : entries_)
-            if (e.role == r) out += key + " = " + canonical_value(e) + "\n";
+        for (const auto& [key, e] : entries_) {
+            if (e.role != r) continue;
+            const std::string v = canonical_value(e);
+            if (e.added_later && v == e.declared_value) continue;
+            out += key;
+            out += " = ";
+            out += v;
+            out += '\n';
+        }
         return out;
     }
 
@@ -216,10 +263,19 @@ private:
         kind_t kind = kind_double;
         key_role role = key_role::result;
         bool from_file = false;
-        double lo = 0, hi = 0;
+        bool added_later = false;    // see added_later()
+        std::string declared_value;  // canonical, at declaration
+        value_range range{};
         std::function<void(const value&)> set;
         std::function<value()> get;
     };
+
+    struct alias_entry {
+        std::string key, flag_text;
+    };
+    static void warn_renamed(const std::string& old_spelling, const std::string& spelling) {
+        fmt::print(stderr, "tellin: warning: {} is an old spelling of {}; use {}\n", old_spelling, spelling, spelling);
+    }
 
     static std::string to_text(const value& v) {
         return std::visit(
@@ -302,6 +358,10 @@ private:
                 continue;
             }
             auto it = entries_.find(key);
+            if (const auto a = aliases_.find(key); it == entries_.end() && a != aliases_.end()) {
+                warn_renamed(fmt::format("key {} in '{}'", key, path), a->second.key);
+                it = entries_.find(a->second.key);
+            }
             if (it == entries_.end()) {
                 unknown.push_back(key);
                 continue;
@@ -331,7 +391,7 @@ private:
             if (e.kind != kind_double && e.kind != kind_int) continue;
             const value v = e.get();
             const double d = e.kind == kind_double ? std::get<double>(v) : double(std::get<std::int64_t>(v));
-            if (!(d >= e.lo && d <= e.hi)) fail("{} = {} is out of range [{}, {}] ({})", key, d, e.lo, e.hi, e.help);
+            if (!e.range.contains(d)) fail("{} = {} is out of range {} ({})", key, d, e.range.text(), e.help);
         }
     }
 
@@ -339,6 +399,7 @@ private:
     std::string config_path_;
     bool print_config_ = false;
     std::map<std::string, entry> entries_;
+    std::map<std::string, alias_entry> aliases_;
 };
 
 }  // namespace tellin::app

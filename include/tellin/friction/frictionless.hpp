@@ -2,7 +2,11 @@
 // The neutral friction policy: no tangential force, no history, and a scene
 // whose interaction classes are all frictionless integrates no rotation.
 #include <tellin/contact/concepts.hpp>
+#include <tellin/core/parameters.hpp>
 
+#include <boost/hana/adapt_struct.hpp>
+
+#include <array>
 #include <type_traits>
 
 namespace tellin::friction {
@@ -11,7 +15,9 @@ struct frictionless {
     static constexpr const char* name = "frictionless";
     static constexpr bool has_friction = false;
     using history_type = empty;
-    struct parameters {};
+    struct parameters {
+        static constexpr std::array<parameter_info, 0> info{};
+    };
     parameters params{};
 
     template <class V>
@@ -22,3 +28,6 @@ struct frictionless {
 };
 
 }  // namespace tellin::friction
+
+BOOST_HANA_ADAPT_STRUCT(tellin::friction::frictionless::parameters);
+static_assert(tellin::is_described<tellin::friction::frictionless::parameters>);

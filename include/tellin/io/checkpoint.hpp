@@ -34,6 +34,7 @@
 #include <tellin/core/types.hpp>
 #include <tellin/io/digest.hpp>
 #include <tellin/io/hdf5_file.hpp>
+#include <tellin/io/parameters_io.hpp>
 
 #include <fmt/core.h>
 
@@ -235,6 +236,7 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
     detail::atomic_output out(path);
     {
         checkpoint_writer w(out.temp_path(), scene_tag);
+        write_scene_parameters(w.file(), s);  // what made the state (not read back: the scene is configured)
         s.serialize(w);
         (parts.serialize(w), ...);
         w.finish();

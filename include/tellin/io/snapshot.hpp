@@ -40,6 +40,7 @@
 #include <tellin/core/types.hpp>
 #include <tellin/io/boundary_mesh.hpp>
 #include <tellin/io/hdf5_file.hpp>
+#include <tellin/io/parameters_io.hpp>
 #include <tellin/io/text_file.hpp>
 
 #include <fmt/core.h>
@@ -300,6 +301,7 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
         f.write_scalar("time", double(s.time));
         f.write_scalar("step", std::uint64_t(s.step_count));
         f.write_attribute("time", "units", std::string("s"));
+        write_scene_parameters(f, s);
         put("particles/position", "m", owned(P.x));
         put("particles/velocity", "m/s", owned(P.v));
         if constexpr (Scene::has_rotation) put("particles/angular_velocity", "rad/s", owned(P.rot.w));

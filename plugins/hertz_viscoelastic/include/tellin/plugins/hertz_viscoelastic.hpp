@@ -14,6 +14,9 @@
 // Tangential stiffness for Mindlin friction (eq. 2.4): k_t = (4/3) E* sqrt(R xi).
 #include <tellin/contact/concepts.hpp>
 #include <tellin/core/error.hpp>
+#include <tellin/core/parameters.hpp>
+
+#include <boost/hana/adapt_struct.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -22,11 +25,18 @@ namespace tellin::plugins {
 
 struct hertz_viscoelastic {
     static constexpr const char* name = "hertz_viscoelastic";
-    struct parameters {
-        real youngs_modulus = 1.0e6;  // E (Pa), paper table 1
-        real poisson_ratio = 0.34;    // nu
-        real dissipation = 1.63e-5;   // A_gamma (s)
+    struct parameters {  // defaults: the paper's table 1
+        real youngs_modulus = 1.0e6;
+        real poisson_ratio = 0.34;
+        real dissipation = 1.63e-5;
         bool clamp_attractive = true;
+        // nu = -1 would make E* = E / (1 - nu^2) infinite
+        static constexpr std::array info{
+            parameter_info{"youngs_modulus", "Young's modulus E (eq. 2.1)", "Pa", positive},
+            parameter_info{"poisson_ratio", "Poisson ratio nu (eq. 2.1)", "1", {-1, 0.5, true, false}},
+            parameter_info{"dissipation", "dissipation constant A_gamma (eq. 2.2)", "s", non_negative},
+            parameter_info{"clamp_attractive", "no attractive normal force (the total is clamped at 0)", ""},
+        };
     };
 
     parameters params{};
@@ -34,11 +44,7 @@ struct hertz_viscoelastic {
     hertz_viscoelastic() = default;
     explicit hertz_viscoelastic(const parameters& p) : params(p) { validate(); }
 
-    void validate() const {
-        require_positive("youngs_modulus", params.youngs_modulus);
-        require_range("poisson_ratio", params.poisson_ratio, -0.999, 0.5);
-        require_non_negative("dissipation (A_gamma)", params.dissipation);
-    }
+    void validate() const { check_parameters(params, name); }
 
     [[nodiscard]] TELLIN_INLINE real reduced_modulus() const {
         return params.youngs_modulus / (1 - params.poisson_ratio * params.poisson_ratio);
@@ -84,3 +90,7 @@ struct hertz_viscoelastic {
 static_assert(ContactLaw<hertz_viscoelastic>);
 
 }  // namespace tellin::plugins
+
+BOOST_HANA_ADAPT_STRUCT(tellin::plugins::hertz_viscoelastic::parameters, youngs_modulus, poisson_ratio, dissipation,
+                        clamp_attractive);
+static_assert(tellin::is_described<tellin::plugins::hertz_viscoelastic::parameters>);

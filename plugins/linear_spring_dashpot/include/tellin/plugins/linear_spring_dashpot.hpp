@@ -7,6 +7,9 @@
 // spring stiffness is k_t = kt_over_kn * k_n (2/7 by default).
 #include <tellin/contact/concepts.hpp>
 #include <tellin/core/error.hpp>
+#include <tellin/core/parameters.hpp>
+
+#include <boost/hana/adapt_struct.hpp>
 
 #include <cmath>
 #include <numbers>
@@ -16,21 +19,23 @@ namespace tellin::plugins {
 struct linear_spring_dashpot {
     static constexpr const char* name = "linear_spring_dashpot";
     struct parameters {
-        real stiffness = 100.0;  // k_n (N/m)
-        real restitution = 0.7;  // e in (0, 1]
+        real stiffness = 100.0;
+        real restitution = 0.7;
         real kt_over_kn = 2.0 / 7.0;
         bool clamp_attractive = false;
+        static constexpr std::array info{
+            parameter_info{"stiffness", "normal spring stiffness k_n", "N/m", positive},
+            parameter_info{"restitution", "restitution coefficient e of an isolated impact", "1", {0, 1, true, false}},
+            parameter_info{"kt_over_kn", "tangential over normal stiffness k_t / k_n", "1", non_negative},
+            parameter_info{"clamp_attractive", "no attractive normal force (the total is clamped at 0)", ""},
+        };
     };
     parameters params{};
 
     linear_spring_dashpot() = default;
     explicit linear_spring_dashpot(const parameters& p) : params(p) { validate(); }
 
-    void validate() const {
-        require_positive("stiffness", params.stiffness);
-        require_range("restitution", params.restitution, 1e-6, 1.0);
-        require_non_negative("kt_over_kn", params.kt_over_kn);
-    }
+    void validate() const { check_parameters(params, name); }
 
     [[nodiscard]] real damping(real m_eff) const {
         const real l = std::log(params.restitution);
@@ -61,3 +66,7 @@ struct linear_spring_dashpot {
 static_assert(ContactLaw<linear_spring_dashpot>);
 
 }  // namespace tellin::plugins
+
+BOOST_HANA_ADAPT_STRUCT(tellin::plugins::linear_spring_dashpot::parameters, stiffness, restitution, kt_over_kn,
+                        clamp_attractive);
+static_assert(tellin::is_described<tellin::plugins::linear_spring_dashpot::parameters>);

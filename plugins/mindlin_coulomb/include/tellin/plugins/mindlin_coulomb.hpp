@@ -15,6 +15,9 @@
 //   delta = -(F_t + gamma_t v_t) / k_t          (as MercuryDPM does).
 #include <tellin/contact/concepts.hpp>
 #include <tellin/core/error.hpp>
+#include <tellin/core/parameters.hpp>
+
+#include <boost/hana/adapt_struct.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -27,13 +30,17 @@ struct mindlin_coulomb {
     static constexpr bool has_friction = true;
     using history_type = vec3;  // delta (m); zero = fresh contact
     struct parameters {
-        real friction_coefficient = 0.4;  // mu
+        real friction_coefficient = 0.4;
+        static constexpr std::array info{
+            parameter_info{"friction_coefficient", "Coulomb friction coefficient mu (eq. 2.3)", "1", non_negative,
+                           "mu"},
+        };
     };
     parameters params{};
 
     mindlin_coulomb() = default;
     explicit mindlin_coulomb(const parameters& p) : params(p) { validate(); }
-    void validate() const { require_non_negative("friction_coefficient (mu)", params.friction_coefficient); }
+    void validate() const { check_parameters(params, name); }
 
     // A template over the vector type (Eigen's vec3 or the kernels' v3) and
     // branch-free (selects only): the scene evaluates it inside a vectorised
@@ -69,3 +76,6 @@ struct mindlin_coulomb {
 static_assert(FrictionLaw<mindlin_coulomb>);
 
 }  // namespace tellin::plugins
+
+BOOST_HANA_ADAPT_STRUCT(tellin::plugins::mindlin_coulomb::parameters, friction_coefficient);
+static_assert(tellin::is_described<tellin::plugins::mindlin_coulomb::parameters>);

@@ -1,0 +1,46 @@
+// io/parameters_io.hpp: every snapshot and checkpoint says which law and
+// which values made it, under the executables' spellings, with units.
+#include <doctest/doctest.h>
+#include <tellin/io/checkpoint.hpp>
+#include <tellin/io/snapshot.hpp>
+
+#include <cstdint>
+#include <string>
+
+#include "drop_scene.hpp"
+#include "io_support.hpp"
+
+using namespace tellin;
+
+namespace {
+void check_parameters_of(const std::string& path) {
+    auto f = io::hdf5_file::open(path, io::open_mode::read);
+    CHECK(f.read_attribute<std::string>("parameters", "law") == "hertz_viscoelastic");
+    CHECK(f.read_attribute<std::string>("parameters", "particle_wall") == "mindlin_coulomb");
+    CHECK(f.read_scalar<double>("parameters/contact.youngs_modulus") == 1.0e6);
+    CHECK(f.read_attribute<std::string>("parameters/contact.youngs_modulus", "units") == "Pa");
+    CHECK(f.read_scalar<double>("parameters/contact.poisson_ratio") == 0.34);
+    CHECK(f.read_attribute<std::string>("parameters/contact.poisson_ratio", "units") == "1");
+    CHECK(f.read_scalar<double>("parameters/contact.dissipation") == 1.63e-5);
+    CHECK(f.read_scalar<std::uint8_t>("parameters/contact.clamp_attractive") == 1);
+    CHECK(f.read_scalar<double>("parameters/contact.mu") == 0.4);
+    CHECK(f.read_scalar<double>("parameters/contact.wall_mu") == 0.3);  // the walls' own
+    CHECK(f.read_attribute<std::string>("parameters/contact.wall_mu", "help").find("Coulomb") == 0);
+    CHECK_FALSE(f.exists("parameters/contact.body_mu"));  // no bodies in this scene
+}
+}  // namespace
+
+TEST_CASE("snapshots and checkpoints record the scene's law and friction parameters") {
+    test::temp_dir dir("parameters");
+    auto s = test::dropped_scene();
+    s.config.record_pair_forces = true;  // a snapshot holds the contact network
+    s.run(20);
+    io::write_snapshot(s, dir.file("snap.h5"));
+    check_parameters_of(dir.file("snap.h5"));
+    io::write_checkpoint(s, dir.file("state.h5"), "drop-test");
+    check_parameters_of(dir.file("state.h5"));
+    // the checkpoint with them still reads back into a configured scene
+    auto t = test::configured_scene();
+    CHECK_NOTHROW(io::read_checkpoint(t, dir.file("state.h5"), "drop-test"));
+    CHECK(t.particles.size() == s.particles.size());
+}
