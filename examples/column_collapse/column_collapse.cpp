@@ -16,6 +16,7 @@
 #include <tellin/app/parameters.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/io/snapshot.hpp>
+#include <tellin/io/text_file.hpp>
 #include <tellin/particles/insertion.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
@@ -180,6 +181,7 @@ int main(int argc, char** argv) {
         const std::size_t count = s.particles.local_count();
         if (!c.out.empty()) {
             std::filesystem::create_directories(c.out);
+            tellin::io::write_text_atomic(c.out + "/config.toml", opt.to_toml());  // the effective configuration
             s.config.record_pair_forces = true;
             s.step();
             tellin::io::write_snapshot(s, c.out + "/column.h5");

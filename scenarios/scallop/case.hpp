@@ -8,6 +8,9 @@
 #include <tellin/app/progress.hpp>
 #include <tellin/particles/insertion.hpp>
 
+#include <boost/hana/adapt_struct.hpp>
+
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -19,66 +22,89 @@
 
 namespace scallop {
 
+/// One case's configuration. Every member but the variant is declared in
+/// `info` (key, help, unit, range; core/parameters.hpp), from which come the
+/// flags and TOML keys (add_options), the range checks and the case's
+/// /parameters datasets; the plugins' parameters are nested under their
+/// own declarations (contact.youngs_modulus, contact.mu, contact.wall_mu).
 struct run_config {
-    std::string variant = "base";
+    std::string variant = "base";  // one of `variants` (scenes.hpp)
     std::string preset_name = "tiny";
     std::string out;  // default runs/<variant>_<preset>
     std::string beds = "runs/beds";
-    double mass = 0.60e-3;  // m_s (kg)
-    double period = 0;      // T (s), 0 = preset
-    int cycles = 0;         // 0 = preset
-    double tail = 0;        // periods the stroke continues after the last cycle
+    double mass = 0.60e-3;
+    double period = 0;  // 0 = preset
+    int cycles = 0;     // 0 = preset
+    double tail = 0;
     double theta_c_deg = 20, theta_o_deg = 80;
-    double gap = geometry{}.gap;                  // S (m)
-    double wing_length = geometry{}.wing_length;  // L (m)
-    law::parameters contact{};                // E, nu, A_gamma (defaults: the paper's table 1)
-    frictional::parameters friction{};        // particle-particle and particle-swimmer (frictional variants)
-    frictional::parameters wall_friction{};   // container walls, frictional in every variant
-    double density = 1050;
-    double dt = 0;  // 0 = preset
+    double gap = geometry{}.gap;
+    double wing_length = geometry{}.wing_length;
     double rod_diameter = geometry{}.rod_diameter;
-    double ke_threshold = 1e-5;        // equilibrium: mean KE per particle < this x m g d
-    double output_interval = 0.002;    // in units of T
-    double checkpoint_interval = 120;  // s of wall time
-    std::string snapshot_angles;       // e.g. "25,50,75" (deg), both strokes
-    int snapshot_cycles = 1;           // snapshots in the last N cycles
-    std::string probe_angles;          // contact probes (scallop/probes.hpp), deg, both strokes, every cycle
+    law::parameters contact{};               // defaults: the paper's table 1
+    frictional::parameters friction{};       // particle-particle and particle-swimmer (frictional variants)
+    frictional::parameters wall_friction{};  // container walls, frictional in every variant
+    double density = 1050;
     std::int64_t seed = 1;
-    bool fresh = false;  // move an earlier run's outputs aside and start over
-    double ps_l = 2.91;  // P_s L (N/m), one value for all cases as in the paper
+    double dt = 0;  // 0 = preset
+    double ke_threshold = 1e-5;
+    double output_interval = 0.002;
+    double checkpoint_interval = 120;
+    bool fresh = false;
+    std::string snapshot_angles;  // e.g. "25,50,75"
+    int snapshot_cycles = 1;
+    std::string probe_angles;  // scallop/probes.hpp
+    double ps_l = 2.91;        // one value for all cases, as in the paper
+
+    static constexpr std::array info{
+        parameter_info{"preset_name", "tiny, small, medium, full (see scenarios/scallop/presets.hpp)", "", {}, "preset"},
+        parameter_info{"out", "output directory (default runs/<variant>_<preset>)", "", {}, "out"},
+        parameter_info{"beds", "directory of prepared beds (reused across cases)", "", {}, "beds"},
+        parameter_info{"mass", "swimmer mass m_s", "kg", {1e-9, 1e4}, "swimmer.mass"},
+        parameter_info{"period", "period T, 0 = preset", "s", {0, 100}, "stroke.period"},
+        parameter_info{"cycles", "number of cycles, 0 = preset", "1", {0, 1000}, "stroke.cycles"},
+        parameter_info{"tail", "periods the stroke goes on after the last cycle (for its last retardation)", "1",
+                       {0, 0.99}, "stroke.tail"},
+        parameter_info{"theta_c_deg", "closed angle", "deg", {0, 90}, "stroke.theta_c"},
+        parameter_info{"theta_o_deg", "open angle", "deg", {0, 90}, "stroke.theta_o"},
+        parameter_info{"gap", "hub gap S", "m", {0, 0.1}, "swimmer.gap"},
+        parameter_info{"wing_length", "wing length L, hinge to tip", "m", {0, 0.1, true, false}, "swimmer.wing_length"},
+        parameter_info{"rod_diameter", "mounting rod diameter, rods variant", "m", {1e-5, 0.02}, "swimmer.rod_diameter"},
+        parameter_info{"contact", "the contact law", "", {}, "contact.{}"},
+        parameter_info{"friction", "particle-particle and particle-swimmer friction", "", {}, "contact.{}"},
+        parameter_info{"wall_friction", "container wall friction", "", {}, "contact.wall_{}"},
+        parameter_info{"density", "particle density rho", "kg/m^3", {1, 1e5}, "particles.density"},
+        parameter_info{"seed", "random seed of the bed", "1", {0, 1e15}, "particles.seed"},
+        parameter_info{"dt", "time step, 0 = preset", "s", {0, 1}, "run.dt"},
+        parameter_info{"ke_threshold", "equilibrium criterion: mean KE / (m g d)", "1", {1e-12, 1}, "run.ke_threshold"},
+        parameter_info{"output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval"},
+        parameter_info{"checkpoint_interval", "wall seconds between checkpoints (0 = after every output row: for fault tests)",
+                       "1", {0, 1e6}, "run.checkpoint_interval"},
+        parameter_info{"fresh", "move the outputs of an earlier run in --out to <out>/replaced/N and start over", "", {},
+                       "run.fresh"},
+        parameter_info{"snapshot_angles", "wing angles (deg, comma list) for snapshots in both strokes", "", {},
+                       "output.snapshot_angles"},
+        parameter_info{"snapshot_cycles", "take snapshots in the last N cycles", "1", {0, 1000}, "output.snapshot_cycles"},
+        parameter_info{"probe_angles",
+                       "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of "
+                       "every cycle",
+                       "", {}, "analysis.probe_angles"},
+        parameter_info{"ps_l", "P_s L for T_c/T", "N/m", {1e-6, 1e6}, "analysis.ps_l"},
+    };
 };
 
+}  // namespace scallop
+
+BOOST_HANA_ADAPT_STRUCT(scallop::run_config, preset_name, out, beds, mass, period, cycles, tail, theta_c_deg,
+                        theta_o_deg, gap, wing_length, rod_diameter, contact, friction, wall_friction, density, seed,
+                        dt, ke_threshold, output_interval, checkpoint_interval, fresh, snapshot_angles,
+                        snapshot_cycles, probe_angles, ps_l);
+static_assert(tellin::is_described<scallop::run_config>);
+
+namespace scallop {
+
 inline void add_options(tellin::app::options& opt, run_config& c) {
-    opt.add("variant", c.variant, "scene: base, frictionless, one_wing, mid_body, rods");
-    opt.add("preset", c.preset_name, "tiny, small, medium, full (see scenarios/scallop/presets.hpp)");
-    opt.add("out", c.out, "output directory (default runs/<variant>_<preset>)");
-    opt.add("beds", c.beds, "directory of prepared beds (reused across cases)");
-    opt.add("swimmer.mass", c.mass, "swimmer mass m_s (kg)", 1e-9, 1e4);
-    opt.add("swimmer.gap", c.gap, "hub gap S (m)", 0, 0.1);
-    opt.add("swimmer.wing_length", c.wing_length, "wing length L (m), hinge to tip", value_range{0, 0.1, true, false});
-    opt.add("swimmer.rod_diameter", c.rod_diameter, "mounting rod diameter (m), rods variant", 1e-5, 0.02);
-    opt.add("stroke.period", c.period, "period T (s), 0 = preset", 0, 100);
-    opt.add("stroke.cycles", c.cycles, "number of cycles, 0 = preset", 0, 1000);
-    opt.add("stroke.tail", c.tail, "periods the stroke goes on after the last cycle (for its last retardation)", 0, 0.99);
-    opt.add("stroke.theta_c", c.theta_c_deg, "closed angle (deg)", 0, 90);
-    opt.add("stroke.theta_o", c.theta_o_deg, "open angle (deg)", 0, 90);
-    // the plugins' declarations: help, unit, range and default written once (contact.mu, contact.wall_mu, ...)
-    tellin::app::add_parameters(opt, c.contact, "contact.{}");
-    tellin::app::add_parameters(opt, c.friction, "contact.{}");
-    tellin::app::add_parameters(opt, c.wall_friction, "contact.wall_{}");
-    opt.add("particles.density", c.density, "rho (kg/m^3)", 1, 1e5);
-    opt.add("particles.seed", c.seed, "random seed of the bed", 0, 1e15);
-    opt.add("run.dt", c.dt, "time step (s), 0 = preset", 0, 1);
-    opt.add("run.ke_threshold", c.ke_threshold, "equilibrium criterion: mean KE / (m g d)", 1e-12, 1);
-    opt.add("run.output_interval", c.output_interval, "time-series interval in units of T", 1e-6, 1);
-    opt.add("run.checkpoint_interval", c.checkpoint_interval,
-            "wall seconds between checkpoints (0 = after every output row: for fault tests)", 0, 1e6);
-    opt.add("run.fresh", c.fresh, "move the outputs of an earlier run in --out to <out>/replaced/N and start over");
-    opt.add("output.snapshot_angles", c.snapshot_angles, "wing angles (deg, comma list) for snapshots in both strokes");
-    opt.add("output.snapshot_cycles", c.snapshot_cycles, "take snapshots in the last N cycles", 0, 1000);
-    opt.add("analysis.probe_angles", c.probe_angles,
-            "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of every cycle");
-    opt.add("analysis.ps_l", c.ps_l, "P_s L (N/m) for T_c/T", 1e-6, 1e6);
+    opt.add("variant", c.variant, "scene: " + variant_list());
+    tellin::app::add_parameters(opt, c, "{}");  // every other key, from run_config::info
     // Every other key changes the result and is part of the run's identity;
     // keys declared after the first runs keep those runs' identities at their
     // defaults (the behaviour those runs had).

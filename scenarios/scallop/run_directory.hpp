@@ -36,6 +36,7 @@ struct case_identity {
     std::string digest;  // digest_of_text(text)
     std::string bed_text, bed_digest;  // the same for the keys that shape the prepared bed
     std::string config_toml;           // the effective configuration
+    std::string summary_config;        // the same as summary.toml's [config] table
 };
 
 struct run_paths {
@@ -132,6 +133,7 @@ inline case_identity identify(const tellin::app::options& opt) {
             id.bed_text += k + " = " + v + "\n";
     id.bed_digest = tellin::io::digest_of_text(id.bed_text);
     id.config_toml = opt.to_toml();
+    id.summary_config = opt.to_toml("config");
     return id;
 }
 

@@ -16,12 +16,17 @@
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
+#include <tellin/core/error.hpp>
 #include <tellin/scene/scene.hpp>
+
+#include <boost/hana/for_each.hpp>
+#include <boost/hana/tuple.hpp>
 
 #include <cmath>
 #include <memory>
 #include <numbers>
 #include <string>
+#include <string_view>
 
 namespace scallop {
 
@@ -47,6 +52,40 @@ using mid_body_swimmer = swimmer_scene<frictional, wing, wing, mid_body>;
 using rod_swimmer = swimmer_scene<frictional, wing, wing, rod, rod>;
 
 static_assert(std::is_empty_v<pair_state_t<frictionless_swimmer>>);
+
+/// A scene type under the name --variant gives it.
+template <class Scene>
+struct variant_entry {
+    std::string_view name;
+};
+/// Every variant: the one list that the dispatch, the option's help and the
+/// error for an unknown name come from.
+inline constexpr auto variants = boost::hana::make_tuple(
+    variant_entry<base_swimmer>{"base"}, variant_entry<frictionless_swimmer>{"frictionless"},
+    variant_entry<one_wing_swimmer>{"one_wing"}, variant_entry<mid_body_swimmer>{"mid_body"},
+    variant_entry<rod_swimmer>{"rods"});
+
+/// "base, frictionless, one_wing, mid_body, rods".
+inline std::string variant_list() {
+    std::string out;
+    boost::hana::for_each(variants, [&](const auto& v) { out += (out.empty() ? "" : ", ") + std::string(v.name); });
+    return out;
+}
+
+/// f.template operator()<Scene>() for the scene type named `name`; an
+/// input error naming the valid names for any other.
+template <class F>
+int with_variant(std::string_view name, F&& f) {
+    int rc = 0;
+    bool found = false;
+    boost::hana::for_each(variants, [&]<class Scene>(const variant_entry<Scene>& v) {
+        if (found || v.name != name) return;
+        found = true;
+        rc = f.template operator()<Scene>();
+    });
+    if (!found) tellin::fail("unknown variant '{}' (valid: {})", name, variant_list());
+    return rc;
+}
 
 /// Reciprocal stroke: theta from theta_c to theta_o in T/2 (opening, t/T in
 /// [k, k + 1/2)), back in T/2 (closing), at constant omega = 2 (theta_o -

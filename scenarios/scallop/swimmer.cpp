@@ -393,7 +393,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
         "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
         "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
-        "build = '{}'\ncomplete = true\n",
+        "build = '{}'\ncomplete = true\n{}",
         c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
         Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
         rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
@@ -401,7 +401,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(s.particles.size())) : 0.0,
         steps - done0, split(s.timers.pairs), split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies),
         split(s.timers.integrate), split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, tellin::io::state_digest(s),
-        series.digest(), tellin::build_description());
+        series.digest(), tellin::build_description(),
+        id.summary_config);  // every option's effective value, from the declarations
     tellin::io::write_text_atomic(paths.summary(), summary);
     fmt::print("\n{}", summary);
     fmt::print("time series: {}, snapshot: {}/final.h5 (+ .xdmf for ParaView), {:.1f} s this session\n", paths.series(), out,
@@ -429,11 +430,6 @@ int main(int argc, char** argv) {
             fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);
             return 0;
         }
-        if (c.variant == "base") return run_case<base_swimmer>(c, p, id);
-        if (c.variant == "frictionless") return run_case<frictionless_swimmer>(c, p, id);
-        if (c.variant == "one_wing") return run_case<one_wing_swimmer>(c, p, id);
-        if (c.variant == "mid_body") return run_case<mid_body_swimmer>(c, p, id);
-        if (c.variant == "rods") return run_case<rod_swimmer>(c, p, id);
-        tellin::fail("unknown variant '{}' (valid: base, frictionless, one_wing, mid_body, rods)", c.variant);
+        return with_variant(c.variant, [&]<class Scene>() { return run_case<Scene>(c, p, id); });
     });
 }

@@ -144,8 +144,9 @@ public:
         return true;
     }
 
-    /// The effective configuration as TOML (stored with every run's output).
-    [[nodiscard]] std::string to_toml() const {
+    /// The effective configuration as TOML (stored with every run's output);
+    /// with `under`, all of it inside that table (a results file's [config]).
+    [[nodiscard]] std::string to_toml(const std::string& under = "") const {
         std::map<std::string, std::vector<std::pair<std::string, std::string>>> tables;
         for (const auto& [key, e] : entries_) {
             const auto dot = key.rfind('.');
@@ -157,7 +158,9 @@ public:
         }
         std::string out;
         for (const auto& [t, kv] : tables) {
-            if (!t.empty()) out += "\n[" + t + "]\n";
+            std::string name = under.empty() ? t : under;
+            if (!under.empty() && !t.empty()) name.append(".").append(t);
+            if (!name.empty()) out += "\n[" + name + "]\n";
             for (const auto& [k, v] : kv) {
                 out += k;
                 out += " = ";

@@ -24,7 +24,8 @@ inline std::string parameter_key(std::string_view pattern, const parameter_info&
 }
 
 /// Declare every member of p (or those named in `only`) as an option keyed
-/// by `pattern`.
+/// by `pattern`; a member that is itself a declared struct declares its own
+/// members under the key its row gives (run_config's contact: "contact.{}").
 template <class P>
 void add_parameters(options& opt, P& p, std::string_view pattern, std::initializer_list<std::string_view> only = {}) {
     for_each_parameter(p, [&](const parameter_info& info, auto& member) {
@@ -32,7 +33,9 @@ void add_parameters(options& opt, P& p, std::string_view pattern, std::initializ
         std::string help(info.help);
         if (!info.unit.empty() && info.unit != "1") help += fmt::format(" ({})", info.unit);
         using V = std::decay_t<decltype(member)>;
-        if constexpr (std::is_same_v<V, bool>)
+        if constexpr (is_described<V>)  // a nested declaration: its key is the pattern of its members
+            add_parameters(opt, member, parameter_key(pattern, info));
+        else if constexpr (std::is_same_v<V, bool>)
             opt.add(parameter_key(pattern, info), member, help);
         else
             opt.add(parameter_key(pattern, info), member, help, info.range);

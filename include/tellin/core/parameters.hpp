@@ -116,7 +116,9 @@ template <class P>
 void check_parameters(const P& p, std::string_view owner) {
     for_each_parameter(p, [&](const parameter_info& info, const auto& v) {
         using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>)
+        if constexpr (is_described<V>)
+            check_parameters(v, owner);
+        else if constexpr (std::is_arithmetic_v<V> && !std::is_same_v<V, bool>)
             if (!info.range.contains(double(v)))
                 fail("{}: {} = {} is out of range {} ({}{}{})", owner, info.spelling(), double(v), info.range.text(),
                      info.help, info.unit.empty() || info.unit == "1" ? "" : ", ", info.unit == "1" ? "" : info.unit);

@@ -10,6 +10,7 @@
 //   /parameters/contact.<key>      law and particle-particle friction
 //   /parameters/contact.wall_<key> particle-wall friction (scenes with walls)
 //   /parameters/contact.body_<key> particle-body friction (scenes with bodies)
+//   /parameters/scene.dt, scene.skin  the time step (s) and the Verlet skin (m)
 #include <tellin/core/parameters.hpp>
 #include <tellin/io/hdf5_file.hpp>
 
@@ -32,10 +33,16 @@ void write_parameters(hdf5_file& f, const P& p, std::string_view pattern) {
         const std::string path =
             std::string(parameters_group) + "/" + fmt::format(fmt::runtime(pattern), info.spelling());
         using V = std::decay_t<decltype(v)>;
-        if constexpr (std::is_same_v<V, bool>)
+        if constexpr (is_described<V>) {  // nested: its members under the key its row gives
+            write_parameters(f, v, fmt::format(fmt::runtime(pattern), info.spelling()));
+            return;
+        } else if constexpr (std::is_same_v<V, bool>) {
             f.write_scalar(path, std::uint8_t(v));
-        else
+        } else if constexpr (std::is_arithmetic_v<V>) {
             f.write_scalar(path, double(v));
+        } else {
+            return;  // text (paths, lists) is in the run's TOML, not here
+        }
         f.write_attribute(path, "units", std::string(info.unit.empty() ? "1" : info.unit));
         f.write_attribute(path, "help", std::string(info.help));
     });
@@ -54,6 +61,16 @@ void write_scene_parameters(hdf5_file& f, const Scene& s) {
                   }) {
         f.require_group(parameters_group);
         f.write_attribute(parameters_group, "law", std::string(Scene::law_type::name));
+        if constexpr (requires {
+                          s.config.dt;
+                          s.config.skin;
+                      }) {  // the step's own settings
+            const std::string g(parameters_group);
+            f.write_scalar(g + "/scene.dt", double(s.config.dt));
+            f.write_attribute(g + "/scene.dt", "units", std::string("s"));
+            f.write_scalar(g + "/scene.skin", double(s.config.skin));
+            f.write_attribute(g + "/scene.skin", "units", std::string("m"));
+        }
         f.write_attribute(parameters_group, "particle_particle", std::string(Scene::pp_friction::name));
         write_parameters(f, s.law.params, "contact.{}");
         write_parameters(f, s.friction_pp.params, "contact.{}");

@@ -80,3 +80,16 @@ TEST_CASE("a key declared after runs were made: absent from the identity at its 
     // without added_later the key is always there
     CHECK(parse(c, {}, false).find("contact.clamp_attractive = true") != std::string::npos);
 }
+
+TEST_CASE("to_toml(under): the effective configuration as one table of a results file") {
+    toy c;
+    app::options opt("toy", "toy");
+    app::add_parameters(opt, c.law, "contact.{}");
+    app::add_parameters(opt, c.friction, "contact.{}");
+    opt.add("stroke.period", c.period, "T", 0, 100);
+    const toml::table t = toml::parse("complete = true\n" + opt.to_toml("config"));
+    CHECK(t["complete"].value<bool>() == true);  // keys before the table stay at the root
+    CHECK(t["config"]["contact"]["mu"].value<double>() == 0.4);
+    CHECK(t["config"]["contact"]["clamp_attractive"].value<bool>() == true);
+    CHECK(t["config"]["stroke"]["period"].value<double>() == 0.5);
+}

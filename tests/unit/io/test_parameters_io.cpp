@@ -27,6 +27,8 @@ void check_parameters_of(const std::string& path) {
     CHECK(f.read_scalar<double>("parameters/contact.wall_mu") == 0.3);  // the walls' own
     CHECK(f.read_attribute<std::string>("parameters/contact.wall_mu", "help").find("Coulomb") == 0);
     CHECK_FALSE(f.exists("parameters/contact.body_mu"));  // no bodies in this scene
+    CHECK(f.read_scalar<double>("parameters/scene.dt") == 1e-5);
+    CHECK(f.read_attribute<std::string>("parameters/scene.skin", "units") == "m");
 }
 }  // namespace
 
