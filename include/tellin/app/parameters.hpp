@@ -18,11 +18,6 @@
 
 namespace tellin::app {
 
-/// The key of parameter `info` under `pattern` ("{}" stands for its spelling).
-inline std::string parameter_key(std::string_view pattern, const parameter_info& info) {
-    return fmt::format(fmt::runtime(pattern), info.spelling());
-}
-
 /// Declare every member of p (or those named in `only`) as an option keyed
 /// by `pattern`; a member that is itself a declared struct declares its own
 /// members under the key its row gives (run_config's contact: "contact.{}").

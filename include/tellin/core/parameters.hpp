@@ -110,6 +110,13 @@ void for_each_parameter(P& p, F&& f) {
     });
 }
 
+/// The key of parameter `info` under `pattern` ("{}" stands for its
+/// spelling): "contact.{}" gives contact.youngs_modulus. Flags, TOML keys and
+/// output datasets are all named by it.
+inline std::string parameter_key(std::string_view pattern, const parameter_info& info) {
+    return fmt::format(fmt::runtime(pattern), info.spelling());
+}
+
 /// Every number of p within its range, else an input_error naming the
 /// owner, the key, the value and the range.
 template <class P>

@@ -14,8 +14,6 @@
 #include <tellin/core/parameters.hpp>
 #include <tellin/io/hdf5_file.hpp>
 
-#include <fmt/core.h>
-
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -25,26 +23,29 @@ namespace tellin::io {
 
 inline constexpr const char* parameters_group = "parameters";
 
-/// Every member of p as /parameters/<pattern with {} = its spelling>.
+/// One value as the dataset /parameters/<key> with its unit and help.
+inline void write_parameter(hdf5_file& f, const std::string& key, auto value, std::string_view unit,
+                            std::string_view help = {}) {
+    const std::string path = std::string(parameters_group) + "/" + key;
+    f.write_scalar(path, value);
+    f.write_attribute(path, "units", std::string(unit.empty() ? "1" : unit));
+    if (!help.empty()) f.write_attribute(path, "help", std::string(help));
+}
+
+/// Every member of p as /parameters/<parameter_key(pattern, its row)>.
 template <class P>
 void write_parameters(hdf5_file& f, const P& p, std::string_view pattern) {
     f.require_group(parameters_group);
     for_each_parameter(p, [&](const parameter_info& info, const auto& v) {
-        const std::string path =
-            std::string(parameters_group) + "/" + fmt::format(fmt::runtime(pattern), info.spelling());
+        const std::string key = parameter_key(pattern, info);
         using V = std::decay_t<decltype(v)>;
-        if constexpr (is_described<V>) {  // nested: its members under the key its row gives
-            write_parameters(f, v, fmt::format(fmt::runtime(pattern), info.spelling()));
-            return;
-        } else if constexpr (std::is_same_v<V, bool>) {
-            f.write_scalar(path, std::uint8_t(v));
-        } else if constexpr (std::is_arithmetic_v<V>) {
-            f.write_scalar(path, double(v));
-        } else {
-            return;  // text (paths, lists) is in the run's TOML, not here
-        }
-        f.write_attribute(path, "units", std::string(info.unit.empty() ? "1" : info.unit));
-        f.write_attribute(path, "help", std::string(info.help));
+        if constexpr (is_described<V>)  // nested: its members under the key its row gives
+            write_parameters(f, v, key);
+        else if constexpr (std::is_same_v<V, bool>)
+            write_parameter(f, key, std::uint8_t(v), info.unit, info.help);
+        else if constexpr (std::is_arithmetic_v<V>)
+            write_parameter(f, key, double(v), info.unit, info.help);
+        // text (paths, lists) is in the run's TOML, not here
     });
 }
 
@@ -65,11 +66,8 @@ void write_scene_parameters(hdf5_file& f, const Scene& s) {
                           s.config.dt;
                           s.config.skin;
                       }) {  // the step's own settings
-            const std::string g(parameters_group);
-            f.write_scalar(g + "/scene.dt", double(s.config.dt));
-            f.write_attribute(g + "/scene.dt", "units", std::string("s"));
-            f.write_scalar(g + "/scene.skin", double(s.config.skin));
-            f.write_attribute(g + "/scene.skin", "units", std::string("m"));
+            write_parameter(f, "scene.dt", double(s.config.dt), "s");
+            write_parameter(f, "scene.skin", double(s.config.skin), "m");
         }
         f.write_attribute(parameters_group, "particle_particle", std::string(Scene::pp_friction::name));
         write_parameters(f, s.law.params, "contact.{}");
