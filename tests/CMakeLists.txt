@@ -21,6 +21,8 @@ foreach(folder IN LISTS _unit_folders)
     tellin_test(test_${folder} ${_sources})
   endif()
 endforeach()
+# the analysis tests run on the scallop scenes' geometry
+target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 tellin_test(test_impact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
 # The contact kernels vectorise (GCC's report, native builds): a scalar kernel
@@ -135,7 +137,6 @@ add_test(NAME package_consumer
 tellin_test(test_scallop scenarios/test_scallop.cpp)
 target_include_directories(test_scallop PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 
-add_subdirectory(analysis)  # defines test_analysis from tests/analysis/test_*.cpp
 add_subdirectory(verification)  # defines more tests with tellin_test()
 add_subdirectory(failtest)  # must-not-compile cases, each with its static_assert's message
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/

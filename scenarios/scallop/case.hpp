@@ -55,17 +55,27 @@ struct run_config {
     std::string probe_angles;  // scallop/probes.hpp
     double ps_l = 2.91;        // one value for all cases, as in the paper
 
+    // The role says what a change does to a run directory (core/parameters.hpp):
+    // run_result keys change the run but not the prepared bed, which is made
+    // with the wings closed before the stroke starts (a key wrongly left at
+    // result only stops a bed from being shared, never lets a wrong one be
+    // reused); ps_l only scales the reported T_c/T, and the summary is
+    // rewritten from the checkpoint at every invocation.
+    static constexpr auto operational = tellin::parameter_role::operational;
+    static constexpr auto run_result = tellin::parameter_role::run_result;
+    static constexpr auto extent = tellin::parameter_role::extent;
+    static constexpr auto output = tellin::parameter_role::output;
     static constexpr std::array info{
         parameter_info{"preset_name", "tiny, small, medium, full (see scenarios/scallop/presets.hpp)", "", {}, "preset"},
-        parameter_info{"out", "output directory (default runs/<variant>_<preset>)", "", {}, "out"},
-        parameter_info{"beds", "directory of prepared beds (reused across cases)", "", {}, "beds"},
-        parameter_info{"mass", "swimmer mass m_s", "kg", {1e-9, 1e4}, "swimmer.mass"},
-        parameter_info{"period", "period T, 0 = preset", "s", {0, 100}, "stroke.period"},
-        parameter_info{"cycles", "number of cycles, 0 = preset", "1", {0, 1000}, "stroke.cycles"},
+        parameter_info{"out", "output directory (default runs/<variant>_<preset>)", "", {}, "out", operational},
+        parameter_info{"beds", "directory of prepared beds (reused across cases)", "", {}, "beds", operational},
+        parameter_info{"mass", "swimmer mass m_s", "kg", {1e-9, 1e4}, "swimmer.mass", run_result},
+        parameter_info{"period", "period T, 0 = preset", "s", {0, 100}, "stroke.period", run_result},
+        parameter_info{"cycles", "number of cycles, 0 = preset", "1", {0, 1000}, "stroke.cycles", extent},
         parameter_info{"tail", "periods the stroke goes on after the last cycle (for its last retardation)", "1",
-                       {0, 0.99}, "stroke.tail"},
+                       {0, 0.99}, "stroke.tail", extent},
         parameter_info{"theta_c_deg", "closed angle", "deg", {0, 90}, "stroke.theta_c"},
-        parameter_info{"theta_o_deg", "open angle", "deg", {0, 90}, "stroke.theta_o"},
+        parameter_info{"theta_o_deg", "open angle", "deg", {0, 90}, "stroke.theta_o", run_result},
         parameter_info{"gap", "hub gap S", "m", {0, 0.1}, "swimmer.gap"},
         parameter_info{"wing_length", "wing length L, hinge to tip", "m", {0, 0.1, true, false}, "swimmer.wing_length"},
         parameter_info{"rod_diameter", "mounting rod diameter, rods variant", "m", {1e-5, 0.02}, "swimmer.rod_diameter"},
@@ -76,19 +86,19 @@ struct run_config {
         parameter_info{"seed", "random seed of the bed", "1", {0, 1e15}, "particles.seed"},
         parameter_info{"dt", "time step, 0 = preset", "s", {0, 1}, "run.dt"},
         parameter_info{"ke_threshold", "equilibrium criterion: mean KE / (m g d)", "1", {1e-12, 1}, "run.ke_threshold"},
-        parameter_info{"output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval"},
+        parameter_info{"output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval", run_result},
         parameter_info{"checkpoint_interval", "wall seconds between checkpoints (0 = after every output row: for fault tests)",
-                       "1", {0, 1e6}, "run.checkpoint_interval"},
+                       "1", {0, 1e6}, "run.checkpoint_interval", operational},
         parameter_info{"fresh", "move the outputs of an earlier run in --out to <out>/replaced/N and start over", "", {},
-                       "run.fresh"},
+                       "run.fresh", operational},
         parameter_info{"snapshot_angles", "wing angles (deg, comma list) for snapshots in both strokes", "", {},
-                       "output.snapshot_angles"},
-        parameter_info{"snapshot_cycles", "take snapshots in the last N cycles", "1", {0, 1000}, "output.snapshot_cycles"},
+                       "output.snapshot_angles", output},
+        parameter_info{"snapshot_cycles", "take snapshots in the last N cycles", "1", {0, 1000}, "output.snapshot_cycles", output},
         parameter_info{"probe_angles",
                        "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of "
                        "every cycle",
-                       "", {}, "analysis.probe_angles"},
-        parameter_info{"ps_l", "P_s L for T_c/T", "N/m", {1e-6, 1e6}, "analysis.ps_l"},
+                       "", {}, "analysis.probe_angles", output},
+        parameter_info{"ps_l", "P_s L for T_c/T", "N/m", {1e-6, 1e6}, "analysis.ps_l", operational},
     };
 };
 
@@ -104,18 +114,10 @@ namespace scallop {
 
 inline void add_options(tellin::app::options& opt, run_config& c) {
     opt.add("variant", c.variant, "scene: " + variant_list());
-    tellin::app::add_parameters(opt, c, "{}");  // every other key, from run_config::info
-    // Every other key changes the result and is part of the run's identity;
-    // keys declared after the first runs keep those runs' identities at their
+    tellin::app::add_parameters(opt, c, "{}");  // every other key, with its role, from run_config::info
+    // Keys declared after the first runs keep those runs' identities at their
     // defaults (the behaviour those runs had).
     opt.added_later({"contact.clamp_attractive", "swimmer.wing_length"});
-    using tellin::app::key_role;
-    opt.role(key_role::extent, {"stroke.cycles", "stroke.tail"});
-    opt.role(key_role::output, {"output.snapshot_angles", "output.snapshot_cycles", "analysis.probe_angles"});
-    // ps_l only scales the reported T_c/T: the summary is rewritten from the
-    // checkpoint at every invocation.
-    opt.role(key_role::operational,
-             {"out", "beds", "run.checkpoint_interval", "run.fresh", "analysis.ps_l"});
 }
 
 /// The effective configuration: the preset's defaults filled in, so that the

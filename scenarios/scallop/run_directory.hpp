@@ -10,8 +10,9 @@
 //   <out>/replaced/N/  outputs of an earlier run moved aside (--run.fresh,
 //                      or a rerun the snapshot manifest needed)
 //
-// The identity is the digest of the canonical text of every result key
-// (app::key_role::result), after the preset's defaults are filled in, so
+// The identity is the digest of the canonical text of every key that
+// changes the result (roles result and run_result, declared in
+// run_config::info), after the preset's defaults are filled in, so
 // `--stroke.period 0` and `--stroke.period 0.5` at a preset of T = 0.5 s are
 // the same run.
 #include <tellin/app/options.hpp>
@@ -119,18 +120,14 @@ inline void write_run_record(const run_paths& paths, const case_identity& id, co
     tellin::io::write_text_atomic(paths.record(), text);
 }
 
-/// Keys that change the run but not the prepared bed (the bed is made with
-/// the wings closed, before the stroke starts). A key missing here only
-/// stops a bed from being shared, never lets a wrong one be reused.
-constexpr const char* run_only_keys[] = {"swimmer.mass", "stroke.period", "stroke.theta_o", "run.output_interval"};
-
+/// The run's identity from the result and run_result keys, the prepared
+/// bed's from the result keys alone (roles: run_config::info).
 inline case_identity identify(const tellin::app::options& opt) {
+    using tellin::app::key_role;
     case_identity id;
-    id.text = opt.canonical_text(tellin::app::key_role::result);
+    id.text = opt.canonical_text({key_role::result, key_role::run_result});
     id.digest = tellin::io::digest_of_text(id.text);
-    for (const auto& [k, v] : tellin::app::options::parse_canonical(id.text))
-        if (std::find(std::begin(run_only_keys), std::end(run_only_keys), k) == std::end(run_only_keys))
-            id.bed_text += k + " = " + v + "\n";
+    id.bed_text = opt.canonical_text(key_role::result);
     id.bed_digest = tellin::io::digest_of_text(id.bed_text);
     id.config_toml = opt.to_toml();
     id.summary_config = opt.to_toml("config");

@@ -187,8 +187,11 @@ struct series_store {
 
     /// Write `path` whole (time_series layout, so readers are unchanged):
     /// to a temporary file, then renamed. The run's identity digest and its
-    /// effective configuration (TOML, every option) are attributes of "/".
-    void write(const std::string& path, const std::string& identity_digest, const std::string& config_toml) const {
+    /// effective configuration (TOML, every option) are attributes of "/";
+    /// `describe` adds what else the file should say (the case's /parameters).
+    template <class Describe>
+    void write(const std::string& path, const std::string& identity_digest, const std::string& config_toml,
+               Describe&& describe) const {
         tellin::io::detail::atomic_output out(path);
         {
             tellin::io::time_series ts(out.temp_path(), columns, std::nullopt, std::max<std::size_t>(1, rows()),
@@ -200,6 +203,7 @@ struct series_store {
             }
             ts.file().write_attribute("/", "run_identity", identity_digest);
             ts.file().write_attribute("/", "config", config_toml);
+            describe(ts.file());
             ts.close();
         }
         out.commit(/*durable=*/true);

@@ -23,6 +23,7 @@
 #include <tellin/app/main.hpp>
 #include <tellin/core/build_info.hpp>
 #include <tellin/io/checkpoint.hpp>
+#include <tellin/io/parameters_io.hpp>
 #include <tellin/io/snapshot.hpp>
 #include <tellin/io/text_file.hpp>
 
@@ -101,6 +102,14 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // this run directory.
     Scene s;
     configure(s, c, p, g, st);
+    // Every output records the configuration that made it: /parameters of
+    // series.h5, of each snapshot and of run.h5 (io/parameters_io.hpp).
+    const tellin::io::parameters_part described{c};  // the same in the checkpoint
+    auto describe_case = [&](tellin::io::hdf5_file& f) {
+        tellin::io::write_parameters(f, c, "{}");
+        f.write_attribute(tellin::io::parameters_group, "variant", c.variant);
+        f.write_attribute("/", "run_identity", id.digest);
+    };
     {
         const double r_min = (0.5 - 0.12 / 2) * p.diameter;  // diameters d (1 +/- 0.12), case.hpp: prepare
         const double m_min = c.density * 4.0 / 3 * std::numbers::pi * r_min * r_min * r_min;
@@ -283,14 +292,14 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         for (; next_snapshot < snapshots.size() && snapshots[next_snapshot].step == k; ++next_snapshot) {
             const auto& e = snapshots[next_snapshot];
             const std::string name = fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
-            tellin::io::write_snapshot(s, paths.file(name));
+            tellin::io::write_snapshot(s, paths.file(name), describe_case);
             rec.snapshot_files.push_back(name);
             rec.snapshot_times.push_back(s.time - t_start);
         }
     };
     if (!resumed) {
         // the prepared, static bed with its contact forces, the walls and the swimmer (figures 1 and 11)
-        tellin::io::write_snapshot(s, paths.file("start.h5"));
+        tellin::io::write_snapshot(s, paths.file("start.h5"), describe_case);
         take_snapshots(0);
     }
 
@@ -302,8 +311,11 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // killed between the two leaves a series that the resume rewrites.
     auto save = [&](const char* status) {
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
-        tellin::io::write_checkpoint(s, paths.checkpoint(), tag, rec, series);
-        series.write(paths.series(), id.digest, id.config_toml);
+        tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
+        series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
+            describe_case(f);
+            tellin::io::write_scene_parameters(f, s);
+        });
         write_run_record(paths, id, status, cycles_done(), cycles);
     };
     if (!resumed) save("running");
@@ -354,7 +366,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     const double session_wall = bar.elapsed();
     if (done0 < steps) {
         save("finished");
-        if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, paths.file("final.h5"));
+        if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, paths.file("final.h5"), describe_case);
     } else {
         write_run_record(paths, id, "finished", cycles_done(), cycles);
     }

@@ -77,6 +77,21 @@ if [ $rc -eq 0 ] && [ -f changed/replaced/1/summary.toml ] && cmp -s changed.bef
     ok "--run.fresh: old outputs in replaced/1, unchanged"; else bad "--run.fresh: rc $rc, $(ls changed changed/replaced/1 2>&1)"; fi
 same_as "--run.fresh result equals a clean directory's" changed clean_mass
 grep -q "^mass = 0.0012" changed/summary.toml && ok "  the summary reports the new mass" || bad "  summary mass: $(key mass changed/summary.toml)"
+grep -q "reusing prepared bed" clean_mass.log && ok "  a new mass (role run_result in run_config::info) reuses the prepared bed" \
+    || bad "  clean_mass did not reuse the bed: $(grep bed clean_mass.log)"
+/usr/bin/python3 - changed > params.log 2>&1 <<'EOF2'
+import sys, h5py
+for name in ("series.h5", "final.h5", "start.h5", "run.h5"):
+    with h5py.File(f"{sys.argv[1]}/{name}", "r") as f:
+        g = f["parameters"]
+        assert g["swimmer.mass"][()] == 1.2e-3 and g["swimmer.mass"].attrs["units"] == b"kg", name
+        assert g["stroke.period"][()] == 0.2 and g.attrs["preset"] == b"ci", name
+        if name != "run.h5":  # the checkpoint's run record holds the variant and the identity
+            assert g.attrs["variant"] == b"base" and f.attrs["run_identity"].startswith(b"xxh3-64:"), name
+print("ok")
+EOF2
+[ "$(tail -1 params.log)" = ok ] && ok "  series.h5, start.h5, final.h5 and run.h5 record every parameter (/parameters/swimmer.mass = 0.0012 kg)" \
+    || bad "  /parameters: $(tail -3 params.log)"
 run --out ref1 --run.resume false > resume_false.log 2>&1; rc=$?
 expect_rc "--run.resume false (removed: it appended a second run)" 2 "run.resume" resume_false.log $rc
 start=$(date +%s.%N)

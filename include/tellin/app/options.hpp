@@ -9,15 +9,11 @@
 // the key, the value and the limit; --print-config writes the effective
 // configuration as TOML (a config file that reproduces the run).
 //
-// Each key has a role, for run directories (scenarios/scallop/run_record.hpp):
-//   result       changes what the run computes: part of the run's identity
-//                (the default, so that a key nobody thought about is safe);
-//   extent       how far the run goes (the number of cycles): a finished
-//                run asked for more continues;
-//   output       what is written along the way (snapshot angles): checked
-//                against what a run directory already holds;
-//   operational  where and how (paths, checkpoint interval, threads): free to
-//                change between a run and its resume.
+// Each key has a role (core/parameters.hpp's parameter_role: result, the
+// default, run_result, extent, output, operational), for run directories
+// (scenarios/scallop/run_directory.hpp): the result keys' canonical text is
+// a run's identity. Declared parameters bring their role from their table
+// row (app/parameters.hpp); role() sets it for keys added one by one.
 #include <tellin/core/error.hpp>
 #include <tellin/core/parameters.hpp>
 
@@ -25,6 +21,7 @@
 #include <toml++/toml.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <functional>
 #include <initializer_list>
@@ -34,12 +31,13 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <variant>
 #include <vector>
 
 namespace tellin::app {
 
-enum class key_role { result, extent, output, operational };
+using key_role = parameter_role;
 
 class options {
 public:
@@ -172,9 +170,9 @@ public:
     }
 
     /// Give `keys` a role (see the header comment; result is the default).
-    options& role(key_role r, std::initializer_list<const char*> keys) {
-        for (const char* k : keys) {
-            auto it = entries_.find(k);
+    options& role(key_role r, std::initializer_list<std::string_view> keys) {
+        for (const auto k : keys) {
+            auto it = entries_.find(std::string(k));
             if (it == entries_.end()) throw std::logic_error(fmt::format("options::role: no key '{}'", k));
             it->second.role = r;
         }
@@ -194,13 +192,14 @@ public:
         return *this;
     }
 
-    /// "key = value" lines, sorted by key, of every key with role `r`: the
-    /// canonical text whose digest is a run's identity. Numbers are written
-    /// in the shortest form that reads back to the same double.
-    [[nodiscard]] std::string canonical_text(key_role r) const {
+    /// "key = value" lines, sorted by key, of every key with one of `roles`:
+    /// the canonical text whose digest is a run's identity (result and
+    /// run_result) or a prepared state's (result). Numbers are written in the
+    /// shortest form that reads back to the same double.
+    [[nodiscard]] std::string canonical_text(std::initializer_list<key_role> roles) const {
         std::string out;
         for (const auto& [key, e] : entries_) {
-            if (e.role != r) continue;
+            if (std::find(roles.begin(), roles.end(), e.role) == roles.end()) continue;
             const std::string v = canonical_value(e);
             if (e.added_later && v == e.declared_value) continue;
             out += key;
@@ -209,6 +208,15 @@ public:
             out += '\n';
         }
         return out;
+    }
+
+    [[nodiscard]] std::string canonical_text(key_role r) const { return canonical_text({r}); }
+
+    /// The role of `key`.
+    [[nodiscard]] key_role role_of(const std::string& key) const {
+        auto it = entries_.find(key);
+        if (it == entries_.end()) throw std::logic_error(fmt::format("options: no key '{}'", key));
+        return it->second.role;
     }
 
     /// The current value of `key` in canonical form.

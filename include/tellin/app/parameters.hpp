@@ -1,7 +1,7 @@
 #pragma once
 // A plugin's declared parameters (core/parameters.hpp) as options: one flag
 // and TOML key per member, with the table's help, unit and range, bound to
-// the struct, so a scenario neither repeats a default nor a range.
+// the struct, so a scenario neither repeats a default, a range nor a role.
 //
 //   app::add_parameters(opt, c.law, "contact.{}");       // contact.youngs_modulus, ...
 //   app::add_parameters(opt, c.wall_friction, "contact.wall_{}");  // contact.wall_mu
@@ -28,12 +28,16 @@ void add_parameters(options& opt, P& p, std::string_view pattern, std::initializ
         std::string help(info.help);
         if (!info.unit.empty() && info.unit != "1") help += fmt::format(" ({})", info.unit);
         using V = std::decay_t<decltype(member)>;
-        if constexpr (is_described<V>)  // a nested declaration: its key is the pattern of its members
-            add_parameters(opt, member, parameter_key(pattern, info));
-        else if constexpr (std::is_same_v<V, bool>)
-            opt.add(parameter_key(pattern, info), member, help);
-        else
-            opt.add(parameter_key(pattern, info), member, help, info.range);
+        const std::string key = parameter_key(pattern, info);
+        if constexpr (is_described<V>) {  // a nested declaration: its key is the pattern of its members
+            add_parameters(opt, member, key);
+            return;
+        } else if constexpr (std::is_same_v<V, bool>) {
+            opt.add(key, member, help);
+        } else {
+            opt.add(key, member, help, info.range);
+        }
+        opt.role(info.role, {key});
     });
 }
 

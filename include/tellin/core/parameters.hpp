@@ -61,6 +61,18 @@ inline constexpr double unbounded = std::numeric_limits<double>::infinity();
 inline constexpr value_range positive{0, unbounded, true, true};
 inline constexpr value_range non_negative{0, unbounded, false, true};
 
+/// What changing a parameter changes. Run directories derive from it which
+/// keys make a run's identity and which a shared prepared state's.
+enum class parameter_role {
+    result,       // what the run computes, its prepared initial state included (the default:
+                  // a key nobody thought about is safe)
+    run_result,   // what the run computes after its preparation, not the prepared state
+                  // (the swimmer's mass: one bed serves every mass)
+    extent,       // how far the run goes: a finished run asked for more continues
+    output,       // what is written along the way: checked against what a run holds
+    operational,  // where and how (paths, checkpoint interval): free to change on resume
+};
+
 /// One row of a parameters table.
 struct parameter_info {
     std::string_view name;   // the member's name (checked against the Hana adaptation)
@@ -68,6 +80,7 @@ struct parameter_info {
     std::string_view unit;   // SI; "1" for a number, "" for a switch
     value_range range{};     // of numbers; ignored for switches
     std::string_view key{};  // the flag and TOML spelling where it is not the name (mindlin's "mu")
+    parameter_role role = parameter_role::result;
 
     [[nodiscard]] constexpr std::string_view spelling() const { return key.empty() ? name : key; }
 };

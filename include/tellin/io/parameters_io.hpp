@@ -11,6 +11,10 @@
 //   /parameters/contact.wall_<key> particle-wall friction (scenes with walls)
 //   /parameters/contact.body_<key> particle-body friction (scenes with bodies)
 //   /parameters/scene.dt, scene.skin  the time step (s) and the Verlet skin (m)
+//
+// A scenario's own declared configuration is written the same way
+// (write_parameters(f, config, "{}")): numbers and switches as datasets,
+// text parameters as attributes of /parameters named by their key.
 #include <tellin/core/parameters.hpp>
 #include <tellin/io/hdf5_file.hpp>
 
@@ -45,9 +49,29 @@ void write_parameters(hdf5_file& f, const P& p, std::string_view pattern) {
             write_parameter(f, key, std::uint8_t(v), info.unit, info.help);
         else if constexpr (std::is_arithmetic_v<V>)
             write_parameter(f, key, double(v), info.unit, info.help);
-        // text (paths, lists) is in the run's TOML, not here
+        else if constexpr (std::is_convertible_v<const V&, std::string>)  // text (a preset, a path, a list)
+            f.write_attribute(parameters_group, key, std::string(v));
     });
 }
+
+/// A part for io::write_checkpoint that records a declared configuration
+/// under /parameters, as write_parameters does. Descriptive only: nothing is
+/// read back (a resumed run is configured from its options), and reading a
+/// checkpoint with or without it is the same.
+///
+///   const io::parameters_part described{config};
+///   io::write_checkpoint(s, path, tag, described, record);
+template <class P>
+struct parameters_part {
+    const P& parameters;
+    std::string_view pattern = "{}";
+
+    template <class Archive>
+    void serialize(Archive& ar) const {
+        if constexpr (requires { write_parameters(ar.file(), parameters, pattern); })  // a writer
+            write_parameters(ar.file(), parameters, pattern);
+    }
+};
 
 /// The scene's contact law and friction parameters, and its policies' names
 /// (a scene-like type without a contact model, such as a replayed frame,

@@ -248,9 +248,11 @@ inline void write_xdmf(const snapshot_layout& l, const std::string& h5_path, con
 /// Write particles and contacts of `s` to `h5_path` (atomically) and the
 /// XDMF sidecar next to it. The contact forces are those of the last step,
 /// which must have recorded them (s.config.record_pair_forces): otherwise
-/// tellin::error, and no file is written.
-template <class Scene>
-void write_snapshot(const Scene& s, const std::string& h5_path) {
+/// tellin::error, and no file is written. `describe(file)` adds what the
+/// scenario knows beside the scene (its declared configuration under
+/// /parameters: io/parameters_io.hpp).
+template <class Scene, class Describe>
+void write_snapshot(const Scene& s, const std::string& h5_path, Describe&& describe) {
     const auto& P = s.particles;
     const std::size_t n = P.local_count();
     snapshot_layout l;
@@ -301,6 +303,7 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
         f.write_scalar("time", double(s.time));
         f.write_scalar("step", std::uint64_t(s.step_count));
         f.write_attribute("time", "units", std::string("s"));
+        describe(f);  // first: the scene's own parameters below are the values it ran with
         write_scene_parameters(f, s);
         put("particles/position", "m", owned(P.x));
         put("particles/velocity", "m/s", owned(P.v));
@@ -354,6 +357,12 @@ void write_snapshot(const Scene& s, const std::string& h5_path) {
     }
     out.commit(/*durable=*/false);
     write_xdmf(l, h5_path, xdmf_sidecar_path(h5_path));
+}
+
+/// The snapshot of `s` alone (no scenario attributes).
+template <class Scene>
+void write_snapshot(const Scene& s, const std::string& h5_path) {
+    write_snapshot(s, h5_path, [](hdf5_file&) {});
 }
 
 /// One XDMF file over many snapshots: a temporal collection of the particle

@@ -6,6 +6,9 @@
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
 
+#include <boost/hana/adapt_struct.hpp>
+
+#include <array>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -92,4 +95,37 @@ TEST_CASE("to_toml(under): the effective configuration as one table of a results
     CHECK(t["config"]["contact"]["mu"].value<double>() == 0.4);
     CHECK(t["config"]["contact"]["clamp_attractive"].value<bool>() == true);
     CHECK(t["config"]["stroke"]["period"].value<double>() == 0.5);
+}
+
+namespace {
+/// A scenario's configuration whose table gives each key its role.
+struct staged_case {
+    double mass = 1e-3;       // changes the run, not the prepared state
+    double density = 1050;    // changes the prepared state too
+    int cycles = 3;           // how far the run goes
+    std::string out = "runs";  // where
+    plugins::mindlin_coulomb::parameters friction{};
+    static constexpr std::array info{
+        parameter_info{"mass", "swimmer mass", "kg", positive, "swimmer.mass", parameter_role::run_result},
+        parameter_info{"density", "particle density", "kg/m^3", positive, "particles.density"},
+        parameter_info{"cycles", "cycles", "1", {0, 100}, "stroke.cycles", parameter_role::extent},
+        parameter_info{"out", "output directory", "", {}, "out", parameter_role::operational},
+        parameter_info{"friction", "friction", "", {}, "contact.{}"},
+    };
+};
+}  // namespace
+BOOST_HANA_ADAPT_STRUCT(staged_case, mass, density, cycles, out, friction);
+
+TEST_CASE("roles come from the declaration: identity and prepared-state texts follow the table") {
+    staged_case c;
+    app::options opt("toy", "toy");
+    app::add_parameters(opt, c, "{}");
+    CHECK(opt.role_of("swimmer.mass") == app::key_role::run_result);
+    CHECK(opt.role_of("stroke.cycles") == app::key_role::extent);
+    CHECK(opt.role_of("out") == app::key_role::operational);
+    CHECK(opt.role_of("contact.mu") == app::key_role::result);  // a nested row's members: their own (default) role
+    CHECK(opt.canonical_text({app::key_role::result, app::key_role::run_result}) ==
+          "contact.mu = 0.4\nparticles.density = 1050\nswimmer.mass = 0.001\n");
+    CHECK(opt.canonical_text(app::key_role::result) == "contact.mu = 0.4\nparticles.density = 1050\n");
+    CHECK(opt.canonical_text(app::key_role::extent) == "stroke.cycles = 3\n");
 }
