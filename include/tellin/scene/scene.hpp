@@ -27,6 +27,7 @@
 // with the same arithmetic.
 //
 // Where the parts are:
+//   scene/model.hpp           contact_model and its checks, rebind_friction/_integrator
 //   contact/response.hpp      the one contact response (law + friction + torque arms)
 //   contact/pair_kernel.hpp   a block of list entries through it (vectorised)
 //   boundary/container.hpp    the container policies (none, planes, box)
@@ -35,12 +36,17 @@
 //   scene/packed_rows.hpp     the kernels' packed copy of x, r, v, m, w
 //   scene/packed_state.hpp    where x, v, w live during a run (rows or store)
 //   scene/tiles.hpp           the pair pass's tiles and crossing loads
+//   scene/pair_pass.hpp       the tiled pair pass (tiles on threads, blocks, loads)
+//   scene/boundary_pass.hpp   wall contacts and body-part contacts
+//   scene/integration.hpp     integrate_begin/_end, sync_store, the energy sums
 //   scene/rebuild.hpp         when and how lists and candidates are rebuilt
 //   scene/energy.hpp          the energy budget
 //   scene/observe.hpp         energies and contact visitors (s.kinetic_energy(), ...)
 //   io/scene_state.hpp        the state as a checkpoint archive sees it (s.serialize(ar))
-// This file keeps the composition, settings, state and the step: advance,
-// compute_forces, the tiled pair pass, walls, bodies.
+// This file keeps the composition, settings, state, the declarations of
+// every member and the step's outline (initialize, step, run, advance,
+// compute_forces); the three scene/*_pass, integration headers define the
+// longer members out of the class (included at the end of this file).
 #include <tellin/body/compound.hpp>
 #include <tellin/boundary/container.hpp>
 #include <tellin/boundary/plane.hpp>
@@ -63,6 +69,7 @@
 #include <tellin/particles/store.hpp>
 #include <tellin/scene/energy.hpp>
 #include <tellin/scene/fields.hpp>
+#include <tellin/scene/model.hpp>
 #include <tellin/scene/observe.hpp>
 #include <tellin/scene/packed_rows.hpp>
 #include <tellin/scene/packed_state.hpp>
@@ -84,41 +91,12 @@
 
 namespace tellin {
 
-/// The contact model of a scene: a normal law and a friction law for each
-/// interaction class (particle-particle, particle-wall, particle-body).
-/// The parameters are checked here, one by one, so that a wrong argument gets
-/// a sentence naming its role instead of a concept's substitution trace
-/// (tests/failtest shows each message).
-template <class Law, class PP = friction::frictionless, class PW = PP, class PB = PP>
-struct contact_model {
-    static_assert(ContactLaw<Law>,
-                  "tellin::contact_model: the first argument is not a ContactLaw (it needs ::name, ::parameters, "
-                  "normal(xi, xi_dot, r_eff, m_eff) -> normal_force, elastic_energy and collision_time; "
-                  "contact/concepts.hpp)");
-    static_assert(has_history_type_v<PP> && has_history_type_v<PW> && has_history_type_v<PB>,
-                  "tellin::contact_model: a friction law has no history_type (name tellin::empty when it keeps "
-                  "no tangential history)");
-    static_assert(FrictionLaw<PP> && FrictionLaw<PW> && FrictionLaw<PB>,
-                  "tellin::contact_model: a friction argument is not a FrictionLaw (it needs ::name, "
-                  "::parameters, ::has_friction, ::history_type and tangential() for vec3 and v3; "
-                  "contact/concepts.hpp)");
-    using law = Law;
-    using particle_particle = PP;
-    using particle_wall = PW;
-    using particle_body = PB;
-};
-
 /// Wall-clock time spent per phase of the step (seconds, accumulated).
 struct step_timers {
     double integrate = 0, neighbor = 0, pairs = 0, boundaries = 0;  // boundaries: walls and bodies
     double bodies = 0;  // the bodies' share of `boundaries` (contacts with body parts, body loads)
     [[nodiscard]] double total() const { return integrate + neighbor + pairs + boundaries; }
 };
-
-template <class T>
-struct is_contact_model : std::false_type {};
-template <class L, class PP, class PW, class PB>
-struct is_contact_model<contact_model<L, PP, PW, PB>> : std::true_type {};
 
 template <class Model, class Int = integrate::velocity_verlet, class Field = field::gravity,
           class Container = boundary::planes, class... Bodies>
@@ -404,58 +382,7 @@ private:
 
     // Returns whether some owned particle moved more than skin/2 since the
     // list was built (or is not finite), checked in the same pass.
-    bool integrate_begin(real dt, bool fuse_previous_end) {
-        auto& P = particles;
-        const std::size_t n = P.local_count();
-        if (!packed_.integrated_ahead() && list_.reference_positions().size() != P.size()) return true;
-        // the pair kernel's packed copy, written here while x, v and w are in
-        // registers, when the contact laws see exactly these values
-        const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
-        if (pack) kernel_particles_.resize(n * kernel_groups);
-        // Steps after the first of a run read and write x, v and w in the
-        // packed rows alone (scene/packed_state.hpp).
-        const bool from_packed = packed_.holds_state() && pack;
-        std::atomic<bool> moved{false};
-        const kick_drift kd = make_kick_drift(dt);
-        auto pass = [&]<bool Fuse, bool Pack, bool FromPacked>(std::size_t b, std::size_t e) {
-            if (kd.template over<Fuse, Pack, FromPacked>(b, e)) moved.store(true, std::memory_order_relaxed);
-        };
-        if (packed_.integrated_ahead()) {
-            // the previous pair pass did this step's particles (can_integrate_in_pair_pass)
-            moved.store(packed_.take_integrated_ahead());
-        } else {
-            for_tiles(n, [&](std::size_t b, std::size_t e) {
-                if constexpr (rows_hold_state) {
-                    if (from_packed)
-                        return pass.template operator()<true, true, true>(b,
-                                                                          e);  // only fused steps follow a packed one
-                }
-                if (fuse_previous_end) {
-                    if (pack)
-                        pass.template operator()<true, true, false>(b, e);
-                    else
-                        pass.template operator()<true, false, false>(b, e);
-                } else {
-                    if (pack)
-                        pass.template operator()<false, true, false>(b, e);
-                    else
-                        pass.template operator()<false, false, false>(b, e);
-                }
-            });
-        }
-        std::apply(
-            [&](auto&... b) {
-                (([&] {
-                     if (!b.free) return;
-                     if (fuse_previous_end) Int::end(b.s_dot, b.axial_force / b.mass, dt);
-                     Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt);
-                 }()),
-                 ...);
-            },
-            bodies);
-        packed_.kick_drift_done(pack, from_packed, packed_can_hold_state());
-        return moved.load();
-    }
+    bool integrate_begin(real dt, bool fuse_previous_end);
 
     // Whether the packed rows can stand for the store's x, v and w between
     // the steps of a run: they hold w only with pair torques (rows_hold_state),
@@ -467,37 +394,9 @@ private:
     // re-selection, the closing kick) copies the rows back first, and walls
     // and body parts read the rows (contact_position, contact_velocity,
     // contact_spin). Outside step() and run() the store is always current.
-    void sync_store() {
-        if (!packed_.store_lags()) return;
-        packed_.store_synced();
-        auto& P = particles;
-        const quad* q = kernel_particles_.data();
-        const std::size_t n = P.local_count();
-        for_tiles(n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                store_v3(P.x.data(), i, rows::position(q, i));
-                store_v3(P.v.data(), i, rows::velocity(q, i));
-                if constexpr (pair_torques) store_v3(P.rot.w.data(), i, rows::spin(q, i));
-            }
-        });
-    }
+    void sync_store();
 
-    void integrate_end(real dt) {
-        auto& P = particles;
-        const std::size_t n = P.local_count();
-        for_tiles(n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                const vec3 a = P.f[i] * P.inv_mass[i];
-                Int::end(P.v[i], a, dt);
-                if constexpr (has_rotation) {
-                    const vec3 alpha = P.rot.t[i] * P.rot.inv_inertia[i];
-                    Int::end_spin(P.rot.w[i], alpha, dt);
-                }
-            }
-        });
-        std::apply([&](auto&... b) { ((b.free ? Int::end(b.s_dot, b.axial_force / b.mass, dt) : void()), ...); },
-                   bodies);
-    }
+    void integrate_end(real dt);
 
     struct saved_histories {
         typename contact_history<pair_history_type>::saved_set pairs;
@@ -569,33 +468,10 @@ private:
 
     // The velocities the contact laws see: the stored ones, or for an
     // integrator that predicts them, v + a dt/2 with the previous a.
-    void prepare_force_velocities(real dt) {
-        const auto& P = particles;
-        force_v_ = P.v.data();
-        if constexpr (has_rotation) force_w_ = P.rot.w.data();
-        if constexpr (integrate::predicts_velocity_v<Int>) {
-            const std::size_t n = P.size();
-            predicted_v_.resize(n);
-            if constexpr (has_rotation) predicted_w_.resize(n);
-#pragma omp parallel for schedule(static) if (config.parallel.worth(n))
-            for (std::size_t i = 0; i < n; ++i) {
-                predicted_v_[i] = P.v[i] + (real(0.5) * dt * P.inv_mass[i]) * P.f[i];
-                if constexpr (has_rotation)
-                    predicted_w_[i] = P.rot.w[i] + (real(0.5) * dt * P.rot.inv_inertia[i]) * P.rot.t[i];
-            }
-            force_v_ = predicted_v_.data();
-            if constexpr (has_rotation) force_w_ = predicted_w_.data();
-        }
-    }
+    void prepare_force_velocities(real dt);
 
     // Serial, fixed-order sums of the per-contact terms of this evaluation.
-    void accumulate_energy() {
-        energy.add_evaluation(pair_energy_, [&](auto&& add) {
-            if constexpr (has_walls)
-                for (const auto& bc : wall_contacts_) add(bc.energy);
-            for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
-        });
-    }
+    void accumulate_energy();
 
     // The pair pass runs over the list in blocks of pair_block entries, each
     // block through one branch-free kernel (pair_block_kernel) that the
@@ -615,28 +491,7 @@ private:
     using pair_outputs = pair_block_outputs<pair_torques, pair_block, pair_history_type>;
 
     // Returns the seconds spent on wall contacts (a thread average).
-    double pair_pass(real dt) {
-        const std::size_t m = list_.size();
-        pack_kernel_particles();
-        packed_.evaluation_started();
-        const bool record = config.record_pair_forces;
-        if (record) pair_force_.resize(m);
-        double in_walls = 0;
-        if (config.track_energy) {
-            pair_energy_.assign(m, {0, 0, 0});
-            if (record)
-                in_walls = pair_pass_blocks<true, true>(dt);
-            else
-                in_walls = pair_pass_blocks<true, false>(dt);
-        } else {
-            if (record)
-                in_walls = pair_pass_blocks<false, true>(dt);
-            else
-                in_walls = pair_pass_blocks<false, false>(dt);
-        }
-        pair_forces_recorded_ = record;
-        return in_walls;
-    }
+    double pair_pass(real dt);
 
     // Position, radius, velocity, mass (and spin) of every particle, owned
     // and ghost, as the kernel reads them (core/packed.hpp): one pass before
@@ -645,19 +500,7 @@ private:
     using staged = staged_block<kernel_groups, pair_block>;
 
     // Written by integrate_begin when it can (rows_current), else here.
-    void pack_kernel_particles() {
-        if (packed_.rows_current() && kernel_particles_.size() == particles.size() * kernel_groups) return;
-        const std::size_t n = particles.size();
-        kernel_particles_.resize(n * kernel_groups);
-        quad* q = kernel_particles_.data();
-        for_tiles(n, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                v3 w{};
-                if constexpr (pair_torques) w = to_v3(force_w_[i]);
-                rows::pack(q, i, to_v3(particles.x[i]), to_v3(force_v_[i]), w, particles.radius[i], particles.mass[i]);
-            }
-        });
-    }
+    void pack_kernel_particles();
     // The rows hold every per-particle value a step reads from x, v and w
     // (no spin is needed without rotation).
     static constexpr bool rows_hold_state = pair_torques || !has_rotation;
@@ -697,130 +540,12 @@ private:
     };
 
     template <bool Track, bool Record>
-    double pair_pass_blocks(real dt) {
-        const std::size_t n = particles.local_count();
-        const std::size_t tile = tile_size(n), tiles = (n + tile - 1) / tile;
-        const int threads = pair_threads();
-        if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));
-        for (auto& sc : scratch_) sc.wall_seconds = sc.ahead_seconds = 0, sc.moved = false;
-        // The threads' totals at the end of the pass: the integration ahead's
-        // time and moved flag into the scene, the walls' time returned.
-        auto totals = [&] {
-            double w = 0, a = 0;
-            bool moved = false;
-            for (const auto& sc : scratch_) w += sc.wall_seconds, a += sc.ahead_seconds, moved |= sc.moved;
-            ahead_seconds_ = a / threads;
-            packed_.moved_while_ahead(moved);
-            return w / threads;
-        };
-        if (tile_cost_.size() != tiles) {
-            tile_cost_.assign(tiles, 1.0);
-            tile_seconds_.assign(tiles, 0.0);
-        }
-        auto run_tiles = [&](std::size_t b, std::size_t e) {
-            auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
-            for (std::size_t t = b; t < e; ++t) {
-                const double t0 = omp_get_wtime();
-                pair_tile<Track, Record>(t, scratch, dt);
-                tile_seconds_[t] = omp_get_wtime() - t0;
-            }
-        };
-        // by tile, as the tiles and the integration are: a particle's
-        // crossing loads are added (and, integrating ahead, the particle
-        // integrated) by the thread that summed the rest of its load
-        // (written by another core, its cache lines would move twice)
-        auto close_tiles = [&](std::size_t b, std::size_t e) {
-            auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
-            for (std::size_t t = b; t < e; ++t) close_tile(t, scratch);
-        };
-        if (threads <= 1 || tiles <= 1) {
-            // One thread does the tiles in order, so all entries into a tile
-            // are done with it: close_tile finishes its particles right away.
-            auto& scratch = scratch_[0];
-            for (std::size_t t = 0; t < tiles; ++t) {
-                pair_tile<Track, Record>(t, scratch, dt);
-                close_tile(t, scratch);
-            }
-            return totals();
-        }
-        tile_queue_.reset(tiles, threads, tile_shares_);
-        cross_queue_.reset(tiles, threads, tile_shares_);
-#pragma omp parallel num_threads(threads)
-        {
-            parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
-#pragma omp barrier
-            parallel::for_chunks_in_region(cross_queue_, tiles, 1, close_tiles);
-        }
-        // Shares for the next passes, from the tiles' measured times. Which
-        // thread does a tile does not change any result.
-        for (std::size_t t = 0; t < tiles; ++t)
-            tile_cost_[t] += tile_cost_smoothing * (tile_seconds_[t] - tile_cost_[t]);
-        parallel::balance_shares(tile_cost_, threads, tile_shares_, tile_cut_);
-        return totals();
-    }
+    double pair_pass_blocks(real dt);
 
     static constexpr double tile_cost_smoothing = 0.25;  // weight of the latest time in a tile's cost
 
     template <bool Track, bool Record>
-    void pair_tile(std::size_t tile, tile_scratch& scratch, real dt) {
-        auto& P = particles;
-        const auto* fi = list_.first().data();
-        const auto* se = list_.second().data();
-        const auto* row = list_.row().data();
-        const std::size_t size = tile_size(P.local_count());
-        const auto [p0, p1] = tile_bounds(tile);
-        const std::size_t sink = p1 - p0;
-        scratch.acc.assign(size + 1, particle_load{});
-        particle_load* __restrict acc = scratch.acc.data();
-        const particle_load* __restrict on_i = scratch.on_i.data();
-        const particle_load* __restrict on_j = scratch.on_j.data();
-        const auto& rows = scratch.rows;
-        auto load_at = [&rows](std::size_t c, std::size_t t) {
-            return vec3(rows[c][t], rows[c + 1][t], rows[c + 2][t]);
-        };
-        const std::size_t k_end = std::size_t(row[p1]);
-        auto [slot, slot_end] = crossing_.tile_slots(tile);
-        for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
-            pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
-            const std::size_t count = std::min(pair_block, k_end - k0);
-            if constexpr (Record)
-                for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(pair_layout::force, t);
-            // the block's crossing entries keep their loads in their slots
-            for (; slot < slot_end && crossing_.entry(slot) < k0 + count; ++slot) {
-                const std::size_t t = crossing_.entry(slot) - k0;
-                if constexpr (pair_torques)
-                    crossing_.put(slot, load_at(pair_layout::force, t), load_at(pair_layout::torque_j, t));
-                else
-                    crossing_.put(slot, load_at(pair_layout::force, t), vec3());
-            }
-            unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
-            for (std::size_t r = 0; r < accumulation_stride; ++r)
-                for (std::size_t t = r; t < count; t += accumulation_stride) {
-                    const std::size_t k = k0 + t;
-                    const std::size_t j = std::size_t(se[k]);
-                    add_load(acc[std::size_t(fi[k]) - p0], on_i[t]);
-                    add_load(acc[j < p1 ? j - p0 : sink], on_j[t]);  // j > i >= p0 always
-                }
-        }
-        for (std::size_t p = p0; p < p1; ++p) {
-            load_sum<load_width> sum(acc[p - p0]);
-            if constexpr (Field::active) {
-                const vec3 g = P.mass[p] * field.acceleration();
-                sum.add_force(g.x(), g.y(), g.z());
-            }
-            [[maybe_unused]] real* torque = nullptr;
-            if constexpr (pair_torques) torque = P.rot.t[p].data();
-            sum.store(P.f[p].data(), torque);
-            if constexpr (!pair_torques && has_rotation)
-                P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
-        }
-        if constexpr (has_walls)
-            if (!walls.empty()) {
-                const double w0 = omp_get_wtime();
-                tile_walls(p0, p1, dt, scratch.walls);
-                scratch.wall_seconds += omp_get_wtime() - w0;
-            }
-    }
+    void pair_tile(std::size_t tile, tile_scratch& scratch, real dt);
 
     // Once no tile adds to tile t any more (on one thread right after its
     // pairs and walls, on several after the barrier): the loads of the
@@ -828,21 +553,8 @@ private:
     // thread that has its other loads, and when integrating ahead its
     // particles are integrated too. The arithmetic per particle and its
     // order are those of the separate passes.
-    void close_tile(std::size_t t, tile_scratch& scratch) {
-        add_crossing_loads(t);
-        if constexpr (rows_hold_state) {
-            if (!packed_.integrating_ahead()) return;
-            const double a0 = omp_get_wtime();
-            const auto [p0, p1] = tile_bounds(t);
-            scratch.moved |= kick_drift_.template over<true, true, true>(p0, p1);
-            scratch.ahead_seconds += omp_get_wtime() - a0;
-        }
-    }
-    void add_crossing_loads(std::size_t t) {
-        vec3* torque = nullptr;
-        if constexpr (pair_torques) torque = particles.rot.t.data();
-        crossing_.add_tile(t, particles.f.data(), torque);
-    }
+    void close_tile(std::size_t t, tile_scratch& scratch);
+    void add_crossing_loads(std::size_t t);
 
     // Integrating ahead: the pair pass of a step that the same run's next
     // step follows also does that step's opening kick-drift (with this
@@ -868,22 +580,7 @@ private:
     // A wall's candidates are sorted by particle (select), so a tile's are
     // one range. A particle's load is thus: its tile's pair sum, the walls
     // in order, then the crossing entries' loads.
-    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes) {
-        for (std::size_t w = 0; w < walls.size(); ++w) {
-            auto& bc = wall_contacts_[w];
-            const auto b = std::lower_bound(bc.particle.begin(), bc.particle.end(), index_t(p0));
-            const auto e = std::lower_bound(b, bc.particle.end(), index_t(p1));
-            const auto kb = std::size_t(b - bc.particle.begin()), ke = std::size_t(e - bc.particle.begin());
-            if constexpr (vector_walls) {
-                if (!config.track_energy) {
-                    for (std::size_t k0 = kb; k0 < ke; k0 += wall_block)
-                        wall_block_at(walls[w], wall_friction(w), bc, k0, std::min(ke, k0 + wall_block), dt, lanes);
-                    continue;
-                }
-            }
-            wall_contacts_in(walls[w], wall_friction(w), bc, kb, ke, dt);
-        }
-    }
+    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes);
 
     // The walls' contacts go through a vectorised kernel as the pairs' do
     // (wall_block_kernel), unless the energy budget is tracked, or the
@@ -896,68 +593,12 @@ private:
     // per wall, so in any order).
     template <class BC>
     void wall_block_at(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t k0, std::size_t k1,
-                       real dt, wall_lanes& lanes) {
-        auto& P = particles;
-        const std::size_t valid = k1 - k0;
-        for (std::size_t t = 0; t < wall_block; ++t) {
-            const bool in = t < valid;
-            lanes.index[t] = bc.particle[in ? k0 + t : k0];  // padding lanes repeat the first, masked
-            if constexpr (stores_history_v<pw_friction>) {
-                const vec3 h = in ? bc.history[k0 + t] : vec3::Zero();
-                for (std::size_t c = 0; c < 3; ++c) lanes.history[c][t] = h[c];
-            }
-        }
-        stage_block(kernel_particles_.data(), lanes.index, lanes.particle);
-        wall_block_kernel(law, friction, wall, valid, lanes, dt);
-        for (std::size_t t = 0; t < valid; ++t) {
-            const std::size_t i = std::size_t(lanes.index[t]);
-            const vec3 f(lanes.load[0][t], lanes.load[1][t], lanes.load[2][t]);
-            bc.force[k0 + t] = f;
-            P.f[i] += f;
-            if constexpr (pw_friction::has_friction)
-                P.rot.t[i] += vec3(lanes.load[3][t], lanes.load[4][t], lanes.load[5][t]);
-            if constexpr (stores_history_v<pw_friction>)
-                bc.history[k0 + t] = vec3(lanes.history[0][t], lanes.history[1][t], lanes.history[2][t]);
-        }
-    }
+                       real dt, wall_lanes& lanes);
 
     // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
     // the same kernel on a padded copy (lanes >= the valid count are masked).
     template <bool Track>
-    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc) {
-        pair_outputs dst{&sc.rows, nullptr, nullptr};  // per block: summed right away
-        if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
-        if constexpr (Track) dst.energy = pair_energy_.data() + k0;
-        staged& si = sc.stage_i;
-        staged& sj = sc.stage_j;
-        if (k0 + pair_block <= m) {
-            stage_block(kernel_particles_.data(), fi + k0, si);
-            stage_block(kernel_particles_.data(), se + k0, sj);
-            if (k0 + 2 * pair_block <= m) prefetch_partners(se + k0 + pair_block);
-            if constexpr (stores_history_v<pp_friction>)
-                if (prefetches_history() && k0 + (history_ahead_blocks + 1) * pair_block <= m)
-                    prefetch_history(dst.history + history_ahead_blocks * pair_block);
-            pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
-            return;
-        }
-        const std::size_t rest = m - k0;
-        std::array<index_t, pair_block> ti{}, tj{};
-        std::array<pair_history_type, pair_block> th;
-        std::array<std::array<real, 3>, pair_block> te{};
-        pair_outputs o{&sc.rows, th.data(), te.data()};  // the loads of padding lanes are zero
-        for (std::size_t t = 0; t < rest; ++t) {
-            ti[t] = fi[k0 + t];
-            tj[t] = se[k0 + t];
-            if constexpr (stores_history_v<pp_friction>) th[t] = dst.history[t];
-        }
-        stage_block(kernel_particles_.data(), ti.data(), si);
-        stage_block(kernel_particles_.data(), tj.data(), sj);
-        pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
-        for (std::size_t t = 0; t < rest; ++t) {
-            if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
-            if constexpr (Track) dst.energy[t] = te[t];
-        }
-    }
+    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc);
 
     // The second particles of the next block, fetched while this block
     // computes: in beds larger than the cache their packed data are the
@@ -1027,88 +668,15 @@ private:
     // the force on the particle.
     template <class Friction, class H>
     vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt,
-                          H& hist, const vec3& v_prescribed, std::array<real, 4>* e) {
-        auto& P = particles;
-        const real xi = P.radius[i] - dist;
-        [[maybe_unused]] const real a = dist;  // arm from the centre to the contact point on the surface
-        vec3 v_rel = contact_velocity(i) - v_b;
-        if constexpr (has_rotation) v_rel = surface_velocity(v_rel, a, contact_spin(i), n);
-        normal_force fn;
-        vec3 ft = vec3::Zero();
-        const vec3 force =
-            contact_response(law, fr, contact_frame{n, xi, P.radius[i], P.mass[i]}, v_rel, dt, hist, fn, ft);
-        if (e) {
-            vec3 v_e = energy_velocity(i) - v_b;
-            if constexpr (has_rotation) v_e = surface_velocity(v_e, a, energy_spin(i), n);
-            *e = {(fn.total - fn.elastic) * (-v_e.dot(n)) * dt, 0, 0, 0};
-            if constexpr (Friction::has_friction) {
-                (*e)[1] = -ft.dot(v_e) * dt;
-                (*e)[2] = tangential_spring_energy(fn.tangential_stiffness, hist);
-            }
-            (*e)[3] = force.dot(v_prescribed) * dt;
-        }
-        if constexpr (Friction::has_friction) P.rot.t[i] += contact_torque(a, n, ft);
-        P.f[i] += force;
-        return force;
-    }
+                          H& hist, const vec3& v_prescribed, std::array<real, 4>* e);
 
     // Wall contacts [kb, ke) of bc (the candidates of one tile, tile_walls).
     template <class BC>
     void wall_contacts_in(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t kb,
-                          std::size_t ke, real dt) {
-        auto& P = particles;
-        const bool track = config.track_energy;
-        for (std::size_t k = kb; k < ke; ++k) {
-            const std::size_t i = std::size_t(bc.particle[k]);
-            const real dist = wall.distance(contact_position(i));
-            if (dist >= P.radius[i]) {
-                bc.force[k].setZero();
-                if constexpr (stores_history_v<pw_friction>) bc.history[k].setZero();
-                continue;
-            }
-            bc.force[k] = boundary_contact(friction, i, wall.normal, dist, wall.velocity, dt, bc.history[k],
-                                           wall.velocity, track ? &bc.energy[k] : nullptr);
-        }
-    }
+                          std::size_t ke, real dt);
 
     template <class Part, class BC>
-    void part_pass(Part& part, BC& bc, real dt) {
-        auto& P = particles;
-        const std::size_t m = bc.size();
-        const mat3 rt = part.rotation.transpose();
-        const bool track = config.track_energy;
-        if (track) bc.energy.assign(m, {0, 0, 0, 0});
-#pragma omp parallel for schedule(static) if (config.parallel.worth_contacts(m))
-        for (std::size_t k = 0; k < m; ++k) {
-            const std::size_t i = std::size_t(bc.particle[k]);
-            const vec3 x = contact_position(i);
-            const body::surface_query s = part.shape.closest(rt * (x - part.origin));
-            if (s.distance >= P.radius[i]) {
-                bc.force[k].setZero();
-                bc.moment[k].setZero();
-                bc.face[k] = -1;
-                if constexpr (stores_history_v<pb_friction>) bc.history[k].setZero();
-                continue;
-            }
-            const vec3 n = part.rotation * s.normal;
-            const vec3 point = x - s.distance * n;
-            const vec3 v_b = part.velocity_at(point);
-            // the free coordinate's share of v_b exchanges energy with the body, not with the outside
-            const vec3 v_prescribed = part.frame_free ? vec3(v_b - part.frame_velocity) : v_b;
-            const vec3 f = boundary_contact(friction_pb, i, n, s.distance, v_b, dt, bc.history[k], v_prescribed,
-                                            track ? &bc.energy[k] : nullptr);
-            bc.force[k] = f;
-            bc.moment[k] = (point - part.origin).cross(-f);
-            bc.face[k] = std::int8_t(s.face);
-        }
-        // Serial, fixed-order reduction per face: thread-count independent.
-        for (auto& fl : part.faces) fl = {};
-        for (std::size_t k = 0; k < m; ++k)
-            if (bc.face[k] >= 0) {
-                part.faces[bc.face[k]].force -= bc.force[k];
-                part.faces[bc.face[k]].torque += bc.moment[k];
-            }
-    }
+    void part_pass(Part& part, BC& bc, real dt);
 
     template <class Body>
     static void sum_body_loads(Body& b) {
@@ -1151,28 +719,9 @@ private:
     inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
 };
 
-/// The same scene with friction policy F for the medium (particle-particle
-/// and particle-body); the walls keep theirs, as in the paper's mu = 0 cases.
-template <class Scene, class F>
-struct rebind_friction;
-template <class L, class PP, class PW, class PB, class I, class Fd, class C, class... B, class F>
-struct rebind_friction<scene<contact_model<L, PP, PW, PB>, I, Fd, C, B...>, F> {
-    using type = scene<contact_model<L, F, PW, F>, I, Fd, C, B...>;
-};
-template <class Scene, class F>
-using rebind_friction_t = typename rebind_friction<Scene, F>::type;
-
-/// The same scene with another integrator.
-template <class Scene, class I2>
-struct rebind_integrator;
-template <class M, class I, class Fd, class C, class... B, class I2>
-struct rebind_integrator<scene<M, I, Fd, C, B...>, I2> {
-    using type = scene<M, I2, Fd, C, B...>;
-};
-template <class Scene, class I2>
-using rebind_integrator_t = typename rebind_integrator<Scene, I2>::type;
-
-template <class Scene>
-using pair_state_t = typename Scene::pair_history_type;
-
 }  // namespace tellin
+
+// The step's parts that are defined out of the class, each in its own header.
+#include <tellin/scene/boundary_pass.hpp>
+#include <tellin/scene/integration.hpp>
+#include <tellin/scene/pair_pass.hpp>
