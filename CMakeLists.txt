@@ -13,7 +13,38 @@ option(TELLIN_BUILD_TESTS "Build the doctest suite" ${TELLIN_TOP_LEVEL})
 option(TELLIN_BUILD_SCENARIOS "Build the scenario executables" ${TELLIN_TOP_LEVEL})
 option(TELLIN_BUILD_EXAMPLES "Build the figure examples" ${TELLIN_TOP_LEVEL})
 option(TELLIN_INSTALL "Generate the install target" ${TELLIN_TOP_LEVEL})
-option(TELLIN_NATIVE "Compile project executables with -march=native" ON)
+# The instruction set of the project's own executables and tests (-march):
+# native (the default), x86-64-v2 (SSE4.2), x86-64-v3 (AVX2), x86-64-v4
+# (AVX-512), any other -march value the compiler takes, or none (the
+# compiler's default target). tellin is header-only: a project that uses it
+# compiles for its own target.
+set(TELLIN_ARCH native CACHE STRING "-march of the project's executables: native, x86-64-v2, x86-64-v3, x86-64-v4, none")
+set_property(CACHE TELLIN_ARCH PROPERTY STRINGS native x86-64-v2 x86-64-v3 x86-64-v4 none)
+if(DEFINED TELLIN_NATIVE)  # the switch TELLIN_ARCH replaced
+  if(NOT TELLIN_NATIVE)
+    set(TELLIN_ARCH none CACHE STRING "" FORCE)
+  endif()
+  message(WARNING "TELLIN_NATIVE is replaced by TELLIN_ARCH; TELLIN_NATIVE=${TELLIN_NATIVE} read as TELLIN_ARCH=${TELLIN_ARCH}")
+  unset(TELLIN_NATIVE CACHE)
+endif()
+if(NOT TELLIN_ARCH STREQUAL "none")
+  include(CheckCXXCompilerFlag)
+  string(MAKE_C_IDENTIFIER "${TELLIN_ARCH}" _arch_id)
+  check_cxx_compiler_flag("-march=${TELLIN_ARCH}" TELLIN_MARCH_OK_${_arch_id})
+  if(NOT TELLIN_MARCH_OK_${_arch_id})
+    message(FATAL_ERROR "TELLIN_ARCH=${TELLIN_ARCH}: the compiler does not accept -march=${TELLIN_ARCH} "
+                        "(use native, x86-64-v2, x86-64-v3, x86-64-v4 or none)")
+  endif()
+  set(TELLIN_MARCH_FLAG -march=${TELLIN_ARCH})
+endif()
+# Whether that target has AVX-512 (GCC vectorises the contact kernels' loops
+# there, tests/CMakeLists.txt checks it).
+include(CheckCXXSourceCompiles)
+string(MAKE_C_IDENTIFIER "TELLIN_AVX512_${TELLIN_ARCH}" _avx512_var)
+set(CMAKE_REQUIRED_FLAGS "${TELLIN_MARCH_FLAG}")
+check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }" ${_avx512_var})
+unset(CMAKE_REQUIRED_FLAGS)
+set(TELLIN_TARGET_AVX512 ${${_avx512_var}})
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -84,7 +115,7 @@ add_library(tellin_project_flags INTERFACE)
 target_include_directories(tellin_project_flags INTERFACE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_dependencies(tellin_project_flags tellin_build_commit)
 target_compile_options(tellin_project_flags INTERFACE -Wall -Wextra -Wpedantic
-  $<$<BOOL:${TELLIN_NATIVE}>:-march=native> $<$<CONFIG:Release>:-O3>)
+  ${TELLIN_MARCH_FLAG} $<$<CONFIG:Release>:-O3>)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES AND TELLIN_TOP_LEVEL)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)

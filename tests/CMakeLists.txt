@@ -25,9 +25,12 @@ endforeach()
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 tellin_test(test_impact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
-# The contact kernels vectorise (GCC's report, native builds): a scalar kernel
-# gives the same results 2 times slower, which no other test would notice.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_NATIVE)
+# The contact kernels vectorise (GCC's report): a scalar kernel gives the same
+# results 2 times slower, which no other test would notice. Only for AVX-512
+# targets: for AVX2 and SSE GCC 12 leaves these loops scalar ("control flow in
+# loop", docs/performance/simd_choice), which the explicit SIMD kernels of
+# issue 21 are to end.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_TARGET_AVX512)
   set(_vec_report ${CMAKE_CURRENT_BINARY_DIR}/vectorised_kernels.txt)
   add_library(tellin_vectorised_kernels OBJECT unit/contact/vectorised_kernels.cpp)
   target_link_libraries(tellin_vectorised_kernels PRIVATE tellin::tellin tellin_project_flags)
