@@ -37,14 +37,6 @@ if(NOT TELLIN_ARCH STREQUAL "none")
   endif()
   set(TELLIN_MARCH_FLAG -march=${TELLIN_ARCH})
 endif()
-# Whether that target has AVX-512 (GCC vectorises the contact kernels' loops
-# there, tests/CMakeLists.txt checks it).
-include(CheckCXXSourceCompiles)
-string(MAKE_C_IDENTIFIER "TELLIN_AVX512_${TELLIN_ARCH}" _avx512_var)
-set(CMAKE_REQUIRED_FLAGS "${TELLIN_MARCH_FLAG}")
-check_cxx_source_compiles("#ifndef __AVX512F__\n#error no AVX-512\n#endif\nint main() { return 0; }" ${_avx512_var})
-unset(CMAKE_REQUIRED_FLAGS)
-set(TELLIN_TARGET_AVX512 ${${_avx512_var}})
 
 include(GNUInstallDirs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -57,9 +49,13 @@ find_package(CLI11 REQUIRED)          # scenario front end (tellin::app)
 find_package(tomlplusplus REQUIRED)
 # xxHash (libxxhash-dev), used header-only for checkpoint checksums.
 find_path(TELLIN_XXHASH_INCLUDE_DIR xxhash.h REQUIRED)
+# xsimd (libxsimd-dev), header-only: the SIMD batches of the contact kernels
+# (core/simd.hpp). Found by its header: Debian's xsimdConfig.cmake links a
+# target `xtl` that its package does not bring.
+find_path(TELLIN_XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 
 # Three components, each asking only for what its headers include:
-#   tellin::core  the engine (scene, laws, bodies, walls, analysis maths): Eigen, Boost.Hana, fmt, OpenMP
+#   tellin::core  the engine (scene, laws, bodies, walls, analysis maths): Eigen, Boost.Hana, fmt, OpenMP, xsimd
 #   tellin::io    snapshots, series, checkpoints, digests: core + HDF5 (C API) + xxHash
 #   tellin::app   the scenario front end (options, progress, locks): io + CLI11 + toml++
 # tellin::tellin is core + io, as the README has always documented it.
@@ -76,11 +72,15 @@ foreach(p IN LISTS _tellin_plugins)
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/plugins/${p}/include>)
 endforeach()
 target_link_libraries(tellin_core INTERFACE Eigen3::Eigen Boost::headers fmt::fmt OpenMP::OpenMP_CXX)
-# sqrt must not set errno, or the contact loops (#pragma omp simd) cannot be
-# vectorised. Changes no floating-point result.
+if(NOT TELLIN_XSIMD_INCLUDE_DIR STREQUAL "/usr/include")
+  target_include_directories(tellin_core SYSTEM INTERFACE $<BUILD_INTERFACE:${TELLIN_XSIMD_INCLUDE_DIR}>)
+endif()
+# sqrt must not set errno: std::sqrt is then one instruction in the scalar
+# contact paths too. Changes no floating-point result.
 # No contraction of a*b+c into fused multiply-adds: GCC contracts by default
 # (-ffp-contract=fast), differently in differently inlined copies of the same
-# formula, so step() and run(n) would round differently. Off, results depend
+# formula and differently for each SIMD width, so step() and run(n), or an
+# AVX2 and an AVX-512 build, would round differently. Off, results depend
 # only on the source; measured 4 % faster at 32k besides (shorter latency
 # chains in the pair kernel).
 target_compile_options(tellin_core INTERFACE $<$<COMPILE_LANG_AND_ID:CXX,GNU,Clang>:-fno-math-errno -ffp-contract=off>)

@@ -25,21 +25,19 @@ endforeach()
 target_include_directories(test_analysis PRIVATE ${PROJECT_SOURCE_DIR}/scenarios)
 tellin_test(test_impact physics/test_impact.cpp)
 tellin_test(test_dynamics physics/test_dynamics.cpp physics/test_stability.cpp)
-# The contact kernels vectorise (GCC's report): a scalar kernel gives the same
-# results 2 times slower, which no other test would notice. Only for AVX-512
-# targets: for AVX2 and SSE GCC 12 leaves these loops scalar ("control flow in
-# loop", docs/performance/simd_choice), which the explicit SIMD kernels of
-# issue 21 are to end.
-if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND TELLIN_TARGET_AVX512)
-  set(_vec_report ${CMAKE_CURRENT_BINARY_DIR}/vectorised_kernels.txt)
-  add_library(tellin_vectorised_kernels OBJECT unit/contact/vectorised_kernels.cpp)
-  target_link_libraries(tellin_vectorised_kernels PRIVATE tellin::tellin tellin_project_flags)
-  target_compile_options(tellin_vectorised_kernels PRIVATE -fopt-info-vec-optimized=${_vec_report})
-  # GCC appends to the report: start it afresh at every compile
-  set_target_properties(tellin_vectorised_kernels PROPERTIES CXX_COMPILER_LAUNCHER
-                        "sh;-c;rm -f ${_vec_report} && exec \"$@\";launcher")
-  add_test(NAME kernels_vectorised COMMAND ${CMAKE_COMMAND} -DREPORT=${_vec_report}
-                                           -P ${CMAKE_CURRENT_SOURCE_DIR}/unit/contact/check_vectorised.cmake)
+# The lanes test (bit-identical contact arithmetic for every SIMD width) built
+# for each x86-64 level, whatever TELLIN_ARCH is, so that SSE, AVX2 and AVX-512
+# kernels are compiled on every machine; each runs where the CPU has its
+# instructions and is reported as skipped elsewhere (run_if_cpu.sh).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  foreach(level v2 v3 v4)
+    add_executable(test_lanes_x86-64-${level} unit/contact/test_lanes.cpp doctest_main.cpp)
+    target_link_libraries(test_lanes_x86-64-${level} PRIVATE tellin::core doctest::doctest)
+    target_compile_options(test_lanes_x86-64-${level} PRIVATE -march=x86-64-${level} -O2 -Wall -Wextra)
+    add_test(NAME test_lanes_x86-64-${level}
+             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/unit/contact/run_if_cpu.sh ${level} $<TARGET_FILE:test_lanes_x86-64-${level}>)
+    set_tests_properties(test_lanes_x86-64-${level} PROPERTIES SKIP_RETURN_CODE 77)
+  endforeach()
 endif()
 
 # Every public header compiles on its own (Hana's habit), linked to the one

@@ -21,6 +21,8 @@ function(tellin_failtest name message)
 endfunction()
 
 tellin_failtest(contact_law "tellin::contact_model: the first argument is not a ContactLaw")
+tellin_failtest(legacy_law "tellin::contact_model: the contact law's normal\\(\\) takes real arguments only")
+tellin_failtest(legacy_friction "tellin::contact_model: a friction law's tangential\\(\\) works for real vectors only")
 tellin_failtest(friction_history "tellin::contact_model: a friction law has no history_type")
 tellin_failtest(scene_model "tellin::scene: the first argument must be a tellin::contact_model")
 tellin_failtest(integrator "tellin::scene: the second argument is not an Integrator")

@@ -11,7 +11,7 @@ struct my_friction {
 #endif
     struct parameters {};
     template <class V>
-    V tangential(const tellin::normal_force&, const tellin::basic_contact_frame<V>&,
+    V tangential(const tellin::basic_normal_force<tellin::scalar_of_t<V>>&, const tellin::basic_contact_frame<V>&,
                  const std::type_identity_t<V>&, tellin::real, tellin::empty&) const {
         return V::Zero();
     }

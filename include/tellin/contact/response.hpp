@@ -6,9 +6,9 @@
 // is applied the same way to every interaction class, as LAMMPS's granular
 // models serve pairs and walls alike.
 //
-// V is the vector type: Eigen's vec3 in serial code, the kernels' v3 inside
-// vectorised loops (core/v3.hpp); the function is branch-free and inlined
-// into those loops. The operations and their order are those of the kernels
+// V is the vector type: Eigen's vec3 in serial code, the kernels' basic_v3
+// over real or a SIMD batch (core/v3.hpp, core/simd.hpp); the function is
+// branch-free and inlined into the kernels. The operations and their order are those of the kernels
 // before they shared it, so results are bit-identical (no FMA contraction,
 // see CMakeLists.txt).
 //
@@ -27,13 +27,14 @@ namespace tellin {
 /// v_rel = v_i - v_j - (a_i w_i + a_j w_j) x n, with a_i, a_j the distances
 /// from the centres to the contact point.
 template <class V>
-TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_j, real a_i, const V& w_i, real a_j, const V& w_j, const V& n) {
+TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_j, const scalar_of_t<V>& a_i, const V& w_i,
+                                 const scalar_of_t<V>& a_j, const V& w_j, const V& n) {
     return v_i_minus_v_j - (a_i * w_i + a_j * w_j).cross(n);
 }
 /// The same against a boundary: v_rel = v_i - v_b - a w_i x n, with a the
 /// distance from i's centre to the surface.
 template <class V>
-TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_b, real a, const V& w_i, const V& n) {
+TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_b, const scalar_of_t<V>& a, const V& w_i, const V& n) {
     return v_i_minus_v_b - a * w_i.cross(n);
 }
 
@@ -44,16 +45,12 @@ TELLIN_INLINE V surface_velocity(const V& v_i_minus_v_b, real a, const V& w_i, c
 /// updated in place. Non-touching contacts may be evaluated with xi = 0
 /// and masked by the caller.
 ///
-/// Results come back through references rather than in a returned struct:
-/// inside an `omp simd` loop a struct with vector members returned by value
-/// becomes an array over the lanes that GCC 12 cannot store to, and the
-/// loop stays scalar (2.1 times slower pair pass); out-parameters that are
-/// the caller's loop locals vectorise.
 template <class Law, class Friction, class V, class H>
 TELLIN_INLINE V contact_response(const Law& law, [[maybe_unused]] const Friction& friction,
                                  const basic_contact_frame<V>& c, const V& v_rel, [[maybe_unused]] real dt,
-                                 [[maybe_unused]] H& history, normal_force& fn, [[maybe_unused]] V& ft) {
-    const real vn = v_rel.dot(c.n);
+                                 [[maybe_unused]] H& history, basic_normal_force<scalar_of_t<V>>& fn,
+                                 [[maybe_unused]] V& ft) {
+    const scalar_of_t<V> vn = v_rel.dot(c.n);
     fn = law.normal(c.overlap, -vn, c.r_eff, c.m_eff);
     V force = fn.total * c.n;
     if constexpr (Friction::has_friction) {
@@ -69,7 +66,7 @@ TELLIN_INLINE V contact_response(const Law& law, [[maybe_unused]] const Friction
 /// point lies along -n; for particle j along +n under -F_t, which gives the
 /// same expression with j's arm; for a boundary contact arm = dist.
 template <class V>
-TELLIN_INLINE V contact_torque(real arm, const V& n, const V& ft) {
+TELLIN_INLINE V contact_torque(const scalar_of_t<V>& arm, const V& n, const V& ft) {
     return -arm * n.cross(ft);
 }
 

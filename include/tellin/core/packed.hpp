@@ -13,7 +13,9 @@
 // 8 256-bit loads and a 4x8 transposition in registers (stage_block).
 #include <tellin/core/types.hpp>
 
-#if defined(__AVX512F__)
+#include <tellin/core/simd.hpp>
+
+#if defined(__AVX__)
 #include <immintrin.h>
 #endif
 
@@ -46,6 +48,30 @@ struct staged_block {
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #endif
 
+#if defined(__AVX__) && !defined(__AVX512F__)
+/// A 4 x 4 transposition of doubles in 256-bit registers: c[k][l] = r[l][k]
+/// (two rounds, unpack within the 128-bit halves, then swap halves).
+TELLIN_INLINE void transpose4(const __m256d (&r)[4], __m256d (&c)[4]) {
+    const __m256d t0 = _mm256_unpacklo_pd(r[0], r[1]);  // r0[0] r1[0] r0[2] r1[2]
+    const __m256d t1 = _mm256_unpackhi_pd(r[0], r[1]);  // r0[1] r1[1] r0[3] r1[3]
+    const __m256d t2 = _mm256_unpacklo_pd(r[2], r[3]);
+    const __m256d t3 = _mm256_unpackhi_pd(r[2], r[3]);
+    c[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+    c[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+    c[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+    c[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+#endif
+
+// Targets whose SIMD batch is two doubles (SSE2 to SSE4.2, NEON64): the
+// packing's transpositions through xsimd's zip_lo / zip_hi. AVX and AVX-512
+// have their own (xsimd 8 has no cross-register permutation wider than a zip).
+#if !defined(__AVX__) && !defined(XSIMD_NO_SUPPORTED_ARCHITECTURE) && (defined(__SSE2__) || defined(__aarch64__))
+#define TELLIN_PACKED_TWO_LANES 1
+#else
+#define TELLIN_PACKED_TWO_LANES 0
+#endif
+
 /// out.row[4g + c][t] = packed[idx[t] * Groups + g] component c, for t < Lanes.
 /// Lanes must be a multiple of 8.
 template <std::size_t Groups, std::size_t Lanes>
@@ -75,6 +101,36 @@ TELLIN_INLINE void stage_block(const quad* __restrict packed, const index_t* __r
             _mm512_store_pd(&out.row[4 * g + 1][t0], _mm512_permutex2var_pd(hi0, pick_ac_lo, hi1));
             _mm512_store_pd(&out.row[4 * g + 2][t0], _mm512_permutex2var_pd(lo0, pick_ac_hi, lo1));
             _mm512_store_pd(&out.row[4 * g + 3][t0], _mm512_permutex2var_pd(hi0, pick_ac_hi, hi1));
+        }
+    }
+#elif defined(__AVX__)
+    // per 4 lanes and group: the four quads, one 256-bit register each,
+    // transposed into the four components
+    for (std::size_t t0 = 0; t0 < Lanes; t0 += 4) {
+        const quad* p[4];
+        for (std::size_t l = 0; l < 4; ++l) p[l] = packed + std::size_t(idx[t0 + l]) * Groups;
+        for (std::size_t g = 0; g < Groups; ++g) {
+            const __m256d r[4] = {_mm256_load_pd(&p[0][g].a), _mm256_load_pd(&p[1][g].a), _mm256_load_pd(&p[2][g].a),
+                                  _mm256_load_pd(&p[3][g].a)};
+            __m256d c[4];
+            transpose4(r, c);
+            for (std::size_t k = 0; k < 4; ++k) _mm256_store_pd(&out.row[4 * g + k][t0], c[k]);
+        }
+    }
+#elif TELLIN_PACKED_TWO_LANES
+    // per 2 lanes and group: each quad as two 2-lane registers {a b}, {c d},
+    // interleaved into the four components
+    using B = real_batch;
+    for (std::size_t t0 = 0; t0 < Lanes; t0 += 2) {
+        const quad* p0 = packed + std::size_t(idx[t0]) * Groups;
+        const quad* p1 = packed + std::size_t(idx[t0 + 1]) * Groups;
+        for (std::size_t g = 0; g < Groups; ++g) {
+            const B ab0 = B::load_aligned(&p0[g].a), cd0 = B::load_aligned(&p0[g].c);
+            const B ab1 = B::load_aligned(&p1[g].a), cd1 = B::load_aligned(&p1[g].c);
+            xsimd::zip_lo(ab0, ab1).store_aligned(&out.row[4 * g + 0][t0]);
+            xsimd::zip_hi(ab0, ab1).store_aligned(&out.row[4 * g + 1][t0]);
+            xsimd::zip_lo(cd0, cd1).store_aligned(&out.row[4 * g + 2][t0]);
+            xsimd::zip_hi(cd0, cd1).store_aligned(&out.row[4 * g + 3][t0]);
         }
     }
 #else
@@ -147,6 +203,46 @@ TELLIN_INLINE void unstage_loads(const real (&rows)[Width == 8 ? 9 : 3][Lanes], 
         } else {
             transpose8({fx, fy, fz, zero, zero, zero, zero, zero}, on_i + t0);
             transpose8({nfx, nfy, nfz, zero, zero, zero, zero, zero}, on_j + t0);
+        }
+    }
+#elif defined(__AVX__)
+    // 4 lanes at a time: four component rows (one 256-bit register each) to
+    // four lanes' halves of load rows, one 4 x 4 transposition
+    auto put = [](const __m256d(&r)[4], load_row<Width>* out, std::size_t half) {
+        __m256d c[4];
+        transpose4(r, c);
+        for (std::size_t l = 0; l < 4; ++l) _mm256_store_pd(out[l].v + 4 * half, c[l]);
+    };
+    const __m256d zero = _mm256_setzero_pd();
+    const __m256d sign = _mm256_set1_pd(-0.0);  // -f exactly (a - f = a + (-f) in IEEE arithmetic)
+    for (std::size_t t0 = 0; t0 < Lanes; t0 += 4) {
+        auto ld = [&](std::size_t c) { return _mm256_load_pd(&rows[c][t0]); };
+        const __m256d fx = ld(0), fy = ld(1), fz = ld(2);
+        put({fx, fy, fz, zero}, on_i + t0, 0);
+        put({_mm256_xor_pd(fx, sign), _mm256_xor_pd(fy, sign), _mm256_xor_pd(fz, sign), zero}, on_j + t0, 0);
+        if constexpr (Width == 8) {
+            put({ld(3), ld(4), ld(5), zero}, on_i + t0, 1);
+            put({ld(6), ld(7), ld(8), zero}, on_j + t0, 1);
+        }
+    }
+#elif TELLIN_PACKED_TWO_LANES
+    // 2 lanes at a time: rows {x0 x1}, {y0 y1} interleave into {x0 y0}, {x1 y1}
+    using B = real_batch;
+    const B sign(real(-0.0));  // -f exactly, as a sign flip
+    auto put = [](const B& x, const B& y, const B& z, load_row<Width>* out, std::size_t at) {
+        xsimd::zip_lo(x, y).store_aligned(out[0].v + at);
+        xsimd::zip_lo(z, B(real(0))).store_aligned(out[0].v + at + 2);
+        xsimd::zip_hi(x, y).store_aligned(out[1].v + at);
+        xsimd::zip_hi(z, B(real(0))).store_aligned(out[1].v + at + 2);
+    };
+    for (std::size_t t0 = 0; t0 < Lanes; t0 += 2) {
+        auto ld = [&](std::size_t c) { return B::load_aligned(&rows[c][t0]); };
+        const B fx = ld(0), fy = ld(1), fz = ld(2);
+        put(fx, fy, fz, on_i + t0, 0);
+        put(xsimd::bitwise_xor(fx, sign), xsimd::bitwise_xor(fy, sign), xsimd::bitwise_xor(fz, sign), on_j + t0, 0);
+        if constexpr (Width == 8) {
+            put(ld(3), ld(4), ld(5), on_i + t0, 4);
+            put(ld(6), ld(7), ld(8), on_j + t0, 4);
         }
     }
 #else

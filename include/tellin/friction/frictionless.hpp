@@ -21,8 +21,8 @@ struct frictionless {
     parameters params{};
 
     template <class V>
-    TELLIN_INLINE V tangential(const normal_force&, const basic_contact_frame<V>&, const std::type_identity_t<V>&, real,
-                               empty&) const {
+    TELLIN_INLINE V tangential(const basic_normal_force<scalar_of_t<V>>&, const basic_contact_frame<V>&,
+                               const std::type_identity_t<V>&, real, empty&) const {
         return V::Zero();
     }
 };

@@ -11,6 +11,7 @@
 //
 // Ghost particles (index >= n_local) take part as partners of owned
 // particles; ghost-ghost pairs are never listed.
+#include <tellin/core/simd.hpp>
 #include <tellin/neighbor/cell_list.hpp>
 
 #include <omp.h>
@@ -142,7 +143,8 @@ private:
     // With AVX-512, eight candidates at a time: the accepted ones are
     // compressed into `out` in lane order, and the distances are computed
     // with the same operations in the same order as the scalar loop (no
-    // FMA), so the list is the same.
+    // FMA), so the list is the same. Other targets compute the distances of
+    // a SIMD register of candidates at once (xsimd has no compress-store).
     void scan(const vec3& xi, real r_i, std::size_t n_local, std::size_t i, std::vector<index_t>& out,
               std::size_t& used) const {
         const bool i_ghost = i >= n_local;
@@ -177,6 +179,27 @@ private:
             for (; k + 8 <= ke; k += 8) eight(0xff);
             if (k < ke) eight(__mmask8((1u << unsigned(ke - k)) - 1));
 #else
+#if !defined(XSIMD_NO_SUPPORTED_ARCHITECTURE)
+            // a register of candidates at a time (core/simd.hpp): distances
+            // in SIMD, the same operations in the same order as the scalar
+            // loop below, then each lane written branch-free as there
+            using B = real_batch;
+            constexpr index_t w = index_t(lanes_v<B>);
+            const B px(xi.x()), py(xi.y()), pz(xi.z()), reach(ri);
+            for (; k + w <= ke; k += w) {
+                const B dx = px - B::load_unaligned(bx + k), dy = py - B::load_unaligned(by + k),
+                        dz = pz - B::load_unaligned(bz + k);
+                const B cut = reach + B::load_unaligned(br + k);
+                alignas(64) bool near[lanes_v<B>];
+                (dx * dx + dy * dy + dz * dz < cut * cut).store_aligned(near);
+                for (index_t l = 0; l < w; ++l) {
+                    const index_t j = order[k + l];
+                    const bool in = (std::size_t(j) > i) & !(i_ghost & (std::size_t(j) >= n_local)) & near[l];
+                    dst[count] = j;
+                    count += in;
+                }
+            }
+#endif
             for (; k < ke; ++k) {
                 const index_t j = order[k];
                 const real dx = xi.x() - bx[k], dy = xi.y() - by[k], dz = xi.z() - bz[k];

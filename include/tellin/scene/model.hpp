@@ -20,17 +20,30 @@ class scene;  // scene/scene.hpp (with its defaults)
 /// (tests/failtest shows each message).
 template <class Law, class PP = friction::frictionless, class PW = PP, class PB = PP>
 struct contact_model {
-    static_assert(ContactLaw<Law>,
+    static_assert(!has_scalar_normal_v<Law> || has_batch_normal_v<Law>,
+                  "tellin::contact_model: the contact law's normal() takes real arguments only. Since plugin API 2 "
+                  "it is a template over the scalar type, template <lane_scalar S> basic_normal_force<S> "
+                  "normal(S xi, std::type_identity_t<S> xi_dot, ...), so that the kernels can run it on SIMD "
+                  "batches: use simd::select, simd::sqrt and simd::max for ?:, std::sqrt and std::max "
+                  "(plugins/hertz_viscoelastic shows the form; contact/concepts.hpp)");
+    static_assert(ContactLaw<Law> || (has_scalar_normal_v<Law> && !has_batch_normal_v<Law>),
                   "tellin::contact_model: the first argument is not a ContactLaw (it needs ::name, ::parameters, "
-                  "normal(xi, xi_dot, r_eff, m_eff) -> normal_force, elastic_energy and collision_time; "
+                  "normal(xi, xi_dot, r_eff, m_eff) -> basic_normal_force<S>, elastic_energy and collision_time; "
                   "contact/concepts.hpp)");
     static_assert(has_history_type_v<PP> && has_history_type_v<PW> && has_history_type_v<PB>,
                   "tellin::contact_model: a friction law has no history_type (name tellin::empty when it keeps "
                   "no tangential history)");
-    static_assert(FrictionLaw<PP> && FrictionLaw<PW> && FrictionLaw<PB>,
-                  "tellin::contact_model: a friction argument is not a FrictionLaw (it needs ::name, "
-                  "::parameters, ::has_friction, ::history_type and tangential() for vec3 and v3; "
-                  "contact/concepts.hpp)");
+    static_assert(scalar_only_friction_v<PP> + scalar_only_friction_v<PW> + scalar_only_friction_v<PB> == 0,
+                  "tellin::contact_model: a friction law's tangential() works for real vectors only. Since plugin "
+                  "API 2 it is a template over the vector type V (vec3, basic_v3<real>, basic_v3<real_batch>) "
+                  "with scalar_of_t<V> as its scalar, branch-free through simd::select, simd::sqrt, simd::max "
+                  "(plugins/mindlin_coulomb shows the form; contact/concepts.hpp)");
+    static_assert(
+        (FrictionLaw<PP> && FrictionLaw<PW> && FrictionLaw<PB>) ||
+            scalar_only_friction_v<PP> + scalar_only_friction_v<PW> + scalar_only_friction_v<PB> != 0,
+        "tellin::contact_model: a friction argument is not a FrictionLaw (it needs ::name, "
+        "::parameters, ::has_friction, ::history_type and tangential() for vec3, v3 and basic_v3<real_batch>; "
+        "contact/concepts.hpp)");
     using law = Law;
     using particle_particle = PP;
     using particle_wall = PW;

@@ -11,7 +11,7 @@ TEST_CASE_TEMPLATE("every contact law: zero at zero overlap, repulsive while app
                    plugins::hertz_viscoelastic, plugins::linear_spring_dashpot) {
     const Law law{};
     const real r = 0.25e-3, m = test::sphere_mass(0.5e-3) / 2;
-    CHECK(law.normal(0, 0, r, m).total == 0);
+    CHECK(law.normal(real(0), 0, r, m).total == 0);
     for (real xi : {1e-7, 1e-6, 1e-5})
         for (real rate : {0.0, 1e-3, 0.1}) {
             const auto f = law.normal(xi, rate, r, m);

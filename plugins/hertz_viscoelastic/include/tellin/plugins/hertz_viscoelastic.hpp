@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 namespace tellin::plugins {
 
@@ -54,16 +55,20 @@ struct hertz_viscoelastic {
         return real(2.0 / 3.0) * reduced_modulus() * std::sqrt(r_eff);
     }
 
-    [[nodiscard]] TELLIN_INLINE normal_force normal(real xi, real xi_dot, real r_eff, real /*m_eff*/) const {
+    /// The normal force of one contact (S = real) or of a batch (core/simd.hpp).
+    template <lane_scalar S>
+    [[nodiscard]] TELLIN_INLINE basic_normal_force<S> normal(S xi, std::type_identity_t<S> xi_dot,
+                                                             std::type_identity_t<S> r_eff,
+                                                             std::type_identity_t<S> /*m_eff*/) const {
         // every term carries E* sqrt(R xi): one square root (the kernel's
         // square roots and divisions are its slowest instructions)
-        const real s = reduced_modulus() * std::sqrt(r_eff * xi);
-        normal_force out;
+        const S s = reduced_modulus() * simd::sqrt(r_eff * xi);
+        basic_normal_force<S> out;
         out.elastic = real(2.0 / 3.0) * s * xi;  // eq. (2.1)
         out.damping = s * params.dissipation;    // gamma_n of eq. (2.2)
         out.dissipative = out.damping * xi_dot;
-        const real sum = out.elastic + out.dissipative;
-        out.total = params.clamp_attractive ? std::max(sum, real(0)) : sum;
+        const S sum = out.elastic + out.dissipative;
+        out.total = params.clamp_attractive ? simd::max(sum, S(0)) : sum;
         out.tangential_stiffness = real(4.0 / 3.0) * s;  // eq. (2.4)
         return out;
     }

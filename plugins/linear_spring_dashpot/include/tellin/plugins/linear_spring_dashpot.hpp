@@ -13,6 +13,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <type_traits>
 
 namespace tellin::plugins {
 
@@ -37,20 +38,26 @@ struct linear_spring_dashpot {
 
     void validate() const { check_parameters(params, name); }
 
-    [[nodiscard]] real damping(real m_eff) const {
-        const real l = std::log(params.restitution);
+    /// gamma_n for effective mass m_eff, of one contact or a batch.
+    template <lane_scalar S>
+    [[nodiscard]] TELLIN_INLINE S damping(S m_eff) const {
+        const real l = std::log(params.restitution);  // a constant: no logarithm per lane
         const real pi = std::numbers::pi;
-        return 2 * std::sqrt(m_eff * params.stiffness) * (-l) / std::sqrt(pi * pi + l * l);
+        return real(2) * simd::sqrt(m_eff * params.stiffness) * (-l) / std::sqrt(pi * pi + l * l);
     }
 
-    [[nodiscard]] TELLIN_INLINE normal_force normal(real xi, real xi_dot, real /*r_eff*/, real m_eff) const {
-        normal_force out;
+    /// The normal force of one contact (S = real) or of a batch (core/simd.hpp).
+    template <lane_scalar S>
+    [[nodiscard]] TELLIN_INLINE basic_normal_force<S> normal(S xi, std::type_identity_t<S> xi_dot,
+                                                             std::type_identity_t<S> /*r_eff*/,
+                                                             std::type_identity_t<S> m_eff) const {
+        basic_normal_force<S> out;
         out.elastic = params.stiffness * xi;
         out.damping = damping(m_eff);
         out.dissipative = out.damping * xi_dot;
-        const real sum = out.elastic + out.dissipative;
-        out.total = params.clamp_attractive ? std::max(sum, real(0)) : sum;
-        out.tangential_stiffness = params.kt_over_kn * params.stiffness;
+        const S sum = out.elastic + out.dissipative;
+        out.total = params.clamp_attractive ? simd::max(sum, S(0)) : sum;
+        out.tangential_stiffness = S(params.kt_over_kn * params.stiffness);
         return out;
     }
     [[nodiscard]] real elastic_energy(real xi, real, real) const { return real(0.5) * params.stiffness * xi * xi; }

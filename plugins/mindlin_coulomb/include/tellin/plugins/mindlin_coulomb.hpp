@@ -42,31 +42,34 @@ struct mindlin_coulomb {
     explicit mindlin_coulomb(const parameters& p) : params(p) { validate(); }
     void validate() const { check_parameters(params, name); }
 
-    // A template over the vector type (Eigen's vec3 or the kernels' v3) and
-    // branch-free (selects only): the scene evaluates it inside a vectorised
-    // loop over contacts.
+    // A template over the vector type V (Eigen's vec3, or the kernels'
+    // basic_v3 over real or a SIMD batch) and branch-free (selects only): the
+    // kernels evaluate it on a register of contacts at a time.
     template <class V>
-    TELLIN_INLINE V tangential(const normal_force& fn, const basic_contact_frame<V>& c,
+    TELLIN_INLINE V tangential(const basic_normal_force<scalar_of_t<V>>& fn, const basic_contact_frame<V>& c,
                                const std::type_identity_t<V>& v_t, real dt, std::type_identity_t<V>& delta) const {
+        using S = scalar_of_t<V>;
         // rotate the spring into the current tangent plane, keeping its length
-        const real len2 = delta.squaredNorm();
+        const S len2 = delta.squaredNorm();
         const V p = delta - delta.dot(c.n) * c.n;
-        const real proj2 = p.squaredNorm();
-        const real keep = proj2 > 0 ? std::sqrt(len2 / (proj2 > 0 ? proj2 : real(1))) : real(0);
+        const S proj2 = p.squaredNorm();
+        const auto has_plane_part = proj2 > S(0);
+        const S keep = simd::select(has_plane_part, simd::sqrt(len2 / simd::select(has_plane_part, proj2, S(1))), S(0));
         delta = p * keep + v_t * dt;
-        const real kt = fn.tangential_stiffness;
-        const real gt = fn.damping;
+        const S kt = fn.tangential_stiffness;
+        const S gt = fn.damping;
         const V trial = -kt * delta - gt * v_t;
         // no friction without compression: a law that lets the total normal
         // force go tensile (linear_spring_dashpot unclamped, separating) would
         // otherwise give a negative cap, and the scale below would turn F_t around
-        const real cap = params.friction_coefficient * std::max(fn.total, real(0));
-        const real ft2 = trial.squaredNorm();
-        const bool slip = ft2 > cap * cap;  // implies ft2 > 0
-        const real scale = slip ? cap / std::sqrt(slip ? ft2 : real(1)) : real(1);
+        const S cap = params.friction_coefficient * simd::max(fn.total, S(0));
+        const S ft2 = trial.squaredNorm();
+        const auto slip = ft2 > cap * cap;  // implies ft2 > 0
+        const S scale = simd::select(slip, cap / simd::sqrt(simd::select(slip, ft2, S(1))), S(1));
         const V ft = trial * scale;
         // truncate the spring so that spring + damping equals the capped force
-        const real inv_kt = kt > 0 ? 1 / (kt > 0 ? kt : real(1)) : real(0);
+        const auto stiff = kt > S(0);
+        const S inv_kt = simd::select(stiff, S(1) / simd::select(stiff, kt, S(1)), S(0));
         const V truncated = -(ft + gt * v_t) * inv_kt;
         delta = select(slip, truncated, delta);
         return ft;
