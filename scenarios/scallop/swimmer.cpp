@@ -105,9 +105,12 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     // Every output records the configuration that made it: /parameters of
     // series.h5, of each snapshot and of run.h5 (io/parameters_io.hpp).
     const tellin::io::parameters_part described{c};  // the same in the checkpoint
-    auto describe_case = [&](tellin::io::hdf5_file& f) {
+    auto describe_parameters = [&](tellin::io::hdf5_file& f) {
         tellin::io::write_parameters(f, c, "{}");
         f.write_attribute(tellin::io::parameters_group, "variant", c.variant);
+    };
+    auto describe_case = [&](tellin::io::hdf5_file& f) {  // snapshots: also the run's identity
+        describe_parameters(f);
         f.write_attribute("/", "run_identity", id.digest);
     };
     {
@@ -313,7 +316,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
         tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
         series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
-            describe_case(f);
+            describe_parameters(f);  // (series.write records the identity itself)
             tellin::io::write_scene_parameters(f, s);
         });
         write_run_record(paths, id, status, cycles_done(), cycles);

@@ -236,9 +236,12 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
     detail::atomic_output out(path);
     {
         checkpoint_writer w(out.temp_path(), scene_tag);
-        write_scene_parameters(w.file(), s);  // what made the state (not read back: the scene is configured)
         s.serialize(w);
         (parts.serialize(w), ...);
+        // what made the state (not read back: the scene is configured); after
+        // the parts, so that where a part records a configuration's value of
+        // the same key (io::parameters_part) the scene's own value is the one kept
+        write_scene_parameters(w.file(), s);
         w.finish();
     }
     out.commit(/*durable=*/true);
