@@ -124,10 +124,6 @@ namespace simd {
 TELLIN_INLINE real select(bool c, real a, real b) { return c ? a : b; }
 TELLIN_INLINE real sqrt(real a) { return std::sqrt(a); }
 TELLIN_INLINE real max(real a, real b) { return std::max(a, b); }
-TELLIN_INLINE real load(const real* p) { return *p; }
-TELLIN_INLINE void store(real* p, real v) { *p = v; }
-/// Whether any lane is set.
-TELLIN_INLINE bool any(bool c) { return c; }
 
 #if !defined(XSIMD_NO_SUPPORTED_ARCHITECTURE)
 template <class A>
@@ -144,10 +140,6 @@ TELLIN_INLINE xsimd::batch<real, A> sqrt(const xsimd::batch<real, A>& a) {
 template <class A>
 TELLIN_INLINE xsimd::batch<real, A> max(const xsimd::batch<real, A>& a, const xsimd::batch<real, A>& b) {
     return xsimd::select(a < b, b, a);
-}
-template <class A>
-TELLIN_INLINE bool any(const xsimd::batch_bool<real, A>& c) {
-    return xsimd::any(c);
 }
 #endif
 
