@@ -52,6 +52,7 @@ struct config {
     std::string table;  // append a row to this CSV
     std::string write_data;  // write the settled bed here (LAMMPS data format)
     bool state_digest = false;  // print the digest of the state after the timed steps
+    std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
     [[nodiscard]] double mu() const { return friction.friction_coefficient; }
 };
 
@@ -150,6 +151,7 @@ int run(const config& c) {
     s.friction_pw = c.mu() > 0 ? plugins::mindlin_coulomb(c.friction) : plugins::mindlin_coulomb{};
     s.config.dt = 1e-5;
     s.config.skin = 1e-4;  // as the LAMMPS input (neighbor 1.0e-4 bin)
+    s.config.pair_sum_order = parse_sum_order(c.sum_order);
     double box = 0;
     if (!c.lammps_data.empty()) {
         const auto bed = read_lammps_data(c.lammps_data);
@@ -190,8 +192,8 @@ int run(const config& c) {
     const double rate = double(n) * double(c.steps) / wall;
     const auto& t = s.timers;
     const double tot = t.total();
-    fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, {} steps in {:.3f} s\n", n, c.mu(),
-               omp_get_max_threads(), box * 1e3, c.steps, wall);
+    fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, sum order {}, {} steps in {:.3f} s\n", n,
+               c.mu(), omp_get_max_threads(), box * 1e3, c.sum_order, c.steps, wall);
     fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
                100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
                100 * t.pairs / wall, 100 * t.boundaries / wall, 100 * (wall - tot) / wall);
@@ -232,6 +234,7 @@ int main(int argc, char** argv) {
     opt.add("table", c.table, "append a CSV row to this file");
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
+    opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);

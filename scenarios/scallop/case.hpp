@@ -46,6 +46,7 @@ struct run_config {
     double density = 1050;
     std::int64_t seed = 1;
     double dt = 0;  // 0 = preset
+    std::string sum_order = "tiles";  // the pair loads' order (tellin::sum_order)
     double ke_threshold = 1e-5;
     double output_interval = 0.002;
     double checkpoint_interval = 120;
@@ -85,6 +86,10 @@ struct run_config {
         parameter_info{"density", "particle density rho", "kg/m^3", {1, 1e5}, "particles.density"},
         parameter_info{"seed", "random seed of the bed", "1", {0, 1e15}, "particles.seed"},
         parameter_info{"dt", "time step, 0 = preset", "s", {0, 1}, "run.dt"},
+        parameter_info{"sum_order",
+                       "order of each particle's pair loads: tiles (fastest) or ids (the same bits for any order of "
+                       "the particles, as a run split across processes has)",
+                       "", {}, "run.sum_order"},
         parameter_info{"ke_threshold", "equilibrium criterion: mean KE / (m g d)", "1", {1e-12, 1}, "run.ke_threshold"},
         parameter_info{"output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval", run_result},
         parameter_info{"checkpoint_interval", "wall seconds between checkpoints (0 = after every output row: for fault tests)",
@@ -106,7 +111,7 @@ struct run_config {
 
 BOOST_HANA_ADAPT_STRUCT(scallop::run_config, preset_name, out, beds, mass, period, cycles, tail, theta_c_deg,
                         theta_o_deg, gap, wing_length, rod_diameter, contact, friction, wall_friction, density, seed,
-                        dt, ke_threshold, output_interval, checkpoint_interval, fresh, snapshot_angles,
+                        dt, sum_order, ke_threshold, output_interval, checkpoint_interval, fresh, snapshot_angles,
                         snapshot_cycles, probe_angles, ps_l);
 static_assert(tellin::is_described<scallop::run_config>);
 
@@ -117,7 +122,7 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     tellin::app::add_parameters(opt, c, "{}");  // every other key, with its role, from run_config::info
     // Keys declared after the first runs keep those runs' identities at their
     // defaults (the behaviour those runs had).
-    opt.added_later({"contact.clamp_attractive", "swimmer.wing_length"});
+    opt.added_later({"contact.clamp_attractive", "swimmer.wing_length", "run.sum_order"});
 }
 
 /// The effective configuration: the preset's defaults filled in, so that the
@@ -153,6 +158,7 @@ inline std::shared_ptr<stroke> make_stroke(const run_config& c, const preset& p)
 
 /// Geometric consistency of a case: clear errors naming the values.
 inline void validate_case(const run_config& c, const preset& p, const geometry& g, const stroke& st) {
+    (void)tellin::parse_sum_order(c.sum_order);  // a misspelling stops the case before its bed
     if (!(st.theta_o > st.theta_c))
         tellin::fail("stroke.theta_o = {} deg must exceed stroke.theta_c = {} deg", c.theta_o_deg, c.theta_c_deg);
     const double reach = std::max(g.gap / 2 + g.wing_length * std::sin(st.theta_o), g.wing_length);
@@ -171,6 +177,7 @@ void configure(Scene& s, const run_config& c, const preset& p, const geometry& g
     s.friction_pw = frictional(c.wall_friction);
     s.config.dt = c.dt > 0 ? c.dt : p.dt;
     s.config.skin = 0.15 * p.diameter;
+    s.config.pair_sum_order = tellin::parse_sum_order(c.sum_order);
     const double half_w = g.width / 2;
     const aabb container{vec3(-half_w, -half_w, 0), vec3(half_w, half_w, 2.6 * g.height)};
     s.config.domain = {container.lo - vec3::Constant(p.diameter), container.hi + vec3::Constant(p.diameter)};

@@ -54,8 +54,19 @@ public:
         ar.array("list/first", first);
         ar.array("list/second", second);
         ar.array("list/reference_positions", xref);
-        if constexpr (!is_empty_state_v<typename Scene::pair_history_type>)
-            ar.array("list/history", s.pair_history_.values);
+        // the histories in the list's orientation (first, second), also
+        // where the scene keeps them by id (sum_order::ids): a checkpoint
+        // restarts in either order
+        if constexpr (!is_empty_state_v<typename Scene::pair_history_type>) {
+            if (ar.loading()) {
+                ar.array("list/history", s.pair_history_.values);
+            } else {
+                auto values = s.pair_history_.values;
+                for (std::size_t k = 0; k < values.size(); ++k)
+                    if (s.flipped_by_id(k)) values[k] = -values[k];
+                ar.array("list/history", values);
+            }
+        }
         std::uint64_t nw = s.walls.size();
         ar.value("wall_count", nw);
         if (ar.loading() && nw != s.walls.size())
@@ -106,9 +117,13 @@ public:
             s.list_.skin = s.config.skin;
             s.list_.parallel = s.config.parallel;
             s.list_.restore(std::move(first), std::move(second), std::move(xref));
-            if constexpr (!is_empty_state_v<typename Scene::pair_history_type>)
+            s.orient_pairs();
+            if constexpr (!is_empty_state_v<typename Scene::pair_history_type>) {
                 if (s.pair_history_.values.size() != s.list_.size())
                     throw io_error("checkpoint pair history size mismatch");
+                for (std::size_t k = 0; k < s.list_.size(); ++k)
+                    if (s.flipped_by_id(k)) s.pair_history_.values[k] = -s.pair_history_.values[k];
+            }
             s.resize_pair_loads();  // pair forces are not kept: the next step records them if asked
             s.place_boundaries();
             s.ready_ = true;

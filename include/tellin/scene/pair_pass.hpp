@@ -19,18 +19,16 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass(real dt)
     packed_.evaluation_started();
     const bool record = config.record_pair_forces;
     if (record) pair_force_.resize(m);
+    // the tiled pass, or the pass in id order (scene/id_order_pass.hpp)
+    auto pass = [&]<bool Track, bool Record>() {
+        return by_id_ ? pair_pass_by_id<Track, Record>(dt) : pair_pass_blocks<Track, Record>(dt);
+    };
     double in_walls = 0;
     if (config.track_energy) {
         pair_energy_.assign(m, {0, 0, 0});
-        if (record)
-            in_walls = pair_pass_blocks<true, true>(dt);
-        else
-            in_walls = pair_pass_blocks<true, false>(dt);
+        in_walls = record ? pass.template operator()<true, true>() : pass.template operator()<true, false>();
     } else {
-        if (record)
-            in_walls = pair_pass_blocks<false, true>(dt);
-        else
-            in_walls = pair_pass_blocks<false, false>(dt);
+        in_walls = record ? pass.template operator()<false, true>() : pass.template operator()<false, false>();
     }
     pair_forces_recorded_ = record;
     return in_walls;

@@ -13,6 +13,7 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <cstddef>
 #include <string>
 #include <utility>
@@ -39,15 +40,10 @@ protected:
     const auto& save_histories() {
         auto& sc = self();
         auto& s = sc.saved_;
-        const auto& id = sc.particles.id;
-        const auto& fi = sc.list_.first();
-        const auto& se = sc.list_.second();
         const std::size_t bound = id_bound();
-        sc.pair_history_.save_into(
-            [&](std::size_t k) {
-                return std::pair{id[fi[k]], id[se[k]]};
-            },
-            s.pairs, sc.history_sort_, bound, sc.config.parallel);
+        // the ids of each entry in the orientation its history is kept in
+        sc.pair_history_.save_into([&](std::size_t k) { return sc.pair_ids(k); }, s.pairs, sc.history_sort_, bound,
+                                   sc.config.parallel);
         if constexpr (Scene::has_walls) {
             s.walls.resize(sc.wall_contacts_.size());
             for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
@@ -133,15 +129,9 @@ protected:
             P.permute(sc.morton_.perm);
         }
         sc.list_.build(P.x, P.radius, P.local_count(), sc.config.domain, r_max);
-        const auto& id = P.id;
-        const auto& fi = sc.list_.first();
-        const auto& se = sc.list_.second();
+        sc.orient_pairs();  // the orientation of the new list's entries (config.pair_sum_order)
         sc.pair_history_.restore(
-            saved.pairs, sc.list_.size(),
-            [&](std::size_t k) {
-                return std::pair{id[fi[k]], id[se[k]]};
-            },
-            sc.config.parallel);
+            saved.pairs, sc.list_.size(), [&](std::size_t k) { return sc.pair_ids(k); }, sc.config.parallel);
         sc.resize_pair_loads();
 
         const real skin = sc.config.skin;
@@ -182,6 +172,11 @@ protected:
                 if (d.squaredNorm() > rr * rr) return false;
                 return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
             });
+            // by id with sum_order::ids: the parts' face sums then add
+            // their contacts in an order the store's does not set
+            if (sc.by_id_)
+                std::sort(bc.particle.begin(), bc.particle.end(),
+                          [&](index_t a, index_t b) { return P.id[std::size_t(a)] < P.id[std::size_t(b)]; });
             bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : sc.no_saved_parts_, bc.size(),
                                boundary_keys(bc), sc.config.parallel);
             bc.resize_loads(bc.size(), true);

@@ -91,6 +91,16 @@
 
 namespace tellin {
 
+/// The order of a particle's pair loads (scene::settings::pair_sum_order).
+enum class sum_order { tiles, ids };
+/// "tiles" or "ids" (a command line's or a configuration file's spelling).
+inline sum_order parse_sum_order(const std::string& text) {
+    if (text == "tiles") return sum_order::tiles;
+    if (text == "ids") return sum_order::ids;
+    fail("sum order '{}' is neither 'tiles' (the fastest) nor 'ids' (independent of the particles' order)", text);
+}
+inline const char* to_string(sum_order o) { return o == sum_order::ids ? "ids" : "tiles"; }
+
 /// Wall-clock time spent per phase of the step (seconds, accumulated).
 struct step_timers {
     double integrate = 0, neighbor = 0, pairs = 0, boundaries = 0;  // boundaries: walls and bodies
@@ -161,6 +171,16 @@ public:
         // keep each pair's force of the step, for for_each_pair_contact and
         // snapshots (~5 % slower: 24 bytes per list entry written each step)
         bool record_pair_forces = false;
+        // The order in which a particle's pair loads are added (scene/id_order_pass.hpp):
+        //   tiles: the pair pass's own (list order within tiles, then the crossing
+        //          entries): the fastest, but it follows the store's order, so a
+        //          permuted store or another rebuild history gives other bits;
+        //   ids:   every pair computed with its smaller id first and each particle's
+        //          loads added in its partners' id order: the bits depend on the
+        //          particles alone, not on their order, the list or the skin, which a
+        //          run split across processes needs (one process per domain).
+        using sum_order = tellin::sum_order;
+        sum_order pair_sum_order = sum_order::tiles;
         parallel_policy parallel{};  // which loops are threaded (core/types.hpp); results do not depend on it
     };
 
@@ -570,7 +590,7 @@ private:
     // cross into them are done: per-tile flags left the closing to one
     // thread, which was slower.
     [[nodiscard]] bool can_integrate_in_pair_pass() const {
-        return rows_hold_state && packed_.holds_state() && body_count == 0;
+        return rows_hold_state && packed_.holds_state() && body_count == 0 && !by_id_;
     }
     [[nodiscard]] int pair_threads() const { return config.parallel.worth(list_.size()) ? omp_get_max_threads() : 1; }
 
@@ -714,6 +734,26 @@ private:
     history_sort_workspace history_sort_;    // the same for its sorts by id
     neighbor::morton_workspace morton_;      // the same for the spatial sort
     crossing_loads<pair_torques> crossing_;  // the crossing entries and their loads
+    // sum_order::ids (scene/id_order_pass.hpp): whether the list's pairs and
+    // histories are oriented by id, each entry's ends in that orientation,
+    // each owned particle's load slots in its partners' id order, and the
+    // entries' loads (the first particles' rows, then the second particles')
+    bool by_id_ = false;
+    std::vector<index_t> id_first_, id_second_;
+    std::vector<index_t> id_sum_row_, id_sum_slot_;
+    std::vector<particle_load> entry_loads_;
+    // pair_sum_order's members (scene/id_order_pass.hpp)
+    void orient_pairs();
+    template <bool Track, bool Record>
+    double pair_pass_by_id(real dt);
+    [[nodiscard]] std::pair<particle_id, particle_id> pair_ids(std::size_t k) const {
+        const auto& id = particles.id;
+        if (by_id_) return {id[std::size_t(id_first_[k])], id[std::size_t(id_second_[k])]};
+        return {id[std::size_t(list_.first()[k])], id[std::size_t(list_.second()[k])]};
+    }
+    // Entry k's history in the list's orientation (first, second), whichever
+    // it is kept in: the checkpoint's form.
+    [[nodiscard]] bool flipped_by_id(std::size_t k) const { return by_id_ && id_first_[k] != list_.first()[k]; }
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
     inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
@@ -723,5 +763,6 @@ private:
 
 // The step's parts that are defined out of the class, each in its own header.
 #include <tellin/scene/boundary_pass.hpp>
+#include <tellin/scene/id_order_pass.hpp>
 #include <tellin/scene/integration.hpp>
 #include <tellin/scene/pair_pass.hpp>
