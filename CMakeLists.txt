@@ -103,6 +103,23 @@ add_library(tellin::app ALIAS tellin_app)
 set_target_properties(tellin_app PROPERTIES EXPORT_NAME app)
 target_link_libraries(tellin_app INTERFACE tellin_io CLI11::CLI11 tomlplusplus::tomlplusplus)
 
+# tellin::mpi: one scene split across processes (include/tellin/mpi/, Open MPI:
+# Debian's libopenmpi-dev). Optional; on when MPI is found. The rest of tellin
+# never includes it, so a build without it is the same build.
+find_package(MPI COMPONENTS CXX QUIET)
+option(TELLIN_MPI "Build tellin::mpi and the MPI runs of the scenarios (needs MPI)" ${MPI_CXX_FOUND})
+if(TELLIN_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "TELLIN_MPI is ON but no MPI was found (Debian: apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  add_library(tellin_mpi INTERFACE)
+  add_library(tellin::mpi ALIAS tellin_mpi)
+  set_target_properties(tellin_mpi PROPERTIES EXPORT_NAME mpi)
+  target_link_libraries(tellin_mpi INTERFACE tellin_core MPI::MPI_CXX)
+  target_compile_definitions(tellin_mpi INTERFACE TELLIN_HAVE_MPI=1)
+  message(STATUS "tellin: MPI (${MPI_CXX_LIBRARY_VERSION_STRING}) for tellin::mpi")
+endif()
+
 # Project-local flags for our own executables (never forced on users).
 # They also see tellin/build_commit.h, regenerated at every build, so that a
 # run directory records the commit that computed it (core/build_info.hpp).

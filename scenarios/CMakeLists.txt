@@ -4,3 +4,6 @@ target_include_directories(tellin-swimmer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_subdirectory(probe)
 add_executable(tellin-bench bench/bench.cpp)
 target_link_libraries(tellin-bench PRIVATE tellin::app tellin_project_flags)
+if(TELLIN_MPI)
+  target_link_libraries(tellin-bench PRIVATE tellin::mpi)  # mpirun -np K tellin-bench: the bed split in slabs
+endif()

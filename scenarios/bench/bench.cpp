@@ -14,6 +14,12 @@
 //
 // Prints particle-steps/s, the split of the step time, bytes per particle,
 // and one machine-readable line: particle_steps_per_s=<number>.
+//
+// Built with MPI (TELLIN_MPI), `mpirun -np K tellin-bench ...` splits the bed
+// into K slabs (tellin/mpi/slab_domain.hpp), in id order; rank 0 prints, with
+// the traffic of the split. particle_digest= (--state-digest) hashes every
+// particle's id, position, velocity and spin in id order, gathered from all
+// ranks: the same on any rank count in id order.
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
 #include <tellin/app/parameters.hpp>
@@ -24,9 +30,15 @@
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
 #include <tellin/scene/scene.hpp>
+#if defined(TELLIN_HAVE_MPI)
+#include <tellin/mpi/slab_domain.hpp>
+#endif
 
 #include <omp.h>
 
+#include <algorithm>
+#include <functional>
+#include <memory>
 #include <cerrno>
 #include <chrono>
 #include <cstring>
@@ -53,6 +65,7 @@ struct config {
     std::string write_data;  // write the settled bed here (LAMMPS data format)
     bool state_digest = false;  // print the digest of the state after the timed steps
     std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
+    int split_axis = -1;              // under mpirun: the slabs' axis, -1 = the bed's longest extent
     [[nodiscard]] double mu() const { return friction.friction_coefficient; }
 };
 
@@ -140,11 +153,46 @@ std::ofstream open_table(const std::string& path, bool& fresh) {
     return tab;
 }
 
+/// The particles' ids and states in id order, from every rank, hashed.
+template <class Scene>
+std::string particle_digest(const Scene& s, const std::function<std::vector<char>(const std::vector<char>&)>& gather) {
+    struct record {
+        particle_id id;
+        real x[3], v[3], w[3];
+    };
+    std::vector<record> mine(s.particles.local_count());
+    for (std::size_t i = 0; i < mine.size(); ++i) {
+        mine[i].id = s.particles.id[i];
+        for (int k = 0; k < 3; ++k) {
+            mine[i].x[k] = s.particles.x[i][k];
+            mine[i].v[k] = s.particles.v[i][k];
+            mine[i].w[k] = s.particles.rot.w[i][k];
+        }
+    }
+    std::vector<char> bytes(mine.size() * sizeof(record));
+    std::memcpy(bytes.data(), mine.data(), bytes.size());
+    if (gather) bytes = gather(bytes);
+    std::vector<record> all(bytes.size() / sizeof(record));
+    std::memcpy(all.data(), bytes.data(), all.size() * sizeof(record));
+    std::sort(all.begin(), all.end(), [](const record& a, const record& b) { return a.id < b.id; });
+    io::digest d;
+    d.bytes(all.data(), all.size() * sizeof(record));
+    return d.hex();
+}
+
 template <class Scene>
 int run(const config& c) {
     bool fresh_table = false;
     std::ofstream tab;
-    if (!c.table.empty()) tab = open_table(c.table, fresh_table);
+    int rank = 0, ranks = 1;
+#if defined(TELLIN_HAVE_MPI)
+    rank = mpi::session::rank();
+    ranks = mpi::session::size();
+    std::unique_ptr<mpi::slab_domain<Scene>> domain;
+#endif
+    const bool main_rank = rank == 0;
+    if (!c.table.empty() && main_rank) tab = open_table(c.table, fresh_table);
+    if (ranks > 1 && !c.write_data.empty()) fail("--write-data needs one process: the bed is split across {}", ranks);
     Scene s;
     if constexpr (Scene::pp_friction::has_friction) s.friction_pp = plugins::mindlin_coulomb(c.friction);
     // the walls keep the default friction in the frictionless bed
@@ -173,10 +221,18 @@ int run(const config& c) {
     const double top = 2 * box + 0.05;
     s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(box + 1e-3, box + 1e-3, top)};
     s.walls.place({vec3::Zero(), vec3(box, box, top)});
+    const std::size_t n = s.particles.size();  // every rank holds the whole bed until it is split
+    std::function<std::vector<char>(const std::vector<char>&)> gather;
+#if defined(TELLIN_HAVE_MPI)
+    if (ranks > 1) {
+        domain = std::make_unique<mpi::slab_domain<Scene>>(MPI_COMM_WORLD, c.split_axis);
+        domain->distribute(s);
+        gather = [&](const std::vector<char>& b) { return domain->allgather(b); };
+    }
+#endif
     s.initialize();
-    const std::size_t n = s.particles.size();
     if (c.lammps_data.empty()) {
-        app::progress bar("settle", std::uint64_t(c.settle));
+        app::progress bar("settle", std::uint64_t(c.settle), main_rank ? 5.0 : 1e30);
         for (std::int64_t k = 0; k < c.settle; k += 500) {
             s.run(500);
             bar.update(std::uint64_t(k + 500), s.time, n);
@@ -188,7 +244,12 @@ int run(const config& c) {
     const auto builds0 = s.neighbor_list().builds();
     const auto t0 = std::chrono::steady_clock::now();
     s.run(std::uint64_t(c.steps));
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+#if defined(TELLIN_HAVE_MPI)
+    if (domain) wall = domain->max(wall);  // the slowest rank's
+#endif
+    const std::string digest = c.state_digest ? particle_digest(s, gather) : std::string();
+    if (!main_rank) return 0;
     const double rate = double(n) * double(c.steps) / wall;
     const auto& t = s.timers;
     const double tot = t.total();
@@ -204,7 +265,23 @@ int run(const config& c) {
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
     // the whole dynamic state (io::state_digest): a change of the engine that
     // should not change any result must leave it as it was, on any thread count
-    if (c.state_digest) fmt::print("state_digest={}\n", io::state_digest(s));
+    if (c.state_digest) {
+        fmt::print("particle_digest={}\n", digest);
+        if (ranks == 1) fmt::print("state_digest={}\n", io::state_digest(s));  // the store's whole state, in its order
+    }
+#if defined(TELLIN_HAVE_MPI)
+    if (domain) {
+        const auto& t = domain->sent();
+        fmt::print("  split: {} ranks along axis {}, rank 0 holds {} particles and {} ghosts; its traffic: {} ghost "
+                   "builds ({:.0f} ghosts, {:.0f} bytes each), {} refreshes ({:.0f} bytes each), {} migrated "
+                   "particles ({} bytes), {:.3f} s in exchanges\n",
+                   ranks, domain->axis(), s.particles.local_count(), s.particles.ghost_count(), t.ghost_builds,
+                   double(t.ghosts_received) / double(std::max<std::uint64_t>(1, t.ghost_builds)),
+                   double(t.ghost_bytes) / double(std::max<std::uint64_t>(1, t.ghost_builds)), t.refreshes,
+                   double(t.refresh_bytes) / double(std::max<std::uint64_t>(1, t.refreshes)), t.migrated,
+                   t.migrate_bytes, t.seconds);
+    }
+#endif
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
     if (!c.table.empty()) {
         if (fresh_table) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
@@ -234,7 +311,11 @@ int main(int argc, char** argv) {
     opt.add("table", c.table, "append a CSV row to this file");
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
+    opt.add("split-axis", c.split_axis, "under mpirun: the axis of the slabs (0, 1, 2; -1 = the bed's longest)", -1, 2);
     opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
+#if defined(TELLIN_HAVE_MPI)
+    mpi::session mpi_session(argc, argv);
+#endif
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);

@@ -70,6 +70,22 @@ public:
         [[nodiscard]] std::size_t bytes() const {
             return entries.capacity() * sizeof(saved) + start.capacity() * sizeof(index_t);
         }
+        /// Adds `extra` (entries with a <= b, as save_into makes them) and
+        /// regroups by a. A pair present twice (a contact that two processes
+        /// both computed, mpi/slab_domain.hpp) is kept once: both copies
+        /// hold the same bits.
+        void merge(const std::vector<saved>& extra) {
+            if (extra.empty()) return;
+            entries.insert(entries.end(), extra.begin(), extra.end());
+            auto before = [](const saved& x, const saved& y) { return x.a != y.a ? x.a < y.a : x.b < y.b; };
+            std::stable_sort(entries.begin(), entries.end(), before);
+            entries.erase(std::unique(entries.begin(), entries.end(),
+                                      [](const saved& x, const saved& y) { return x.a == y.a && x.b == y.b; }),
+                          entries.end());
+            start.assign(std::size_t(entries.back().a) + 2, 0);
+            for (const auto& e : entries) ++start[std::size_t(e.a) + 1];
+            for (std::size_t i = 1; i < start.size(); ++i) start[i] += start[i - 1];
+        }
         [[nodiscard]] const saved* find(particle_id a, particle_id b) const {
             if (a + 1 >= start.size()) return nullptr;
             for (auto s = std::size_t(start[a]); s < std::size_t(start[a + 1]); ++s)

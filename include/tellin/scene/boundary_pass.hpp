@@ -7,6 +7,10 @@
 // (contact/response.hpp; boundary_contact is its scalar form).
 #include <tellin/scene/scene.hpp>
 
+#include <algorithm>
+#include <cstring>
+#include <vector>
+
 namespace tellin {
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
@@ -140,11 +144,46 @@ inline void scene<Model, Int, Field, Container, Bodies...>::part_pass(Part& part
     }
     // Serial, fixed-order reduction per face: thread-count independent.
     for (auto& fl : part.faces) fl = {};
+    if (distribution_) {
+        reduce_faces_across(part, bc);
+        return;
+    }
     for (std::size_t k = 0; k < m; ++k)
         if (bc.face[k] >= 0) {
             part.faces[bc.face[k]].force -= bc.force[k];
             part.faces[bc.face[k]].torque += bc.moment[k];
         }
+}
+
+template <class Model, class Int, class Field, class Container, class... Bodies>
+template <class Part, class BC>
+inline void scene<Model, Int, Field, Container, Bodies...>::reduce_faces_across(Part& part, const BC& bc) {
+    // Every process's contacts with the part, on every process, summed in
+    // the particles' id order: the order of one process's (sorted by id in
+    // id order, rebuild.hpp), so the same bits for any split.
+    struct contact_load {
+        particle_id id;
+        std::int64_t face;
+        real f[3], m[3];
+    };
+    std::vector<char> mine;
+    for (std::size_t k = 0; k < bc.size(); ++k) {
+        if (bc.face[k] < 0) continue;
+        const contact_load c{particles.id[std::size_t(bc.particle[k])],
+                             bc.face[k],
+                             {bc.force[k].x(), bc.force[k].y(), bc.force[k].z()},
+                             {bc.moment[k].x(), bc.moment[k].y(), bc.moment[k].z()}};
+        const auto* b = reinterpret_cast<const char*>(&c);
+        mine.insert(mine.end(), b, b + sizeof c);
+    }
+    const std::vector<char> all = distribution_->allgather(mine);
+    std::vector<contact_load> loads(all.size() / sizeof(contact_load));
+    std::memcpy(loads.data(), all.data(), loads.size() * sizeof(contact_load));
+    std::sort(loads.begin(), loads.end(), [](const contact_load& a, const contact_load& b) { return a.id < b.id; });
+    for (const auto& c : loads) {
+        part.faces[std::size_t(c.face)].force -= vec3(c.f[0], c.f[1], c.f[2]);
+        part.faces[std::size_t(c.face)].torque += vec3(c.m[0], c.m[1], c.m[2]);
+    }
 }
 
 }  // namespace tellin

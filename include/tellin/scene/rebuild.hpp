@@ -119,8 +119,13 @@ protected:
                                 P.id[i], sc.step_count, sc.time));
         report_leaving_domain();
         sc.removed_outside += P.remove_if([&](std::size_t i) { return !sc.config.domain.contains(P.x[i]); });
+        if (sc.distribution_) {
+            P.drop_ghosts();
+            sc.distribution_->migrate(sc);  // owned particles to their domains, with their histories
+        }
         real r_max = 0;
-        for (auto r : P.radius) r_max = std::max(r_max, r);
+        for (std::size_t i = 0; i < P.local_count(); ++i) r_max = std::max(r_max, P.radius[i]);
+        if (sc.distribution_) r_max = sc.distribution_->max(r_max);
         sc.list_.skin = sc.config.skin;
         sc.list_.parallel = sc.config.parallel;
         if (sc.config.sort_on_rebuild && P.local_count() > 1) {
@@ -128,6 +133,8 @@ protected:
                                    sc.config.parallel);
             P.permute(sc.morton_.perm);
         }
+        // every partner an owned particle can touch before the next rebuild
+        if (sc.distribution_) sc.distribution_->gather_ghosts(sc, 2 * r_max + sc.config.skin);
         sc.list_.build(P.x, P.radius, P.local_count(), sc.config.domain, r_max);
         sc.orient_pairs();  // the orientation of the new list's entries (config.pair_sum_order)
         sc.pair_history_.restore(

@@ -67,6 +67,7 @@
 #include <tellin/neighbor/morton.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
+#include <tellin/scene/distribution.hpp>
 #include <tellin/scene/energy.hpp>
 #include <tellin/scene/fields.hpp>
 #include <tellin/scene/model.hpp>
@@ -90,6 +91,11 @@
 #include <vector>
 
 namespace tellin {
+
+namespace mpi {
+template <class Scene>
+class slab_domain;  // tellin/mpi/slab_domain.hpp
+}
 
 /// The order of a particle's pair loads (scene::settings::pair_sum_order).
 enum class sum_order { tiles, ids };
@@ -131,6 +137,7 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
     friend class scene_observers<scene>;
     friend class scene_state_io<scene>;
     friend class scene_rebuild<scene>;
+    friend class mpi::slab_domain<scene>;
     using rebuilder = scene_rebuild<scene>;
     using rebuilder::needs_rebuild, rebuilder::parts_moved, rebuilder::rebuild, rebuilder::rebuild_from,
         rebuilder::reselect_parts, rebuilder::save_histories;
@@ -209,6 +216,10 @@ public:
             fail("config.domain: lo = ({}, {}, {}) m must be below hi = ({}, {}, {}) m in every direction",
                  config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
                  config.domain.hi.y(), config.domain.hi.z());
+        if (distribution_ && config.pair_sum_order != sum_order::ids)
+            fail(
+                "a scene split across processes adds its pair loads in id order: config.pair_sum_order must be "
+                "sum_order::ids, not tiles");
         enforce(time_step(), config.allow_unsafe_dt);
         if constexpr (has_walls) boundary::check_placed(walls);
         place_boundaries();
@@ -223,9 +234,25 @@ public:
             r_min = std::min(r_min, particles.radius[i]);
             m_min = std::min(m_min, particles.mass[i]);
         }
-        if (particles.local_count() == 0) r_min = m_min = 1;
-        return assess_time_step(law, config.dt, r_min, m_min, characteristic_speed(), config.safe_fraction);
+        real speed = characteristic_speed();
+        if (distribution_) {  // over every process's particles: the same verdict on all
+            r_min = distribution_->min(r_min);
+            m_min = distribution_->min(m_min);
+            speed = distribution_->max(speed);
+        }
+        if (r_min == 1e300) r_min = m_min = 1;  // no particles
+        return assess_time_step(law, config.dt, r_min, m_min, speed, config.safe_fraction);
     }
+
+    /// Split this scene across processes (scene/distribution.hpp): `d` owns
+    /// the decomposition and outlives the scene's steps. The pair loads are
+    /// then added in id order, the one order a split keeps.
+    void distribute(distribution<scene>& d) {
+        distribution_ = &d;
+        config.pair_sum_order = sum_order::ids;
+        ready_ = false;
+    }
+    [[nodiscard]] bool distributed() const { return distribution_ != nullptr; }
 
     /// Largest of the configured speed, particle speeds, wall and body speeds.
     [[nodiscard]] real characteristic_speed() const {
@@ -354,12 +381,17 @@ private:
         place_boundaries();
         double t1 = omp_get_wtime();
         timers.integrate += t1 - t0;
-        if (moved || needs_rebuild()) {
+        bool rebuild_now = moved || needs_rebuild();
+        if (distribution_) rebuild_now = distribution_->any(rebuild_now);  // every process or none
+        if (rebuild_now) {
             sync_store();
             rebuild();
-        } else if (parts_moved()) {
-            sync_store();
-            reselect_parts();
+        } else {
+            if (distribution_) distribution_->refresh_ghosts(*this);
+            if (parts_moved()) {
+                sync_store();
+                reselect_parts();
+            }
         }
         timers.neighbor += omp_get_wtime() - t1;
         compute_forces(dt, next_fused);
@@ -697,6 +729,9 @@ private:
 
     template <class Part, class BC>
     void part_pass(Part& part, BC& bc, real dt);
+    // The part's face loads over every process's contacts (distributed scenes).
+    template <class Part, class BC>
+    void reduce_faces_across(Part& part, const BC& bc);
 
     template <class Body>
     static void sum_body_loads(Body& b) {
@@ -738,6 +773,7 @@ private:
     // histories are oriented by id, each entry's ends in that orientation,
     // each owned particle's load slots in its partners' id order, and the
     // entries' loads (the first particles' rows, then the second particles')
+    distribution<scene>* distribution_ = nullptr;  // distribute(); null on one process
     bool by_id_ = false;
     std::vector<index_t> id_first_, id_second_;
     std::vector<index_t> id_sum_row_, id_sum_slot_;
