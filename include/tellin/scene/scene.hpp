@@ -37,6 +37,8 @@
 //   scene/packed_state.hpp    where x, v, w live during a run (rows or store)
 //   scene/tiles.hpp           the pair pass's tiles and crossing loads
 //   scene/pair_pass.hpp       the tiled pair pass (tiles on threads, blocks, loads)
+//   scene/id_order_pass.hpp   the pair pass in id order (settings::pair_sum_order)
+//   scene/distribution.hpp    what a scene split across processes asks (mpi/slab_domain.hpp)
 //   scene/boundary_pass.hpp   wall contacts and body-part contacts
 //   scene/integration.hpp     integrate_begin/_end, sync_store, the energy sums
 //   scene/rebuild.hpp         when and how lists and candidates are rebuilt
@@ -216,6 +218,9 @@ public:
             fail("config.domain: lo = ({}, {}, {}) m must be below hi = ({}, {}, {}) m in every direction",
                  config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
                  config.domain.hi.y(), config.domain.hi.z());
+        if (distribution_ && config.track_energy)
+            fail("config.track_energy: the energy budget of a scene split across processes is not summed across them "
+                 "(run it on one process)");
         if (distribution_ && config.pair_sum_order != sum_order::ids)
             fail(
                 "a scene split across processes adds its pair loads in id order: config.pair_sum_order must be "
