@@ -174,3 +174,8 @@ if(TELLIN_MPI)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/bench_ranks.sh $<TARGET_FILE:tellin-bench> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi_bench_ranks PROPERTIES LABELS mpi TIMEOUT 600)
 endif()
+
+# The study as a SLURM job array on a real one-node cluster (root only; skipped elsewhere).
+add_test(NAME slurm_job_array
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/job_array.sh $<TARGET_FILE:tellin-swimmer> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_job_array PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900 RUN_SERIAL TRUE)

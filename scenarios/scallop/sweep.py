@@ -13,6 +13,15 @@ carries the identity digest the process printed.
 
 usage: sweep.py [--preset small] [--exe build/scenarios/tellin-swimmer]
                 [--root runs/sweep_<preset>] [--only REGEX] [--list] [--fresh] [-- extra args]
+       sweep.py ... --slurm JOBDIR [--cpus-per-task 2] [--time 1-00:00:00] [--partition P]
+
+--slurm writes a SLURM job array instead of running (write_slurm): JOBDIR/submit.sh
+submits three jobs, each waiting for the one before it: the prepared beds
+(every case's `tellin-swimmer --prepare-only`, a bed shared by cases made
+once), the array (one task a case, resumable: a task that is requeued or
+resubmitted resumes its case from its checkpoint), and this sweep run again
+without --slurm (every case then reports itself finished in a moment),
+which writes the summary table.
 
 The default list (issue "Scallop swimmer scenes"):
   geometry: S in {0, 2.75, 5.5, 11, 22} mm, one wing, mid-body, rods at the
@@ -24,6 +33,7 @@ Prepared beds are shared through --beds (one per geometry, friction, preset).
 import argparse
 import os
 import re
+import shlex
 import subprocess
 import sys
 import tomllib
@@ -77,6 +87,51 @@ def run_case(cmd, out):
     return rc, m, last
 
 
+def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition):
+    """The study as SLURM jobs (see --slurm): cases.tsv (a case a line: name, then
+    its command), beds.sbatch, cases.sbatch (the array), collect.sbatch and
+    submit.sh, which submits them in that order with dependencies."""
+    os.makedirs(jobdir, exist_ok=True)
+    jobdir = os.path.abspath(jobdir)
+    logs = os.path.join(jobdir, "logs")
+    os.makedirs(logs, exist_ok=True)
+    with open(os.path.join(jobdir, "cases.tsv"), "w") as f:
+        for (name, _), cmd in zip(cases, commands):
+            f.write(name + "\t" + shlex.join(cmd) + "\n")
+    head = ["#!/bin/bash", f"#SBATCH --cpus-per-task={cpus}", f"#SBATCH --time={time_limit}"]
+    if partition:
+        head.append(f"#SBATCH --partition={partition}")
+    env = ["set -euo pipefail", f"cd {shlex.quote(os.getcwd())}",
+           "export OMP_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}"]
+
+    def script(name, lines):
+        path = os.path.join(jobdir, name)
+        with open(path, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        os.chmod(path, 0o755)
+
+    script("beds.sbatch", head + ["#SBATCH --job-name=tellin-beds", f"#SBATCH --output={logs}/beds_%j.out"] + env + [
+        "# every case's bed (a bed several cases share is made once, then found)",
+        f"while IFS=$'\\t' read -r name cmd; do eval \"$cmd --prepare-only\"; done < {shlex.quote(jobdir)}/cases.tsv"])
+    script("cases.sbatch", head + ["#SBATCH --job-name=tellin-cases", f"#SBATCH --array=0-{len(cases) - 1}",
+                                   "#SBATCH --requeue", f"#SBATCH --output={logs}/case_%A_%a.out"] + env + [
+        "# task k runs line k + 1 of cases.tsv; a rerun resumes the case from its checkpoint",
+        f"line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {shlex.quote(jobdir)}/cases.tsv)",
+        "cmd=${line#*$'\\t'}",
+        "echo \"[slurm] task $SLURM_ARRAY_TASK_ID: ${line%%$'\\t'*}\"",
+        "eval \"$cmd\""])
+    script("collect.sbatch", head + ["#SBATCH --job-name=tellin-collect", f"#SBATCH --output={logs}/collect_%j.out"]
+           + env + ["# every case is finished: this reports each in a moment and writes the summary table",
+                    shlex.join(sweep_cmd)])
+    script("submit.sh", ["#!/bin/bash", "# submits the beds, then the array, then the summary", "set -euo pipefail",
+                         f"cd {shlex.quote(jobdir)}",
+                         "beds=$(sbatch --parsable beds.sbatch)",
+                         "cases=$(sbatch --parsable --dependency=afterok:$beds cases.sbatch)",
+                         "collect=$(sbatch --parsable --dependency=afterany:$cases collect.sbatch)",
+                         "echo \"beds $beds, cases $cases (array of " + str(len(cases)) + "), collect $collect\""])
+    print(f"[sweep] {len(cases)} cases as a SLURM job array in {jobdir}: run {jobdir}/submit.sh")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--preset", default="small")
@@ -86,6 +141,11 @@ def main():
     ap.add_argument("--only", default=None, help="run only cases whose name matches this regex")
     ap.add_argument("--list", action="store_true", help="list the cases and exit")
     ap.add_argument("--fresh", action="store_true", help="move earlier outputs of every case aside and rerun")
+    ap.add_argument("--slurm", metavar="JOBDIR", default=None,
+                    help="write the cases as a SLURM job array into JOBDIR (submit with JOBDIR/submit.sh); run nothing")
+    ap.add_argument("--cpus-per-task", type=int, default=2, help="with --slurm: cores (OpenMP threads) per case")
+    ap.add_argument("--time", default="1-00:00:00", help="with --slurm: each job's time limit")
+    ap.add_argument("--partition", default=None, help="with --slurm: the partition")
     ap.add_argument("extra", nargs="*", help="arguments passed to every case (after --)")
     a = ap.parse_args()
     root = a.root or f"runs/sweep_{a.preset}"
@@ -94,7 +154,21 @@ def main():
         for name, args in cases:
             print(name, " ".join(args))
         return 0
+    if not cases:
+        print(f"[sweep] no case matches --only {a.only!r}", file=sys.stderr)
+        return 2
     os.makedirs(root, exist_ok=True)
+    if a.slurm:
+        commands = [[os.path.abspath(a.exe), "--preset", a.preset, "--out", os.path.abspath(os.path.join(root, name)),
+                     "--beds", os.path.abspath(a.beds)] + args + a.extra for name, args in cases]
+        sweep_cmd = [sys.executable, os.path.abspath(__file__), "--preset", a.preset, "--exe", os.path.abspath(a.exe),
+                     "--root", os.path.abspath(root), "--beds", os.path.abspath(a.beds)]
+        if a.only:
+            sweep_cmd += ["--only", a.only]
+        if a.extra:
+            sweep_cmd += ["--"] + a.extra
+        write_slurm(a.slurm, cases, commands, sweep_cmd, a.cpus_per_task, a.time, a.partition)
+        return 0
     failed = []
     done = {}
     for name, args in cases:

@@ -83,8 +83,10 @@ void append_forces(const Body& body, std::vector<double>& row) {
     }, body.parts);
 }
 
+// prepare_only: make (or find) the case's prepared bed in --beds and stop,
+// touching no run directory (the first job of a cluster study, sweep.py --slurm).
 template <class Scene>
-int run_case(const run_config& c, const preset& p, const case_identity& id) {
+int run_case(const run_config& c, const preset& p, const case_identity& id, bool prepare_only) {
     const geometry g = make_geometry(c, p);
     auto st = make_stroke(c, p);
     validate_case(c, p, g, *st);
@@ -122,15 +124,24 @@ int run_case(const run_config& c, const preset& p, const case_identity& id) {
     }
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
     if (c.out.empty() || c.beds == run_config{}.beds) fs::create_directories("runs");  // the defaults live under runs/
-    for (const auto& dir : {out, c.beds}) {
+    std::vector<std::string> dirs{c.beds};
+    if (!prepare_only) dirs.push_back(out);
+    for (const auto& dir : dirs) {
         const fs::path parent = fs::absolute(dir).parent_path();
         if (!fs::is_directory(parent)) fail("output directory '{}': its parent '{}' does not exist", dir, parent.string());
         std::error_code ec;
         fs::create_directories(dir, ec);
         if (ec) throw tellin::io_error(fmt::format("cannot create '{}': {}", dir, ec.message()));
     }
-    tellin::app::require_writable_directory(out, "output directory");
     tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
+    if (prepare_only) {
+        double seconds = 0;
+        const bed_record bed = obtain_bed(s, c, p, g, id, seconds);
+        fmt::print("prepared bed: {} ({} particles, phi0 = {:.4f}, {:.1f} s)\n", bed_path(c, p, id),
+                   s.particles.size(), bed.phi0, seconds);
+        return 0;
+    }
+    tellin::app::require_writable_directory(out, "output directory");
     tellin::app::directory_lock lock(out, ".lock", tellin::app::directory_lock::mode::fail_if_held);
     const run_paths paths(out);
     const std::string tag = "scallop/" + c.variant;
@@ -432,9 +443,11 @@ int main(int argc, char** argv) {
     run_config c;
     tellin::app::options opt("tellin-swimmer", "Scallop-like swimmer in a granular bed (Nazemi & Xiao, J. Fluid Mech.)");
     add_options(opt, c);
-    bool print_identity = false;
+    bool print_identity = false, prepare_only = false;
     opt.cli().add_flag("--print-identity", print_identity,
                        "print the run's identity (digest and keys) and its prepared bed's file, and exit");
+    opt.cli().add_flag("--prepare-only", prepare_only,
+                       "make (or find) the case's prepared bed in --beds and exit, without a run directory");
     return tellin::app::guarded_main("tellin-swimmer", [&] {
         tellin::app::install_interrupt_handlers();
         if (!opt.parse(argc, argv)) return 0;
@@ -445,6 +458,6 @@ int main(int argc, char** argv) {
             fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);
             return 0;
         }
-        return with_variant(c.variant, [&]<class Scene>() { return run_case<Scene>(c, p, id); });
+        return with_variant(c.variant, [&]<class Scene>() { return run_case<Scene>(c, p, id, prepare_only); });
     });
 }
