@@ -130,22 +130,9 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass_by_id(re
             particle_load acc{};
             for (auto s = std::size_t(row[p]); s < std::size_t(row[p + 1]); ++s)
                 add_load(acc, entry_loads_[std::size_t(slot[s])]);
-            load_sum<load_width> sum(acc);
-            if constexpr (Field::active) {
-                const vec3 g = P.mass[p] * field.acceleration();
-                sum.add_force(g.x(), g.y(), g.z());
-            }
-            [[maybe_unused]] real* torque = nullptr;
-            if constexpr (pair_torques) torque = P.rot.t[p].data();
-            sum.store(P.f[p].data(), torque);
-            if constexpr (!pair_torques && has_rotation) P.rot.t[p].setZero();
+            store_particle_load(p, acc);
         }
-        if constexpr (has_walls)
-            if (!walls.empty()) {
-                const double w0 = omp_get_wtime();
-                tile_walls(p0, p1, dt, sc.walls);
-                sc.wall_seconds += omp_get_wtime() - w0;
-            }
+        timed_tile_walls(p0, p1, dt, sc);
     }
     ahead_seconds_ = 0;
     packed_.moved_while_ahead(false);

@@ -153,18 +153,28 @@ inline void scene<Model, Int, Field, Container, Bodies...>::pair_tile(std::size_
                 add_load(acc[j < p1 ? j - p0 : sink], on_j[t]);  // j > i >= p0 always
             }
     }
-    for (std::size_t p = p0; p < p1; ++p) {
-        load_sum<load_width> sum(acc[p - p0]);
-        if constexpr (Field::active) {
-            const vec3 g = P.mass[p] * field.acceleration();
-            sum.add_force(g.x(), g.y(), g.z());
-        }
-        [[maybe_unused]] real* torque = nullptr;
-        if constexpr (pair_torques) torque = P.rot.t[p].data();
-        sum.store(P.f[p].data(), torque);
-        if constexpr (!pair_torques && has_rotation)
-            P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+    for (std::size_t p = p0; p < p1; ++p) store_particle_load(p, acc[p - p0]);
+    timed_tile_walls(p0, p1, dt, scratch);
+}
+
+template <class Model, class Int, class Field, class Container, class... Bodies>
+inline void scene<Model, Int, Field, Container, Bodies...>::store_particle_load(std::size_t p,
+                                                                                const particle_load& acc) {
+    auto& P = particles;
+    load_sum<load_width> sum(acc);
+    if constexpr (Field::active) {
+        const vec3 g = P.mass[p] * field.acceleration();
+        sum.add_force(g.x(), g.y(), g.z());
     }
+    [[maybe_unused]] real* torque = nullptr;
+    if constexpr (pair_torques) torque = P.rot.t[p].data();
+    sum.store(P.f[p].data(), torque);
+    if constexpr (!pair_torques && has_rotation) P.rot.t[p].setZero();  // frictional walls or bodies add theirs later
+}
+
+template <class Model, class Int, class Field, class Container, class... Bodies>
+inline void scene<Model, Int, Field, Container, Bodies...>::timed_tile_walls(std::size_t p0, std::size_t p1, real dt,
+                                                                             tile_scratch& scratch) {
     if constexpr (has_walls)
         if (!walls.empty()) {
             const double w0 = omp_get_wtime();

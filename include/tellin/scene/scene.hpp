@@ -219,8 +219,9 @@ public:
                  config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
                  config.domain.hi.y(), config.domain.hi.z());
         if (distribution_ && config.track_energy)
-            fail("config.track_energy: the energy budget of a scene split across processes is not summed across them "
-                 "(run it on one process)");
+            fail(
+                "config.track_energy: the energy budget of a scene split across processes is not summed across them "
+                "(run it on one process)");
         if (distribution_ && config.pair_sum_order != sum_order::ids)
             fail(
                 "a scene split across processes adds its pair loads in id order: config.pair_sum_order must be "
@@ -603,6 +604,11 @@ private:
 
     template <bool Track, bool Record>
     void pair_tile(std::size_t tile, tile_scratch& scratch, real dt);
+    // Particle p's summed pair loads with the field's force, into its force
+    // and torque (both pair passes).
+    TELLIN_INLINE void store_particle_load(std::size_t p, const particle_load& acc);
+    // tile_walls, its time added to scratch.wall_seconds.
+    void timed_tile_walls(std::size_t p0, std::size_t p1, real dt, tile_scratch& scratch);
 
     // Once no tile adds to tile t any more (on one thread right after its
     // pairs and walls, on several after the barrier): the loads of the

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "scene_runs.hpp"
 #include "support.hpp"
 
 using namespace tellin;
@@ -45,15 +46,8 @@ namespace {
 template <class Scene>
 std::vector<vec3> dropped(std::uint64_t steps, bool track_energy) {
     Scene s;
-    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
-    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
     s.config.track_energy = track_energy;  // the walls' scalar path instead of the vectorised one
-    if constexpr (requires { s.walls.place(box); })
-        s.walls.place(box);
-    else
-        s.walls = boundary::box_container(box);
-    polydisperse_spheres gen({.seed = 5});
-    insert_random(s.particles, gen, box, 300);
+    test::small_bed(s, 300, 5);
     s.run(steps);
     std::vector<vec3> out;
     for (std::size_t i = 0; i < s.particles.size(); ++i) {

@@ -13,6 +13,7 @@
 
 #include <omp.h>
 
+#include "scene_runs.hpp"
 #include "support.hpp"
 #include "winged_bed.hpp"
 
@@ -28,18 +29,7 @@ using all_frictionless =
 // no bodies: its pair pass integrates ahead within run(n)
 using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
 
-/// A small frictional bed in a box, dropped from a random loose packing.
-template <class Scene>
-void small_bed(Scene& s, std::size_t n, std::uint64_t seed = 3) {
-    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
-    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
-    if constexpr (Scene::container_type::has_walls && requires { s.walls.place(box); })
-        s.walls.place(box);  // a boundary::box container
-    else
-        s.walls = boundary::box_container(box);  // boundary::planes
-    polydisperse_spheres gen({.seed = seed});
-    insert_random(s.particles, gen, box, n);
-}
+using test::small_bed;
 
 template <class Scene>
 std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_step_at_a_time = false) {
@@ -66,19 +56,7 @@ std::vector<vec3> run_with_threads(int threads, std::uint64_t steps, bool one_st
     omp_set_num_threads(before);
     // positions, velocities and spins: within run(n) the store's copy of
     // them lags behind the packed rows and must be current again after it
-    const std::size_t n = s.particles.size();
-    std::vector<vec3> out(3 * n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::size_t id = s.particles.id[i];
-        out[id] = s.particles.x[i];
-        out[n + id] = s.particles.v[i];
-        out[2 * n + id] = s.particles.rot.w[i];
-    }
-    if constexpr (Scene::body_count > 0) {
-        const auto& b = std::get<0>(s.bodies);
-        out.push_back(vec3(b.s, b.s_dot, b.axial_force));
-    }
-    return out;
+    return test::state_by_id(s);
 }
 }  // namespace
 

@@ -17,6 +17,7 @@
 
 #include <omp.h>
 
+#include "scene_runs.hpp"
 #include "support.hpp"
 #include "winged_bed.hpp"
 
@@ -37,18 +38,11 @@ struct variant {
 
 template <class Scene>
 void set_up(Scene& s, const variant& v) {
-    const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 20e-3)};
-    s.config.domain = {vec3(-1e-3, -1e-3, -1e-3), vec3(7e-3, 7e-3, 25e-3)};
     s.config.parallel.min_items = 0;
     s.config.pair_sum_order = v.order;
     s.config.sort_on_rebuild = v.sort;
     s.config.skin = v.skin;
-    if constexpr (requires { s.walls.place(box); })
-        s.walls.place(box);
-    else
-        s.walls = boundary::box_container(box);
-    polydisperse_spheres gen({.seed = 5});
-    insert_random(s.particles, gen, box, 400);
+    test::small_bed(s, 400, 5);
     if (v.shuffle) {
         std::vector<std::size_t> perm(s.particles.local_count());
         std::iota(perm.begin(), perm.end(), std::size_t(0));
@@ -70,24 +64,6 @@ void set_up(Scene& s, const variant& v) {
     }
 }
 
-/// Positions, velocities and spins by id (and the body's coordinate).
-template <class Scene>
-std::vector<vec3> state_by_id(const Scene& s) {
-    const std::size_t n = std::size_t(s.particles.next_id());  // ids [0, n), removed ones stay zero
-    std::vector<vec3> out(3 * n, vec3::Zero());
-    for (std::size_t i = 0; i < s.particles.size(); ++i) {
-        const std::size_t id = s.particles.id[i];
-        out[id] = s.particles.x[i];
-        out[n + id] = s.particles.v[i];
-        out[2 * n + id] = s.particles.rot.w[i];
-    }
-    if constexpr (Scene::body_count > 0) {
-        const auto& b = std::get<0>(s.bodies);
-        out.push_back(vec3(b.s, b.s_dot, b.axial_force));
-    }
-    return out;
-}
-
 std::size_t last_contacts = 0;  // touching pairs at the end of the last run
 
 /// The state by id after `steps`.
@@ -107,11 +83,11 @@ std::vector<vec3> run(const variant& v, std::uint64_t steps) {
         io::read_checkpoint(r, path);
         std::filesystem::remove(path);
         r.run(steps - v.checkpoint_at);
-        out = state_by_id(r);
+        out = test::state_by_id(r);
         last_contacts = r.pair_contact_count();
     } else {
         s.run(steps);
-        out = state_by_id(s);
+        out = test::state_by_id(s);
         last_contacts = s.pair_contact_count();
     }
     omp_set_num_threads(before);
