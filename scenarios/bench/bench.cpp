@@ -40,6 +40,8 @@
 #include <functional>
 #include <memory>
 #include <cerrno>
+#include <cstdio>
+#include <cstdlib>
 #include <chrono>
 #include <cstring>
 #include <filesystem>
@@ -315,6 +317,17 @@ int main(int argc, char** argv) {
     opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
 #if defined(TELLIN_HAVE_MPI)
     mpi::session mpi_session(argc, argv);
+#else
+    // Started by mpirun without MPI in this build, every process would time
+    // the whole bed on its own: say so instead.
+    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+        if (const char* n = std::getenv(v); n && std::atoi(n) > 1) {
+            std::fprintf(stderr,
+                         "tellin-bench: error: started as one of %s MPI processes, but built without MPI "
+                         "(-DTELLIN_MPI=ON needs libopenmpi-dev)\n",
+                         n);
+            return 2;
+        }
 #endif
     return tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
