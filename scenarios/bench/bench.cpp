@@ -256,7 +256,7 @@ int run(const config& c) {
     const auto& t = s.timers;
     const double tot = t.total();
     fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, sum order {}, {} steps in {:.3f} s\n", n,
-               c.mu(), omp_get_max_threads(), box * 1e3, c.sum_order, c.steps, wall);
+               c.mu(), omp_get_max_threads(), box * 1e3, to_string(s.config.pair_sum_order), c.steps, wall);
     fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
                100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
                100 * t.pairs / wall, 100 * t.boundaries / wall, 100 * (wall - tot) / wall);

@@ -62,8 +62,7 @@ public:
                 ar.array("list/history", s.pair_history_.values);
             } else {
                 auto values = s.pair_history_.values;
-                for (std::size_t k = 0; k < values.size(); ++k)
-                    if (s.flipped_by_id(k)) values[k] = -values[k];
+                s.flip_to_or_from_list_orientation(values);
                 ar.array("list/history", values);
             }
         }
@@ -121,8 +120,7 @@ public:
             if constexpr (!is_empty_state_v<typename Scene::pair_history_type>) {
                 if (s.pair_history_.values.size() != s.list_.size())
                     throw io_error("checkpoint pair history size mismatch");
-                for (std::size_t k = 0; k < s.list_.size(); ++k)
-                    if (s.flipped_by_id(k)) s.pair_history_.values[k] = -s.pair_history_.values[k];
+                s.flip_to_or_from_list_orientation(s.pair_history_.values);
             }
             s.resize_pair_loads();  // pair forces are not kept: the next step records them if asked
             s.place_boundaries();

@@ -107,7 +107,6 @@ public:
     void get_range(T* v, std::size_t n) {
         take(v, n * sizeof(T));
     }
-    [[nodiscard]] bool done() const { return p_ == end_; }
 
 private:
     void take(void* out, std::size_t n) {

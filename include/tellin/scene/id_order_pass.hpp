@@ -46,8 +46,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::orient_pairs() {
     const auto& fi = list_.first();
     const auto& se = list_.second();
     const std::size_t m = list_.size(), n = particles.local_count();
-    const std::size_t pad =
-        (m + pair_block - 1) / pair_block * pair_block;  // entry_loads_: [0, pad) first, then second
+    const std::size_t pad = padded_entries();  // entry_loads_: [0, pad) first, then second
     id_first_.resize(m);
     id_second_.resize(m);
 #pragma omp parallel for schedule(static) if (config.parallel.worth(m))
@@ -91,8 +90,7 @@ template <class Model, class Int, class Field, class Container, class... Bodies>
 template <bool Track, bool Record>
 inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass_by_id(real dt) {
     auto& P = particles;
-    const std::size_t m = list_.size();
-    const std::size_t pad = (m + pair_block - 1) / pair_block * pair_block;
+    const std::size_t m = list_.size(), pad = padded_entries();
     entry_loads_.resize(2 * pad);
     const int threads = pair_threads();
     if (scratch_.size() < std::size_t(threads)) scratch_.resize(std::size_t(threads));

@@ -258,7 +258,6 @@ public:
         config.pair_sum_order = sum_order::ids;
         ready_ = false;
     }
-    [[nodiscard]] bool distributed() const { return distribution_ != nullptr; }
 
     /// Largest of the configured speed, particle speeds, wall and body speeds.
     [[nodiscard]] real characteristic_speed() const {
@@ -775,16 +774,17 @@ private:
     // its particles in its own caches from pass to pass.
     std::vector<double> tile_cost_, tile_seconds_;
     std::vector<std::size_t> tile_shares_, tile_cut_;
-    std::vector<tile_scratch> scratch_;      // per thread
-    saved_histories saved_;                  // save_histories, reused by every rebuild
-    history_sort_workspace history_sort_;    // the same for its sorts by id
-    neighbor::morton_workspace morton_;      // the same for the spatial sort
-    crossing_loads<pair_torques> crossing_;  // the crossing entries and their loads
+    std::vector<tile_scratch> scratch_;            // per thread
+    saved_histories saved_;                        // save_histories, reused by every rebuild
+    history_sort_workspace history_sort_;          // the same for its sorts by id
+    neighbor::morton_workspace morton_;            // the same for the spatial sort
+    crossing_loads<pair_torques> crossing_;        // the crossing entries and their loads
+    distribution<scene>* distribution_ = nullptr;  // distribute(); null on one process
     // sum_order::ids (scene/id_order_pass.hpp): whether the list's pairs and
     // histories are oriented by id, each entry's ends in that orientation,
     // each owned particle's load slots in its partners' id order, and the
-    // entries' loads (the first particles' rows, then the second particles')
-    distribution<scene>* distribution_ = nullptr;  // distribute(); null on one process
+    // entries' loads (the first particles' rows for [0, padded_entries()),
+    // then the second particles')
     bool by_id_ = false;
     std::vector<index_t> id_first_, id_second_;
     std::vector<index_t> id_sum_row_, id_sum_slot_;
@@ -798,9 +798,18 @@ private:
         if (by_id_) return {id[std::size_t(id_first_[k])], id[std::size_t(id_second_[k])]};
         return {id[std::size_t(list_.first()[k])], id[std::size_t(list_.second()[k])]};
     }
-    // Entry k's history in the list's orientation (first, second), whichever
-    // it is kept in: the checkpoint's form.
-    [[nodiscard]] bool flipped_by_id(std::size_t k) const { return by_id_ && id_first_[k] != list_.first()[k]; }
+    // The list's entries rounded up to whole blocks (the kernel writes whole blocks' rows).
+    [[nodiscard]] std::size_t padded_entries() const {
+        return (list_.size() + pair_block - 1) / pair_block * pair_block;
+    }
+    // Per-entry histories turned between the orientation they are kept in
+    // and the list's (first, second), the checkpoint's form; its own inverse.
+    template <class H>
+    void flip_to_or_from_list_orientation(std::vector<H>& values) const {
+        if (!by_id_) return;
+        for (std::size_t k = 0; k < values.size(); ++k)
+            if (id_first_[k] != list_.first()[k]) values[k] = -values[k];
+    }
     bool ready_ = false;
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
     inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
