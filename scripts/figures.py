@@ -44,6 +44,7 @@ TAIL = 0.25  # periods the stroke continues after the last cycle (the paper's sw
 PROBES = (20, 25, 50, 75, 80)
 PROBES_DENSE = tuple(range(20, 81, 5))
 SWEEP = _load("sweep", os.path.join(ROOT, "scenarios", "scallop", "sweep.py"))
+CASE_RECORDS = _load("case_records", os.path.join(ROOT, "scripts", "case_records.py"))
 complete_summary = SWEEP.complete_summary  # whole summary (complete = true) or None, as the sweep decides
 
 
@@ -97,22 +98,7 @@ class Run:
         return self.probes().get((cycle, stroke, float(theta)))
 
     def delta_strong(self, f_c, threshold=None):
-        """Per cycle k: N_c(theta_c, end of closing of k) - N_c(theta_o, end of opening
-        of k) (eq. 3.1) and the same of N_c/N_ROI, for the fixed threshold f_c, or
-        for threshold(probe) evaluated on each probe (figure 12's k<F>, S^-1(q)).
-        Lists over the cycles that have both probes."""
-        dn, dfrac = [], []
-        th_c, th_o = float(self.summary.get("theta_c", 20)), float(self.summary.get("theta_o", 80))
-        for k in range(int(self.summary["cycles"])):
-            closed, opened = self.probe(k, "closing", th_c), self.probe(k, "opening", th_o)
-            if closed is None or opened is None:
-                continue
-            fc_c = f_c if threshold is None else threshold(closed)
-            fc_o = f_c if threshold is None else threshold(opened)
-            nc, no = closed.strong(fc_c), opened.strong(fc_o)
-            dn.append(nc - no)
-            dfrac.append(nc / max(1, closed.n_roi) - no / max(1, opened.n_roi))
-        return dn, dfrac
+        return delta_strong(self, f_c, threshold)
 
     def series(self):
         if self._series is None:
@@ -121,6 +107,26 @@ class Run:
             with h5py.File(os.path.join(self.dir, "series.h5"), "r") as h:
                 self._series = {k: np.asarray(h[k]) for k in h.keys()}
         return self._series
+
+
+def delta_strong(run, f_c, threshold=None):
+    """Per cycle k: N_c(theta_c, end of closing of k) - N_c(theta_o, end of opening
+    of k) (eq. 3.1) and the same of N_c/N_ROI, for the fixed threshold f_c, or
+    for threshold(probe) evaluated on each probe (figure 12's k<F>, S^-1(q)).
+    Lists over the cycles that have both probes; `run` a run directory or a
+    case record (scripts/case_records.py)."""
+    dn, dfrac = [], []
+    th_c, th_o = float(run.summary.get("theta_c", 20)), float(run.summary.get("theta_o", 80))
+    for k in range(int(run.summary["cycles"])):
+        closed, opened = run.probe(k, "closing", th_c), run.probe(k, "opening", th_o)
+        if closed is None or opened is None:
+            continue
+        fc_c = f_c if threshold is None else threshold(closed)
+        fc_o = f_c if threshold is None else threshold(opened)
+        nc, no = closed.strong(fc_c), opened.strong(fc_o)
+        dn.append(nc - no)
+        dfrac.append(nc / max(1, closed.n_roi) - no / max(1, opened.n_roi))
+    return dn, dfrac
 
 
 class Context:
@@ -132,6 +138,7 @@ class Context:
         self.exe = a.exe
         self.beds = a.beds or os.path.join(self.root, "beds")
         self.build = a.build
+        self.records = None if a.records == "none" else a.records or os.path.join(self.out, "records")
 
     def sweep_case(self, name, cycles, probes=PROBES, snapshots=(), snapshot_cycles=1):
         """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
@@ -229,6 +236,10 @@ class Probe:
     def n_roi(self):
         return int(self.in_roi.sum())
 
+    def top_threshold(self, q=1e-3):
+        """S^-1(q) of all the probe's contacts (F_c when q = 1e-3 at a base case's theta_c)."""
+        return top_fraction_threshold(self.force, q)
+
 
 def top_fraction_threshold(forces, q=1e-3):
     """S^-1(q): the largest force outside the top fraction q, so that floor(q N)
@@ -249,9 +260,9 @@ def reference_thresholds(run, q=1e-3):
     the static start (the prepared bed) and the end of each closing stroke
     after the first cycle (mean and standard error over cycles)."""
     p = run.probes()
-    static = top_fraction_threshold(p["static"].force, q) if "static" in p else float("nan")
+    static = p["static"].top_threshold(q) if "static" in p else float("nan")
     th_c = float(run.summary.get("theta_c", 20))
-    ends = [top_fraction_threshold(v.force, q) for k, v in p.items() if k != "static" and k[1] == "closing" and k[2] == th_c]
+    ends = [v.top_threshold(q) for k, v in p.items() if k != "static" and k[1] == "closing" and k[2] == th_c]
     m, se = mean_stderr(ends)
     return {"static": static, "closing": m, "closing_se": se}
 
@@ -444,9 +455,41 @@ def simulated_time(preset, args):
     return (value("--stroke.cycles", 1) + value("--stroke.tail", 0)) * T
 
 
+def medium_of_summary(summary):
+    return "mu0" if float(summary.get("mu", 0.4)) == 0 else "mu0.4"
+
+
+def usable_record(ctx, name, args):
+    """The committed record of a case whose run directory is not here (a fresh
+    machine), if it carries the identity these arguments give and enough cycles."""
+    rec = CASE_RECORDS.read_record(ctx.records, name) if ctx.records else None
+    if rec is None:
+        return None
+    wanted = int(args[args.index("--stroke.cycles") + 1]) if "--stroke.cycles" in args else 1
+    if int(rec.summary["cycles"]) < wanted or rec.identity != identity_of(ctx, args):
+        return None
+    return rec
+
+
+def keep_record(ctx, runs, name):
+    """Write (or refresh) the record of a finished run directory, counted at its
+    medium's F_c, once that medium's base case has finished."""
+    run = runs.get(name)
+    if ctx.records is None or not isinstance(run, Run):
+        return
+    f_c = medium_thresholds(runs).get(medium_of_summary(run.summary))
+    if f_c is None or math.isnan(f_c):
+        return
+    old = CASE_RECORDS.read_record(ctx.records, name)
+    if old and old.identity == run.identity and old.f_c == f_c and old.summary["cycles"] == run.summary["cycles"]:
+        return
+    CASE_RECORDS.write_record(ctx.records, run, f_c)
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
-    names = list(cases)
+    # the base cases first: every other case's record counts N_c at their F_c
+    names = sorted(cases, key=lambda n: n not in BASE_OF_MEDIUM.values())
     started, runs, failed = time.time(), {}, []
     # The ETA weighs the cases still to run by the stroke time they simulate,
     # at the wall time per simulated second of the cases computed so far.
@@ -461,10 +504,16 @@ def run_cases(ctx, cases):
             k = args.index("--stroke.cycles") + 1
             args[k] = str(max(int(args[k]), int(done["cycles"])))
         cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
+        record = None if done else usable_record(ctx, name, args)
+        if record is not None:  # finished in an earlier session, on another machine
+            runs[name] = record
+            print(f"[figures] case {i + 1}/{len(names)} {name}: from its record {record.path}", flush=True)
+            continue
         if ctx.draw_only:
             if done and done.get("identity_digest") == identity_of(ctx, args) and \
                     int(done["cycles"]) >= int(args[args.index("--stroke.cycles") + 1]):
                 runs[name] = Run(name, out)
+                keep_record(ctx, runs, name)
             else:
                 failed.append(name)
             continue
@@ -485,6 +534,10 @@ def run_cases(ctx, cases):
             continue
         run = Run(name, out)
         runs[name] = run
+        keep_record(ctx, runs, name)
+        if name in BASE_OF_MEDIUM.values():  # the cases finished before their base: now they can be counted
+            for other in list(runs):
+                keep_record(ctx, runs, other)
         wall = time.time() - t0
         session_sim = float(summary.get("session_steps", 0)) * float(summary.get("dt", 0))  # this process's part
         if wall > 5 and session_sim > 0:  # it computed (a finished case reports itself in a moment)
@@ -545,6 +598,11 @@ def main():
     ap.add_argument("--out", default=None, help="figures folder (default figures/<preset>)")
     ap.add_argument("--exe", default=os.path.join(ROOT, "build", "scenarios", "tellin-swimmer"))
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--records", default=None,
+                    help="case records (default <out>/records): each finished case reduced to its summary and N_c "
+                         "counts (scripts/case_records.py), committed so that a study spanning sessions survives a "
+                         "fresh machine; a case whose run directory is gone is drawn from its record (figures 5 and 9; "
+                         "the others need the run: 'none' neither reads nor writes records)")
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
     ap.add_argument("--runs-only", action="store_true", help="run (or resume) the cases and exit without drawing")
     ap.add_argument("--draw-only", action="store_true",
@@ -585,7 +643,7 @@ def main():
     runs, failed = run_cases(ctx, cases)
     for name, runner in alias.items():  # the same run under the other case's name
         if runner in runs:
-            runs[name] = Run(name, runs[runner].dir)
+            runs[name] = CASE_RECORDS.renamed(runs[runner], name) if runs[runner].dir is None else Run(name, runs[runner].dir)
         elif runner in failed:
             failed.append(name)
     if a.runs_only:
@@ -597,6 +655,11 @@ def main():
         lacking = [name for name in need if name not in runs]
         if lacking and not getattr(mods[n], "TOLERATES_MISSING", False):
             print(f"[figures] figure {n}: skipped, cases {lacking} did not finish", file=sys.stderr)
+            continue
+        recorded = [name for name in need if name in runs and runs[name].dir is None]
+        if recorded and not getattr(mods[n], "FROM_RECORDS", False):  # it reads series, snapshots or raw forces
+            print(f"[figures] figure {n}: skipped, cases {recorded} are only records here (scripts/case_records.py); "
+                  "draw it with --records none, which reruns them", file=sys.stderr)
             continue
         rows += mods[n].make(ctx, {name: runs[name] for name in need if name in runs})
         made.append(n)

@@ -21,6 +21,7 @@ NUMBER = 5
 TITLE = "dy/L against the gap S/d (a) and against dN_c (b)"
 TOLERATES_MISSING = True  # a gap the preset's container cannot hold is skipped
 SEEDED = True  # --seeds K: every case on K beds, pooled
+FROM_RECORDS = True  # summaries and N_c at F_c only: drawn from case records too (scripts/case_records.py)
 GAPS = ("geom_S0", "geom_S2.75", "geom_S5.5", "geom_S11", "geom_S22")
 OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")
 

@@ -19,6 +19,7 @@ NUMBER = 9
 TITLE = "dy/L against T_c/T, and eq. (3.3) fitted after the jamming term"
 TOLERATES_MISSING = True
 SEEDED = True  # --seeds K: every case on K beds, pooled
+FROM_RECORDS = True  # summaries and N_c at F_c only: drawn from case records too (scripts/case_records.py)
 MEDIA = (("mu0.4", "mu = 0.4", "o", "C0"), ("mu0", "mu = 0", "^", "C3"))
 PLATEAU_END = 4e-3  # the paper's transition (section 3.5)
 RHO, G, L = 1050.0, 9.81, 15e-3

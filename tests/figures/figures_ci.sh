@@ -26,6 +26,22 @@ n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*
 [ "$n" -eq "$m" ] && [ "$m" -ge 30 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
     || fail "fig05.csv does not list the skipped gap"
+# A fresh machine: without the run directories, figures 5 and 9 are drawn from
+# the case records alone (scripts/case_records.py) and come out the same;
+# figure 2, which reads series, refuses records.
+mkdir -p "$work/fresh" && cp "$work/figures/fig05.csv" "$work/figures/fig09.csv" "$work/fresh/"
+recs=$(ls "$work/figures/records" 2>/dev/null | wc -l)
+mv "$work/runs" "$work/runs_kept"
+/usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,9 --root "$work/runs" --out "$work/figures" --exe "$exe" \
+    --build "$build" --draw-only > "$work/fresh.log" 2>&1
+mv "$work/runs_kept" "$work/runs"
+if [ "$recs" -ge 25 ] && cmp -s "$work/fresh/fig05.csv" "$work/figures/fig05.csv" && cmp -s "$work/fresh/fig09.csv" "$work/figures/fig09.csv"; then
+    echo "ok:   figures 5 and 9 drawn again from $recs case records alone, the same CSV"
+else
+    fail "figures 5 and 9 from $recs records: $(diff "$work/fresh/fig05.csv" "$work/figures/fig05.csv" | head -3) $(tail -2 "$work/fresh.log")"
+fi
+grep -q "figure 2: skipped, cases .* are only records" "$work/fresh.log" && echo "ok:   figure 2 refuses records (it reads series)" \
+    || fail "figure 2 drawn from records: $(grep 'figure 2' "$work/fresh.log")"
 # The checks must bite: swap opening and closing in the dynamic case's series.
 cp -r "$work/runs" "$work/bad"
 /usr/bin/python3 - "$work/bad/inertia_mu0.4_m2.38_T0.05/series.h5" <<'PY'
