@@ -35,6 +35,7 @@
 #include <tellin/io/digest.hpp>
 #include <tellin/io/hdf5_file.hpp>
 #include <tellin/io/parameters_io.hpp>
+#include <tellin/scene/id_keyed_state.hpp>
 
 #include <fmt/core.h>
 
@@ -225,6 +226,19 @@ std::string state_digest(Scene& s) {
     return a.hex();
 }
 
+/// The digest of a scene's state keyed by ids (scene/id_keyed_state.hpp):
+/// the same for any process count and store order. Collective when the
+/// scene is split; the first process's is the whole state's, the others'
+/// an empty string.
+template <class Scene>
+std::string state_digest_by_id(Scene& s) {
+    auto st = s.state_by_id();
+    if (!st.whole) return {};
+    digest_archive a;
+    st.serialize(a);
+    return a.hex();
+}
+
 /// Write the state of `s` to `path`, atomically: `path.tmp` is written,
 /// synced and renamed over `path`; on any failure `path` is untouched and
 /// the temporary file removed. `scene_tag` is stored for read_checkpoint's
@@ -247,6 +261,54 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
     out.commit(/*durable=*/true);
 }
 
+/// Write the state of `s` keyed by ids (scene/id_keyed_state.hpp) to `path`,
+/// atomically, as write_checkpoint. Split across processes it is collective:
+/// the state is gathered onto the first process, which alone writes. Any
+/// process count takes it up: read_checkpoint_by_id, then (split)
+/// distribute, then resume().
+template <class Scene, class... Parts>
+void write_checkpoint_by_id(Scene& s, const std::string& path, const std::string& scene_tag = "", Parts&... parts) {
+    auto st = s.state_by_id();
+    if (!st.whole) return;
+    detail::atomic_output out(path);
+    {
+        checkpoint_writer w(out.temp_path(), scene_tag);
+        st.serialize(w);
+        (parts.serialize(w), ...);
+        write_scene_parameters(w.file(), s);
+        w.finish();
+    }
+    out.commit(/*durable=*/true);
+}
+
+/// Whether a checkpoint holds the state keyed by ids (write_checkpoint_by_id)
+/// rather than with the lists (write_checkpoint).
+[[nodiscard]] inline bool holds_state_by_id(checkpoint_reader& r) {
+    if (!r.has_text("layout")) return false;
+    std::string layout;
+    r.text("layout", layout);
+    return layout == "by_id";
+}
+
+/// Replace the state of `s` by the id-keyed checkpoint of `r` (every
+/// particle; each of `parts` is read after the state); then distribute (if
+/// split) and s.resume(). Errors as read_checkpoint's; `s` is unchanged on one.
+template <class Scene, class... Parts>
+void read_checkpoint_by_id(Scene& s, checkpoint_reader& r, Parts&... parts) {
+    id_keyed_state<Scene> st;
+    try {
+        st.serialize(r);
+        (parts.serialize(r), ...);
+    } catch (const io_error& e) {
+        const std::string m = e.what();
+        if (m.find(r.path()) != std::string::npos) throw;
+        throw io_error(fmt::format("checkpoint '{}': {}", r.path(), m));
+    } catch (const std::logic_error& e) {
+        throw io_error(fmt::format("checkpoint '{}' does not match this scene: {}", r.path(), e.what()));
+    }
+    s.restore_by_id(std::move(st));
+}
+
 /// Replace the state of `s` by the checkpoint at `path`. `s` must be
 /// configured like the scene that wrote it (same types, walls, bodies, law
 /// parameters, config); its particles are replaced. Throws io_error naming
@@ -257,6 +319,11 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
 template <class Scene, class... Parts>
 void read_checkpoint(Scene& s, checkpoint_reader& r, Parts&... parts) {
     const std::string& path = r.path();
+    if (holds_state_by_id(r))
+        throw io_error(
+            fmt::format("checkpoint '{}' holds the state keyed by ids: read it with read_checkpoint_by_id "
+                        "(then resume())",
+                        path));
     auto load = [&](Scene& target) {
         try {
             target.serialize(r);

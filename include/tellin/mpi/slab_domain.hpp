@@ -27,6 +27,7 @@
 // pair a process computed as a cross pair arrives twice and is kept once.
 //
 // Every call is collective. traffic() counts what was sent.
+#include <tellin/core/bytes.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 #include <tellin/scene/distribution.hpp>
@@ -78,47 +79,6 @@ struct traffic {
     double seconds = 0;                                                    // in these exchanges
 };
 
-namespace detail {
-/// Appends the bytes of trivially copyable values; reads them back in order.
-class bytes {
-public:
-    std::vector<char> data;
-    template <class T>
-    void put(const T& v) {
-        const auto* p = reinterpret_cast<const char*>(&v);
-        data.insert(data.end(), p, p + sizeof(T));
-    }
-    template <class T>
-    void put_range(const T* v, std::size_t n) {
-        const auto* p = reinterpret_cast<const char*>(v);
-        data.insert(data.end(), p, p + n * sizeof(T));
-    }
-};
-class reader {
-public:
-    reader(const char* p, std::size_t n) : p_(p), end_(p + n) {}
-    template <class T>
-    T get() {
-        T v;
-        take(&v, sizeof(T));
-        return v;
-    }
-    template <class T>
-    void get_range(T* v, std::size_t n) {
-        take(v, n * sizeof(T));
-    }
-
-private:
-    void take(void* out, std::size_t n) {
-        if (std::size_t(end_ - p_) < n) throw error("mpi: a message ended early (the processes disagree)");
-        std::memcpy(out, p_, n);
-        p_ += n;
-    }
-    const char* p_;
-    const char* end_;
-};
-}  // namespace detail
-
 template <class Scene>
 class slab_domain final : public distribution<Scene> {
 public:
@@ -160,8 +120,8 @@ public:
                 fail("{} processes cannot split these particles into slabs along axis {}: too many at one coordinate",
                      size_, axis_);
         }
+        s.distribute(*this);  // first: it keeps the contact histories by id
         P.remove_if([&](std::size_t i) { return owner(P.x[i]) != rank_; });
-        s.distribute(*this);
     }
 
     /// The process whose slab holds x.
@@ -187,6 +147,22 @@ public:
         return all;
     }
 
+    std::vector<std::vector<char>> gather(const std::vector<char>& local) override {
+        const int mine = int(local.size());
+        std::vector<int> counts(static_cast<std::size_t>(size_)), at(static_cast<std::size_t>(size_), 0);
+        MPI_Gather(&mine, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, comm_);
+        std::exclusive_scan(counts.begin(), counts.end(), at.begin(), 0);
+        std::vector<char> all(rank_ == 0 ? std::size_t(at.back() + counts.back()) : 0);
+        MPI_Gatherv(local.data(), mine, MPI_CHAR, all.data(), counts.data(), at.data(), MPI_CHAR, 0, comm_);
+        std::vector<std::vector<char>> out;
+        if (rank_ == 0)
+            for (int r = 0; r < size_; ++r)
+                out.emplace_back(all.begin() + at[std::size_t(r)],
+                                 all.begin() + at[std::size_t(r)] + counts[std::size_t(r)]);
+        return out;
+    }
+    [[nodiscard]] bool is_root() const override { return rank_ == 0; }
+
     void migrate(Scene& s) override {
         if (size_ == 1) return;
         const double t0 = MPI_Wtime();
@@ -202,7 +178,7 @@ public:
                 dest_of.emplace(P.id[i], dest[i]);
             }
         }
-        std::vector<detail::bytes> out(static_cast<std::size_t>(size_));
+        std::vector<byte_writer> out(static_cast<std::size_t>(size_));
         for (int r = 0; r < size_; ++r)
             if (r != rank_) pack_particles(P, leaving[std::size_t(r)], out[std::size_t(r)]);
         pack_histories(s, dest_of, out);
@@ -210,7 +186,7 @@ public:
         const auto in = exchange(out);
         for (int r = 0; r < size_; ++r) {
             if (r == rank_ || in[std::size_t(r)].empty()) continue;
-            detail::reader rd(in[std::size_t(r)].data(), in[std::size_t(r)].size());
+            byte_reader rd(in[std::size_t(r)].data(), in[std::size_t(r)].size());
             traffic_.migrated += unpack_particles(P, rd, true);
             unpack_histories(s, rd);
         }
@@ -238,16 +214,16 @@ public:
             if (rank_ > 0 && c < cuts_[std::size_t(rank_)] + halo) send_lo_.push_back(i);
             if (rank_ + 1 < size_ && c >= cuts_[std::size_t(rank_) + 1] - halo) send_hi_.push_back(i);
         }
-        detail::bytes lo, hi;
+        byte_writer lo, hi;
         pack_particles(P, send_lo_, lo);
         pack_particles(P, send_hi_, hi);
         const auto [from_lo, from_hi] = swap_with_neighbours(lo.data, hi.data);
         if (!from_lo.empty()) {
-            detail::reader rd(from_lo.data(), from_lo.size());
+            byte_reader rd(from_lo.data(), from_lo.size());
             ghosts_lo_ = unpack_particles(P, rd, false);
         }
         if (!from_hi.empty()) {
-            detail::reader rd(from_hi.data(), from_hi.size());
+            byte_reader rd(from_hi.data(), from_hi.size());
             ghosts_hi_ = unpack_particles(P, rd, false);
         }
         ++traffic_.ghost_builds;
@@ -261,7 +237,7 @@ public:
         const double t0 = MPI_Wtime();
         auto& P = s.particles;
         auto pack = [&](const std::vector<std::size_t>& idx) {
-            detail::bytes b;
+            byte_writer b;
             for (auto i : idx) {
                 b.put(P.x[i]);
                 b.put(P.v[i]);
@@ -269,10 +245,10 @@ public:
             }
             return b;
         };
-        const detail::bytes lo = pack(send_lo_), hi = pack(send_hi_);
+        const byte_writer lo = pack(send_lo_), hi = pack(send_hi_);
         const auto [from_lo, from_hi] = swap_with_neighbours(lo.data, hi.data);
         auto unpack = [&](const std::vector<char>& in, std::size_t first, std::size_t count) {
-            detail::reader rd(in.data(), in.size());
+            byte_reader rd(in.data(), in.size());
             for (std::size_t g = first; g < first + count; ++g) {
                 P.x[g] = rd.get<vec3>();
                 P.v[g] = rd.get<vec3>();
@@ -295,7 +271,7 @@ private:
 
     // Every field of particles idx (the store's own list, for_each_field).
     template <class Store>
-    static void pack_particles(Store& P, const std::vector<std::size_t>& idx, detail::bytes& b) {
+    static void pack_particles(Store& P, const std::vector<std::size_t>& idx, byte_writer& b) {
         b.put(std::uint64_t(idx.size()));
         P.for_each_field([&](const char*, auto& a) {
             for (auto i : idx) b.put(a[i]);
@@ -303,7 +279,7 @@ private:
     }
     // Appends them: as owned particles (ghosts dropped) or as ghosts.
     template <class Store>
-    static std::size_t unpack_particles(Store& P, detail::reader& rd, bool owned) {
+    static std::size_t unpack_particles(Store& P, byte_reader& rd, bool owned) {
         const auto m = std::size_t(rd.get<std::uint64_t>());
         const std::size_t first = P.size();
         if (owned) {
@@ -323,7 +299,7 @@ private:
     // particles' contacts, into their destinations' messages: pairs, then
     // each wall's, then each part's.
     void pack_histories(Scene& s, const std::unordered_map<particle_id, int>& dest_of,
-                        std::vector<detail::bytes>& out) const {
+                        std::vector<byte_writer>& out) const {
         auto pack_set = [&](const auto& set) {
             using entry = typename std::remove_reference_t<decltype(set.entries)>::value_type;
             std::vector<std::vector<entry>> to(static_cast<std::size_t>(size_));
@@ -341,7 +317,7 @@ private:
         };
         for_each_saved_set(s, pack_set);
     }
-    void unpack_histories(Scene& s, detail::reader& rd) const {
+    void unpack_histories(Scene& s, byte_reader& rd) const {
         for_each_saved_set(s, [&](auto& set) {
             using entry = typename std::remove_reference_t<decltype(set.entries)>::value_type;
             std::vector<entry> extra(std::size_t(rd.get<std::uint64_t>()));
@@ -379,7 +355,7 @@ private:
     }
 
     // out[r] to rank r, for every r; returns what each rank sent here.
-    std::vector<std::vector<char>> exchange(const std::vector<detail::bytes>& out) {
+    std::vector<std::vector<char>> exchange(const std::vector<byte_writer>& out) {
         std::vector<int> send_n(static_cast<std::size_t>(size_)), recv_n(static_cast<std::size_t>(size_)),
             send_at(static_cast<std::size_t>(size_)), recv_at(static_cast<std::size_t>(size_));
         for (int r = 0; r < size_; ++r) send_n[std::size_t(r)] = int(out[std::size_t(r)].data.size());

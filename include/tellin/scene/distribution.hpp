@@ -10,6 +10,7 @@
 //   between rebuilds, before each force evaluation    -> refresh_ghosts
 //   the rebuild decision, the time-step check, r_max  -> any, min, max
 //   a body part's face loads                          -> allgather
+//   the state by id (a checkpoint), onto the first    -> gather
 //
 // The split gives the bits of one process only in id order
 // (settings::sum_order::ids, scene/id_order_pass.hpp), which the scene's
@@ -31,6 +32,10 @@ public:
     [[nodiscard]] virtual real max(real local) = 0;
     /// Every process's bytes, concatenated in rank order, on every process.
     [[nodiscard]] virtual std::vector<char> allgather(const std::vector<char>& local) = 0;
+    /// Every process's bytes, one buffer each in rank order, on the first
+    /// process (is_root()); none elsewhere.
+    [[nodiscard]] virtual std::vector<std::vector<char>> gather(const std::vector<char>& local) = 0;
+    [[nodiscard]] virtual bool is_root() const = 0;
     /// At a rebuild, with the ghosts dropped and the contact histories saved
     /// by id: the owned particles outside this process's domain go to their
     /// owners with the saved histories of their contacts; those arriving are

@@ -72,6 +72,7 @@
 #include <tellin/scene/distribution.hpp>
 #include <tellin/scene/energy.hpp>
 #include <tellin/scene/fields.hpp>
+#include <tellin/scene/id_keyed_state.hpp>
 #include <tellin/scene/model.hpp>
 #include <tellin/scene/observe.hpp>
 #include <tellin/scene/packed_rows.hpp>
@@ -120,7 +121,8 @@ template <class Model, class Int = integrate::velocity_verlet, class Field = fie
           class Container = boundary::planes, class... Bodies>
 class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies...>>,
               public scene_state_io<scene<Model, Int, Field, Container, Bodies...>>,
-              public scene_rebuild<scene<Model, Int, Field, Container, Bodies...>> {
+              public scene_rebuild<scene<Model, Int, Field, Container, Bodies...>>,
+              public scene_id_keyed_io<scene<Model, Int, Field, Container, Bodies...>> {
     static_assert(is_contact_model<Model>::value,
                   "tellin::scene: the first argument must be a tellin::contact_model<Law, Friction...> (a contact "
                   "law alone is not a model)");
@@ -139,6 +141,8 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
     friend class scene_observers<scene>;
     friend class scene_state_io<scene>;
     friend class scene_rebuild<scene>;
+    friend class scene_id_keyed_io<scene>;
+    friend struct id_keyed_state<scene>;
     friend class mpi::slab_domain<scene>;
     using rebuilder = scene_rebuild<scene>;
     using rebuilder::needs_rebuild, rebuilder::parts_moved, rebuilder::rebuild, rebuilder::rebuild_from,
@@ -229,7 +233,11 @@ public:
         enforce(time_step(), config.allow_unsafe_dt);
         if constexpr (has_walls) boundary::check_placed(walls);
         place_boundaries();
-        rebuild();
+        if (histories_pending_)
+            rebuild_from(saved_);  // restore_by_id, distribute: the histories by id
+        else
+            rebuild();
+        histories_pending_ = false;
         compute_forces(0);
         ready_ = true;
     }
@@ -253,7 +261,14 @@ public:
     /// Split this scene across processes (scene/distribution.hpp): `d` owns
     /// the decomposition and outlives the scene's steps. The pair loads are
     /// then added in id order, the one order a split keeps.
+    /// Call it before the domain removes the particles of other domains: the
+    /// open contacts' histories are kept by id for the lists of the split.
     void distribute(distribution<scene>& d) {
+        if (ready_ && !histories_pending_) {
+            sync_store();
+            save_histories();
+            histories_pending_ = true;
+        }
         distribution_ = &d;
         config.pair_sum_order = sum_order::ids;
         ready_ = false;
@@ -811,6 +826,7 @@ private:
             if (id_first_[k] != list_.first()[k]) values[k] = -values[k];
     }
     bool ready_ = false;
+    bool histories_pending_ = false;  // saved_ holds histories by id that the next rebuild restores
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
     inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
 };

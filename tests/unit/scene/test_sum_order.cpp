@@ -34,6 +34,7 @@ struct variant {
     real skin = 0.1e-3;    // m
     bool shuffle = false;  // the store permuted before the first step
     std::uint64_t checkpoint_at = 0;  // steps: save, load into a new scene, go on
+    bool by_id = false;               // ... as the state keyed by ids (scene/id_keyed_state.hpp), then resume()
 };
 
 template <class Scene>
@@ -77,10 +78,19 @@ std::vector<vec3> run(const variant& v, std::uint64_t steps) {
     if (v.checkpoint_at > 0) {
         s.run(v.checkpoint_at);
         const auto path = (std::filesystem::temp_directory_path() / "tellin_test_sum_order.h5").string();
-        io::write_checkpoint(s, path);
         Scene r;
         set_up(r, v);
-        io::read_checkpoint(r, path);
+        if (v.by_id) {
+            io::write_checkpoint_by_id(s, path);
+            io::checkpoint_reader rd(path);
+            CHECK(io::holds_state_by_id(rd));
+            io::read_checkpoint_by_id(r, rd);
+            r.resume();
+            CHECK(io::state_digest_by_id(r) == io::state_digest_by_id(s));
+        } else {
+            io::write_checkpoint(s, path);
+            io::read_checkpoint(r, path);
+        }
         std::filesystem::remove(path);
         r.run(steps - v.checkpoint_at);
         out = test::state_by_id(r);
@@ -120,6 +130,26 @@ TEST_CASE_TEMPLATE("in id order the bits do not depend on the store's order, thr
     CHECK(same_bits(ref, run<Scene>({.threads = 2, .sort = false, .skin = real(0.05e-3), .shuffle = true}, steps)));
     CHECK(same_bits(ref, run<Scene>({.checkpoint_at = 2500}, steps)));
     CHECK(same_bits(ref, run<Scene>({.sort = false, .shuffle = true, .checkpoint_at = 2500}, steps)));
+    // the state by id: no lists, the histories by id, the store in id order
+    CHECK(same_bits(ref, run<Scene>({.checkpoint_at = 2500, .by_id = true}, steps)));
+    CHECK(same_bits(ref, run<Scene>({.threads = 2, .shuffle = true, .checkpoint_at = 3001, .by_id = true}, steps)));
+}
+
+TEST_CASE("an id-keyed checkpoint is refused by the list reader, and the reverse, with a message") {
+    const auto path = (std::filesystem::temp_directory_path() / "tellin_test_by_id_layout.h5").string();
+    winged s;
+    set_up(s, {});
+    s.run(50);
+    io::write_checkpoint_by_id(s, path);
+    winged r;
+    set_up(r, {});
+    CHECK_THROWS_WITH_AS(io::read_checkpoint(r, path), doctest::Contains("read_checkpoint_by_id"), io_error);
+    io::write_checkpoint(s, path);
+    io::checkpoint_reader rd(path);
+    CHECK_FALSE(io::holds_state_by_id(rd));
+    CHECK_THROWS_WITH_AS(io::read_checkpoint_by_id(r, rd), doctest::Contains("by_id"), io_error);
+    CHECK_THROWS_WITH_AS(r.resume(), doctest::Contains("restore_by_id"), error);
+    std::filesystem::remove(path);
 }
 
 TEST_CASE_TEMPLATE("the tiled order depends on the store's order; the two orders differ by rounding", Scene, winged,
