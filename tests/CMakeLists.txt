@@ -173,6 +173,10 @@ if(TELLIN_MPI)
   add_test(NAME mpi_bench_ranks
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/bench_ranks.sh $<TARGET_FILE:tellin-bench> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(mpi_bench_ranks PROPERTIES LABELS mpi TIMEOUT 600)
+  # The ci swimmer on 1-4 ranks, its probes and snapshots, a restart across rank counts (tests/mpi/swimmer_ranks.sh).
+  add_test(NAME mpi_swimmer_ranks
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/swimmer_ranks.sh $<TARGET_FILE:tellin-swimmer> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(mpi_swimmer_ranks PROPERTIES LABELS mpi TIMEOUT 600)
 endif()
 
 # The study as a SLURM job array on a real one-node cluster (root only; skipped elsewhere).

@@ -68,6 +68,7 @@ struct config {
     bool state_digest = false;  // print the digest of the state after the timed steps
     std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
     int split_axis = -1;              // under mpirun: the slabs' axis, -1 = the bed's longest extent
+    std::string checkpoint;           // write the state by id here after the timed steps, timed
     [[nodiscard]] double mu() const { return friction.friction_coefficient; }
 };
 
@@ -251,7 +252,24 @@ int run(const config& c) {
     if (domain) wall = domain->max(wall);  // the slowest rank's
 #endif
     const std::string digest = c.state_digest ? particle_digest(s, gather) : std::string();
+    // the gathered write a split run's checkpoints make (io::write_checkpoint_by_id), timed:
+    // the gather onto the first process alone, then gather and write
+    double gather_s = 0, checkpoint_s = 0;
+    if (!c.checkpoint.empty()) {
+        auto c0 = std::chrono::steady_clock::now();
+        (void)s.state_by_id();
+        gather_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+        c0 = std::chrono::steady_clock::now();
+        io::write_checkpoint_by_id(s, c.checkpoint);
+        checkpoint_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+#if defined(TELLIN_HAVE_MPI)
+        if (domain) gather_s = domain->max(gather_s), checkpoint_s = domain->max(checkpoint_s);
+#endif
+    }
     if (!main_rank) return 0;
+    if (!c.checkpoint.empty())
+        fmt::print("checkpoint by id: {} ({:.3g} MB, {} processes): gather {:.3f} s, gather and write {:.3f} s\n", c.checkpoint,
+                   double(std::filesystem::file_size(c.checkpoint)) * 1e-6, ranks, gather_s, checkpoint_s);
     const double rate = double(n) * double(c.steps) / wall;
     const auto& t = s.timers;
     const double tot = t.total();
@@ -314,6 +332,7 @@ int main(int argc, char** argv) {
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
     opt.add("split-axis", c.split_axis, "under mpirun: the axis of the slabs (0, 1, 2; -1 = the bed's longest)", -1, 2);
+    opt.add("checkpoint", c.checkpoint, "after the timed steps, write the state by id here (a split run's checkpoint), timed");
     opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
 #if defined(TELLIN_HAVE_MPI)
     mpi::session mpi_session(argc, argv);
@@ -329,9 +348,13 @@ int main(int argc, char** argv) {
             return 2;
         }
 #endif
-    return tellin::app::guarded_main("tellin-bench", [&] {
+    const int rc = tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;
         if (c.threads > 0) omp_set_num_threads(c.threads);
         return c.mu() > 0 ? run<frictional_bed>(c) : run<frictionless_bed>(c);
     });
+#if defined(TELLIN_HAVE_MPI)
+    if (rc != 0 && mpi::session::size() > 1) MPI_Abort(MPI_COMM_WORLD, rc);  // the others wait for this one
+#endif
+    return rc;
 }

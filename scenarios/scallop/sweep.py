@@ -13,7 +13,7 @@ carries the identity digest the process printed.
 
 usage: sweep.py [--preset small] [--exe build/scenarios/tellin-swimmer]
                 [--root runs/sweep_<preset>] [--only REGEX] [--list] [--fresh] [-- extra args]
-       sweep.py ... --slurm JOBDIR [--cpus-per-task 2] [--time 1-00:00:00] [--partition P]
+       sweep.py ... --slurm JOBDIR [--cpus-per-task 2] [--ranks-per-task 1] [--time 1-00:00:00] [--partition P]
 
 --slurm writes a SLURM job array instead of running (write_slurm): JOBDIR/submit.sh
 submits three jobs, each waiting for the one before it: the prepared beds
@@ -21,7 +21,11 @@ submits three jobs, each waiting for the one before it: the prepared beds
 once), the array (one task a case, resumable: a task that is requeued or
 resubmitted resumes its case from its checkpoint), and this sweep run again
 without --slurm (every case then reports itself finished in a moment),
-which writes the summary table.
+which writes the summary table. With --ranks-per-task K > 1 each array task
+is an MPI job of K processes (`mpirun -np K`, or $TELLIN_MPIRUN; each with
+--cpus-per-task threads), and every case runs in id order (--run.sum_order
+ids, which a split sets), so that the beds job and the summary's single
+processes see the same runs.
 
 The default list (issue "Scallop swimmer scenes"):
   geometry: S in {0, 2.75, 5.5, 11, 22} mm, one wing, mid-body, rods at the
@@ -87,7 +91,7 @@ def run_case(cmd, out):
     return rc, m, last
 
 
-def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition):
+def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition, ranks=1):
     """The study as SLURM jobs (see --slurm): cases.tsv (a case a line: name, then
     its command), beds.sbatch, cases.sbatch (the array), collect.sbatch and
     submit.sh, which submits them in that order with dependencies."""
@@ -99,6 +103,10 @@ def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition)
         for (name, _), cmd in zip(cases, commands):
             f.write(name + "\t" + shlex.join(cmd) + "\n")
     head = ["#!/bin/bash", f"#SBATCH --cpus-per-task={cpus}", f"#SBATCH --time={time_limit}"]
+    # an array task of `ranks` MPI processes: the case split in slabs (mpi/slab_domain.hpp)
+    launch = ('root=; [ "$(id -u)" -eq 0 ] && root=--allow-run-as-root; '
+              f'launch="${{TELLIN_MPIRUN:-mpirun}} $root -np {ranks} -x OMP_NUM_THREADS"') if ranks > 1 else 'launch='
+    task_head = head + ([f"#SBATCH --ntasks={ranks}"] if ranks > 1 else [])
     if partition:
         head.append(f"#SBATCH --partition={partition}")
     env = ["set -euo pipefail", f"cd {shlex.quote(os.getcwd())}",
@@ -113,13 +121,14 @@ def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition)
     script("beds.sbatch", head + ["#SBATCH --job-name=tellin-beds", f"#SBATCH --output={logs}/beds_%j.out"] + env + [
         "# every case's bed (a bed several cases share is made once, then found)",
         f"while IFS=$'\\t' read -r name cmd; do eval \"$cmd --prepare-only\"; done < {shlex.quote(jobdir)}/cases.tsv"])
-    script("cases.sbatch", head + ["#SBATCH --job-name=tellin-cases", f"#SBATCH --array=0-{len(cases) - 1}",
+    script("cases.sbatch", task_head + ["#SBATCH --job-name=tellin-cases", f"#SBATCH --array=0-{len(cases) - 1}",
                                    "#SBATCH --requeue", f"#SBATCH --output={logs}/case_%A_%a.out"] + env + [
         "# task k runs line k + 1 of cases.tsv; a rerun resumes the case from its checkpoint",
         f"line=$(sed -n \"$((SLURM_ARRAY_TASK_ID + 1))p\" {shlex.quote(jobdir)}/cases.tsv)",
         "cmd=${line#*$'\\t'}",
         "echo \"[slurm] task $SLURM_ARRAY_TASK_ID: ${line%%$'\\t'*}\"",
-        "eval \"$cmd\""])
+        launch,
+        "eval \"$launch $cmd\""])
     script("collect.sbatch", head + ["#SBATCH --job-name=tellin-collect", f"#SBATCH --output={logs}/collect_%j.out"]
            + env + ["# every case is finished: this reports each in a moment and writes the summary table",
                     shlex.join(sweep_cmd)])
@@ -144,6 +153,9 @@ def main():
     ap.add_argument("--slurm", metavar="JOBDIR", default=None,
                     help="write the cases as a SLURM job array into JOBDIR (submit with JOBDIR/submit.sh); run nothing")
     ap.add_argument("--cpus-per-task", type=int, default=2, help="with --slurm: cores (OpenMP threads) per case")
+    ap.add_argument("--ranks-per-task", type=int, default=1,
+                    help="with --slurm: MPI processes per case (each with --cpus-per-task threads); > 1 runs every "
+                         "case in id order")
     ap.add_argument("--time", default="1-00:00:00", help="with --slurm: each job's time limit")
     ap.add_argument("--partition", default=None, help="with --slurm: the partition")
     ap.add_argument("extra", nargs="*", help="arguments passed to every case (after --)")
@@ -159,6 +171,10 @@ def main():
         return 2
     os.makedirs(root, exist_ok=True)
     if a.slurm:
+        if a.ranks_per_task < 1:
+            ap.error(f"--ranks-per-task = {a.ranks_per_task}: at least 1")
+        if a.ranks_per_task > 1 and "--run.sum_order" not in a.extra:
+            a.extra = a.extra + ["--run.sum_order", "ids"]  # a split's order: the same runs on one process
         commands = [[os.path.abspath(a.exe), "--preset", a.preset, "--out", os.path.abspath(os.path.join(root, name)),
                      "--beds", os.path.abspath(a.beds)] + args + a.extra for name, args in cases]
         sweep_cmd = [sys.executable, os.path.abspath(__file__), "--preset", a.preset, "--exe", os.path.abspath(a.exe),
@@ -167,7 +183,7 @@ def main():
             sweep_cmd += ["--only", a.only]
         if a.extra:
             sweep_cmd += ["--"] + a.extra
-        write_slurm(a.slurm, cases, commands, sweep_cmd, a.cpus_per_task, a.time, a.partition)
+        write_slurm(a.slurm, cases, commands, sweep_cmd, a.cpus_per_task, a.time, a.partition, a.ranks_per_task)
         return 0
     failed = []
     done = {}

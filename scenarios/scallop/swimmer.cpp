@@ -18,6 +18,16 @@
 // (--run.fresh true) moved aside. SIGTERM / SIGINT write a checkpoint and
 // exit with 143 / 130. Every output is written whole (temporary file, then
 // rename); checkpoints and beds carry a checksum that is verified on load.
+//
+// Under mpirun (a build with MPI) the bed is split in slabs across the
+// processes (mpi/slab_domain.hpp) and the pair loads are added in id order
+// (run.sum_order = ids, set when more than one process runs): the state
+// after every step is the one process's of the same run with
+// --run.sum_order ids, bit for bit. The first process prepares the bed and
+// writes every output; snapshots and probes see the whole system
+// (scene/whole_output.hpp); checkpoints in id order hold the state by id
+// (scene/id_keyed_state.hpp), so a run stopped on K processes continues on
+// any other number. An error on any process stops them all.
 #include <tellin/app/directory_lock.hpp>
 #include <tellin/app/interrupt.hpp>
 #include <tellin/app/main.hpp>
@@ -28,8 +38,16 @@
 #include <tellin/io/text_file.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <numbers>
+#include <optional>
+
+#if defined(TELLIN_HAVE_MPI)
+#include <tellin/mpi/slab_domain.hpp>
+#endif
 
 #include "scallop/case.hpp"
 #include "scallop/prepared_bed.hpp"
@@ -83,10 +101,70 @@ void append_forces(const Body& body, std::vector<double>& row) {
     }, body.parts);
 }
 
+/// This run's processes: one, or mpirun's. The collectives below are no-ops
+/// on one process.
+struct processes {
+    int rank = 0, size = 1;
+    [[nodiscard]] bool root() const { return rank == 0; }
+    [[nodiscard]] bool split() const { return size > 1; }
+    /// The first process's value, on every process (it also waits for it).
+    [[nodiscard]] bool from_root(bool v) const {
+#if defined(TELLIN_HAVE_MPI)
+        if (split()) {
+            int x = v ? 1 : 0;
+            MPI_Bcast(&x, 1, MPI_INT, 0, MPI_COMM_WORLD);
+            return x != 0;
+        }
+#endif
+        return v;
+    }
+    [[nodiscard]] bool any(bool v) const {
+#if defined(TELLIN_HAVE_MPI)
+        if (split()) {
+            int x = v ? 1 : 0, out = 0;
+            MPI_Allreduce(&x, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
+            return out != 0;
+        }
+#endif
+        return v;
+    }
+    [[nodiscard]] int max(int v) const {
+#if defined(TELLIN_HAVE_MPI)
+        if (split()) {
+            int out = 0;
+            MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+            return out;
+        }
+#endif
+        return v;
+    }
+    [[nodiscard]] std::uint64_t sum(std::uint64_t v) const {
+#if defined(TELLIN_HAVE_MPI)
+        if (split()) {
+            std::uint64_t out = 0;
+            MPI_Allreduce(&v, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
+            return out;
+        }
+#endif
+        return v;
+    }
+};
+
+/// f(scene) with the whole system: the scene itself on one process, its
+/// gathered copy on the first of several (collective; the others do nothing).
+template <class Scene, class F>
+void with_whole(Scene& s, const processes& procs, F&& f) {
+    if (!procs.split()) {
+        f(s);
+        return;
+    }
+    if (auto whole = s.whole_for_output()) f(*whole);
+}
+
 // prepare_only: make (or find) the case's prepared bed in --beds and stop,
 // touching no run directory (the first job of a cluster study, sweep.py --slurm).
 template <class Scene>
-int run_case(const run_config& c, const preset& p, const case_identity& id, bool prepare_only) {
+int run_case(const run_config& c, const preset& p, const case_identity& id, bool prepare_only, const processes& procs) {
     const geometry g = make_geometry(c, p);
     auto st = make_stroke(c, p);
     validate_case(c, p, g, *st);
@@ -123,17 +201,20 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                         s.config.allow_unsafe_dt);
     }
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
-    if (c.out.empty() || c.beds == run_config{}.beds) fs::create_directories("runs");  // the defaults live under runs/
+    const bool root = procs.root();
+    if (prepare_only && !root) return 0;  // the first process prepares the bed alone
+    if (root && (c.out.empty() || c.beds == run_config{}.beds)) fs::create_directories("runs");  // the defaults live under runs/
     std::vector<std::string> dirs{c.beds};
     if (!prepare_only) dirs.push_back(out);
     for (const auto& dir : dirs) {
+        if (!root) break;
         const fs::path parent = fs::absolute(dir).parent_path();
         if (!fs::is_directory(parent)) fail("output directory '{}': its parent '{}' does not exist", dir, parent.string());
         std::error_code ec;
         fs::create_directories(dir, ec);
         if (ec) throw tellin::io_error(fmt::format("cannot create '{}': {}", dir, ec.message()));
     }
-    tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
+    if (root) tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
     if (prepare_only) {
         double seconds = 0;
         const bed_record bed = obtain_bed(s, c, p, g, id, seconds);
@@ -141,17 +222,29 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                    s.particles.size(), bed.phi0, seconds);
         return 0;
     }
-    tellin::app::require_writable_directory(out, "output directory");
-    tellin::app::directory_lock lock(out, ".lock", tellin::app::directory_lock::mode::fail_if_held);
+    (void)procs.from_root(true);  // the run directory exists (the first process made it)
+    std::optional<tellin::app::directory_lock> lock;
+    if (root) {
+        tellin::app::require_writable_directory(out, "output directory");
+        lock.emplace(out, ".lock", tellin::app::directory_lock::mode::fail_if_held);
+    }
     const run_paths paths(out);
     const std::string tag = "scallop/" + c.variant;
-    if (c.fresh) set_aside(out, "--run.fresh");
+    if (root && c.fresh) set_aside(out, "--run.fresh");
+    // In id order the checkpoints hold the state by id: any process count continues them.
+    const bool by_id = s.config.pair_sum_order == tellin::sum_order::ids;
 
     auto& body = std::get<0>(s.bodies);
     std::vector<std::string> cols{"t", "theta_deg", "opening", "y", "ydot", "Fy_total"};
     for (auto& col : force_columns(body)) cols.push_back(col);
     series_store series(cols);
     run_record rec;
+    bool loaded_by_id = false;  // the state came from an id-keyed checkpoint: resume() it
+    auto load_checkpoint = [&](tellin::io::checkpoint_reader& r) {
+        loaded_by_id = tellin::io::holds_state_by_id(r);
+        if (loaded_by_id) tellin::io::read_checkpoint_by_id(s, r, series);
+        else tellin::io::read_checkpoint(s, r, series);
+    };
     const double dt = s.config.dt;
     // Contact probes at these angles in both strokes of every cycle, by step (scallop/probes.hpp).
     const auto probe_angles = parse_angles(c.probe_angles, "analysis.probe_angles");
@@ -172,8 +265,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     const tellin::app::progress wall("total", 1, 1e30);
     bool resumed = false;
 
-    // What an earlier run left here.
-    if (fs::exists(paths.checkpoint())) {
+    // What an earlier run left here (the first process decides).
+    if (!root) {
+    } else if (fs::exists(paths.checkpoint())) {
         tellin::io::checkpoint_reader r(paths.checkpoint(), tag);  // verifies the checksum
         run_record old;
         try {
@@ -184,7 +278,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                                                paths.checkpoint(), e.what()));
         }
         if (old.identity_digest != id.digest) refuse_other_run(out, "checkpoint run.h5", old.identity, id.text);
-        tellin::io::read_checkpoint(s, r, series);
+        load_checkpoint(r);
         const std::uint64_t done = s.step_count - old.step_start;
         const double cycles_done = double(done) * dt / st->period;
         if (done > steps)
@@ -215,6 +309,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
             s = Scene{};
             configure(s, c, p, g, st);
             series = series_store(cols);
+            loaded_by_id = false;
         } else {
             rec = old;
             rec.manifest = want;
@@ -248,33 +343,53 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                                            "--out directory, or --run.fresh true to move them aside",
                                            out, foreign.front().filename().string(), foreign.size() > 1 ? ", ..." : ""));
     }
+    resumed = procs.from_root(resumed);
+    if (resumed && !root) {  // the checkpoint the first process found
+        tellin::io::checkpoint_reader r(paths.checkpoint(), tag);
+        rec.serialize(r);
+        load_checkpoint(r);
+    }
     if (!resumed) {
         // The record first: a run stopped before its first checkpoint leaves
         // a directory that says whose it is.
-        write_run_record(paths, id, "preparing", 0, cycles);
+        if (root) write_run_record(paths, id, "preparing", 0, cycles);
         rec = {};
         rec.identity = id.text;
         rec.identity_digest = id.digest;
         rec.bed_key = id.bed_digest;
         rec.manifest = want;
         rec.probe_angles_deg = probe_deg;
+        if (!root) (void)procs.from_root(true);  // the first process has prepared the bed, or found it
         const bed_record bed = obtain_bed(s, c, p, g, id, rec.preparation_wall_s);
+        if (root) (void)procs.from_root(true);
         rec.phi0 = bed.phi0;
         rec.coordination = bed.coordination;
         rec.t_start = s.time;
         rec.step_start = s.step_count;
     }
     rec.build = tellin::build_description();
-    tellin::io::write_text_atomic(paths.config(), id.config_toml);
+    if (root) tellin::io::write_text_atomic(paths.config(), id.config_toml);
     fmt::print("bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
-               s.particles.size(), rec.phi0, rec.coordination);
+               s.particles.local_count(), rec.phi0, rec.coordination);
+#if defined(TELLIN_HAVE_MPI)
+    std::unique_ptr<tellin::mpi::slab_domain<Scene>> domain;
+    if (procs.split()) {  // every process holds the whole bed: each keeps its slab
+        domain = std::make_unique<tellin::mpi::slab_domain<Scene>>(MPI_COMM_WORLD);
+        domain->distribute(s);
+        fmt::print("split across {} processes in slabs along axis {}\n", procs.size, domain->axis());
+    }
+#endif
     const double t_start = rec.t_start;
     st->start = t_start;
     body.free = true;
-    if (!probes.empty()) fs::create_directories(paths.file("probes"));
+    if (root && !probes.empty()) fs::create_directories(paths.file("probes"));
     s.config.record_pair_forces = true;  // the static bed's snapshot start.h5 and probe
-    if (resumed) tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
-    else s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
+    if (resumed) {
+        tellin::enforce(s.time_step(), s.config.allow_unsafe_dt);  // keep the restored state bit-exact
+        if (loaded_by_id) s.resume();  // lists and histories from the state by id; its own forces
+    } else {
+        s.initialize();  // the stroke starts: re-check dt against its speeds, evaluate the first forces
+    }
     const std::uint64_t done0 = s.step_count - rec.step_start;
     auto cycles_done = [&] { return double(s.step_count - rec.step_start) * dt / st->period; };
 
@@ -292,8 +407,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     auto take_probes = [&](std::uint64_t k) {
         for (; next_probe < probes.size() && probes[next_probe].step == k; ++next_probe) {
             const auto& e = probes[next_probe];
-            write_probe(s, body, e, st->omega(), g.wing_length, zone_reach, s.time - t_start, id.digest,
-                        paths.file(e.file_name()));
+            with_whole(s, procs, [&](const Scene& w) {
+                write_probe(w, std::get<0>(w.bodies), e, st->omega(), g.wing_length, zone_reach, s.time - t_start,
+                            id.digest, paths.file(e.file_name()));
+            });
             rec.probe_files.push_back(e.file_name());
         }
     };
@@ -306,14 +423,14 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         for (; next_snapshot < snapshots.size() && snapshots[next_snapshot].step == k; ++next_snapshot) {
             const auto& e = snapshots[next_snapshot];
             const std::string name = fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
-            tellin::io::write_snapshot(s, paths.file(name), describe_case);
+            with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file(name), describe_case); });
             rec.snapshot_files.push_back(name);
             rec.snapshot_times.push_back(s.time - t_start);
         }
     };
     if (!resumed) {
         // the prepared, static bed with its contact forces, the walls and the swimmer (figures 1 and 11)
-        tellin::io::write_snapshot(s, paths.file("start.h5"), describe_case);
+        with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("start.h5"), describe_case); });
         take_snapshots(0);
     }
 
@@ -325,7 +442,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     // killed between the two leaves a series that the resume rewrites.
     auto save = [&](const char* status) {
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
-        tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
+        if (by_id) tellin::io::write_checkpoint_by_id(s, paths.checkpoint(), tag, described, rec, series);  // collective
+        else tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
+        if (!root) return;
         series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
             describe_parameters(f);  // (series.write records the identity itself)
             tellin::io::write_scene_parameters(f, s);
@@ -363,15 +482,16 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         if (k % out_every == 0) record();
         take_probes(k);
         take_snapshots(k);
-        bar.update(k, s.time - t_start, s.particles.size());
-        if (const int sig = tellin::app::interrupt_requested(); sig && k < steps) {
+        bar.update(k, s.time - t_start, s.particles.local_count());
+        // a signal to any process stops them all at the same step
+        if (const int sig = procs.max(tellin::app::interrupt_requested()); sig && k < steps) {
             save("interrupted");
             fmt::print("{}: checkpoint written at cycle {:.4f} of {} (step {} of {}); rerun the same command to "
                        "continue\n",
                        tellin::app::signal_name(sig), cycles_done(), cycles, k, steps);
             return tellin::app::exit_code_for(sig);
         }
-        if (bar.elapsed() - last_ckpt > c.checkpoint_interval) {
+        if (procs.any(bar.elapsed() - last_ckpt > c.checkpoint_interval)) {
             save("running");
             last_ckpt = bar.elapsed();
         }
@@ -380,10 +500,29 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     const double session_wall = bar.elapsed();
     if (done0 < steps) {
         save("finished");
-        if (s.pair_forces_recorded()) tellin::io::write_snapshot(s, paths.file("final.h5"), describe_case);
-    } else {
+        if (s.pair_forces_recorded())
+            with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("final.h5"), describe_case); });
+    } else if (root) {
         write_run_record(paths, id, "finished", cycles_done(), cycles);
     }
+    // the whole system's counts and digest (collective), then the first process alone reports
+    const std::uint64_t particles = procs.sum(s.particles.local_count());
+    const std::uint64_t removed_outside = procs.sum(s.removed_outside);
+    const std::string digest_by_id = tellin::io::state_digest_by_id(s);
+    const std::string digest = procs.split() ? digest_by_id : tellin::io::state_digest(s);
+#if defined(TELLIN_HAVE_MPI)
+    if (domain) {  // every process's exchanges, summed
+        const auto& t = domain->sent();
+        const std::uint64_t builds = procs.sum(t.ghost_builds), ghosts = procs.sum(t.ghosts_received),
+                            refreshes = procs.sum(t.refreshes), refresh_bytes = procs.sum(t.refresh_bytes),
+                            migrated = procs.sum(t.migrated), migrate_bytes = procs.sum(t.migrate_bytes);
+        fmt::print("mpi traffic ({} processes, this session): {} ghost builds, {} ghosts received, {} refreshes "
+                   "({:.3g} MB), {} particles migrated ({:.3g} MB), {:.3g} s in exchanges on the first process\n",
+                   procs.size, builds, ghosts, refreshes, double(refresh_bytes) * 1e-6, migrated, double(migrate_bytes) * 1e-6,
+                   t.seconds);
+    }
+#endif
+    if (!root) return 0;
     if (!fs::exists(paths.file("final.h5")))
         fmt::print("note: final.h5 is missing; the final step's contact forces are not in the checkpoint (rerun with "
                    "--run.fresh true to make it again)\n");
@@ -395,9 +534,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
             snap_times.push_back(rec.snapshot_times[k]);
         }
     if (!snap_paths.empty()) tellin::io::write_xdmf_series(snap_paths, snap_times, paths.file("snapshots.xdmf"));
-    if (s.removed_outside > 0)
+    if (removed_outside > 0)
         fmt::print("warning: {} particles left the domain and were removed (see removed_outside in the summary)\n",
-                   s.removed_outside);
+                   removed_outside);
 
     const auto dy = per_cycle_displacement(series.column("t"), series.column("y"), st->period, g.wing_length);
     double mean = 0, spread = 0;
@@ -418,15 +557,15 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
         "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
-        "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\nseries_digest = '{}'\n"
-        "build = '{}'\ncomplete = true\n{}",
-        c.variant, p.name, s.particles.size(), steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
+        "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\n"
+        "state_digest_by_id = '{}'\nprocesses = {}\nseries_digest = '{}'\nbuild = '{}'\ncomplete = true\n{}",
+        c.variant, p.name, particles, steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
         Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
         rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
-        rec.preparation_wall_s, s.removed_outside, omp_get_max_threads(), stroke_wall,
-        stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(s.particles.size())) : 0.0,
+        rec.preparation_wall_s, removed_outside, omp_get_max_threads(), stroke_wall,
+        stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(particles)) : 0.0,
         steps - done0, split(s.timers.pairs), split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies),
-        split(s.timers.integrate), split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, tellin::io::state_digest(s),
+        split(s.timers.integrate), split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, digest, digest_by_id, procs.size,
         series.digest(), tellin::build_description(),
         id.summary_config);  // every option's effective value, from the declarations
     tellin::io::write_text_atomic(paths.summary(), summary);
@@ -448,16 +587,56 @@ int main(int argc, char** argv) {
                        "print the run's identity (digest and keys) and its prepared bed's file, and exit");
     opt.cli().add_flag("--prepare-only", prepare_only,
                        "make (or find) the case's prepared bed in --beds and exit, without a run directory");
-    return tellin::app::guarded_main("tellin-swimmer", [&] {
+    processes procs;
+    auto mpirun_size = [] {  // the process count mpirun (or a PMI launcher) started, 0 without one
+        for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
+            if (const char* n = std::getenv(v)) return std::atoi(n);
+        return 0;
+    };
+#if defined(TELLIN_HAVE_MPI)
+    // MPI only under a launcher: a run of its own stays the plain one-process program
+    std::optional<tellin::mpi::session> mpi_session;
+    if (mpirun_size() > 0) {
+        mpi_session.emplace(argc, argv);
+        procs = {tellin::mpi::session::rank(), tellin::mpi::session::size()};
+        if (!procs.root()) (void)std::freopen("/dev/null", "w", stdout);  // one process reports; errors reach stderr
+    }
+#else
+    // Started by mpirun without MPI in this build, every process would run
+    // the whole case into the same directory: say so instead.
+    if (const int n = mpirun_size(); n > 1) {
+        std::fprintf(stderr,
+                     "tellin-swimmer: error: started as one of %d MPI processes, but built without MPI "
+                     "(-DTELLIN_MPI=ON needs libopenmpi-dev)\n",
+                     n);
+        return 2;
+    }
+#endif
+    const int rc = tellin::app::guarded_main("tellin-swimmer", [&] {
         tellin::app::install_interrupt_handlers();
         if (!opt.parse(argc, argv)) return 0;
         const preset p = find_preset(c.preset_name);
         resolve_defaults(c, p);
+        if (procs.split() && c.sum_order != "ids") {
+            // a split adds the pair loads in id order; so does the same run on one
+            // process with --run.sum_order ids, which has this identity
+            if (c.sum_order != run_config{}.sum_order)
+                fail("run.sum_order = '{}': a run split across {} processes adds the pair loads in id order "
+                     "(run.sum_order = ids)",
+                     c.sum_order, procs.size);
+            c.sum_order = "ids";
+        }
         const case_identity id = identify(opt);
         if (print_identity) {
             fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);
             return 0;
         }
-        return with_variant(c.variant, [&]<class Scene>() { return run_case<Scene>(c, p, id, prepare_only); });
+        return with_variant(c.variant, [&]<class Scene>() { return run_case<Scene>(c, p, id, prepare_only, procs); });
     });
+#if defined(TELLIN_HAVE_MPI)
+    // the others wait in a collective for this process: stop them all
+    // (an interrupted run has checkpointed on every process: 130 / 143 stay)
+    if (procs.split() && rc != 0 && rc != 130 && rc != 143) MPI_Abort(MPI_COMM_WORLD, rc);
+#endif
+    return rc;
 }

@@ -31,10 +31,8 @@ grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, w
 # figure 2, which reads series, refuses records.
 mkdir -p "$work/fresh" && cp "$work/figures/fig05.csv" "$work/figures/fig09.csv" "$work/fresh/"
 recs=$(ls "$work/figures/records" 2>/dev/null | wc -l)
-mv "$work/runs" "$work/runs_kept"
-/usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,9 --root "$work/runs" --out "$work/figures" --exe "$exe" \
-    --build "$build" --draw-only > "$work/fresh.log" 2>&1
-mv "$work/runs_kept" "$work/runs"
+/usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,9 --root "$work/no_runs" --beds "$work/runs/beds" \
+    --out "$work/figures" --exe "$exe" --build "$build" --draw-only > "$work/fresh.log" 2>&1
 if [ "$recs" -ge 25 ] && cmp -s "$work/fresh/fig05.csv" "$work/figures/fig05.csv" && cmp -s "$work/fresh/fig09.csv" "$work/figures/fig09.csv"; then
     echo "ok:   figures 5 and 9 drawn again from $recs case records alone, the same CSV"
 else

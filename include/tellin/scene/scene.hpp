@@ -45,6 +45,8 @@
 //   scene/energy.hpp          the energy budget
 //   scene/observe.hpp         energies and contact visitors (s.kinetic_energy(), ...)
 //   io/scene_state.hpp        the state as a checkpoint archive sees it (s.serialize(ar))
+//   scene/id_keyed_state.hpp  the state by particle id, for any process count (state_by_id, resume)
+//   scene/whole_output.hpp    a split scene's whole system on the first process, for writers
 // This file keeps the composition, settings, state, the declarations of
 // every member and the step's outline (initialize, step, run, advance,
 // compute_forces); the three scene/*_pass, integration headers define the
@@ -79,6 +81,7 @@
 #include <tellin/scene/packed_state.hpp>
 #include <tellin/scene/rebuild.hpp>
 #include <tellin/scene/tiles.hpp>
+#include <tellin/scene/whole_output.hpp>
 
 #include <omp.h>
 
@@ -122,7 +125,8 @@ template <class Model, class Int = integrate::velocity_verlet, class Field = fie
 class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies...>>,
               public scene_state_io<scene<Model, Int, Field, Container, Bodies...>>,
               public scene_rebuild<scene<Model, Int, Field, Container, Bodies...>>,
-              public scene_id_keyed_io<scene<Model, Int, Field, Container, Bodies...>> {
+              public scene_id_keyed_io<scene<Model, Int, Field, Container, Bodies...>>,
+              public scene_whole_output<scene<Model, Int, Field, Container, Bodies...>> {
     static_assert(is_contact_model<Model>::value,
                   "tellin::scene: the first argument must be a tellin::contact_model<Law, Friction...> (a contact "
                   "law alone is not a model)");
@@ -142,6 +146,7 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
     friend class scene_state_io<scene>;
     friend class scene_rebuild<scene>;
     friend class scene_id_keyed_io<scene>;
+    friend class scene_whole_output<scene>;
     friend struct id_keyed_state<scene>;
     friend class mpi::slab_domain<scene>;
     using rebuilder = scene_rebuild<scene>;

@@ -1,0 +1,86 @@
+#!/usr/bin/env bash
+# The `ci` swimmer split across 2, 3 and 4 MPI processes gives the state,
+# series and contact probes of one process in id order (--run.sum_order ids),
+# bit for bit; each split must have rebuilt its lists, migrated particles and
+# exchanged ghosts. A run stopped after one cycle on 4 processes continues on
+# 3, then on 1, to the same state as an uninterrupted run. A split into more
+# slabs than the container holds is refused with a message, and the other
+# processes stop with it.
+# usage: swimmer_ranks.sh TELLIN_SWIMMER MPIEXEC
+set -euo pipefail
+exe=$1; mpiexec=$2
+root=(); [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
+work=$(mktemp -d /var/tmp/tellin_swimmer_ranks.XXXXXX)
+trap 'rm -rf "$work"' EXIT
+export OMP_NUM_THREADS=1
+args=(--preset ci --beds "$work/beds" --analysis.probe_angles 20,50,80)
+split() { local k=$1; shift; "$mpiexec" "${root[@]}" --oversubscribe -np "$k" -x OMP_NUM_THREADS "$exe" "${args[@]}" "$@"; }
+key() { sed -n "s/^$1 = '\?\([^']*\)'\?$/\1/p" "$2/summary.toml"; }
+fail() { echo "FAIL: $*"; exit 1; }
+# the first split prepares the bed (its first process alone; the others wait for it)
+split 2 --stroke.cycles 2 --out "$work/r2" > "$work/r2.log" 2>&1 || fail "2 processes: $(tail -3 "$work/r2.log")"
+grep -q "prepared bed written" "$work/r2.log" || fail "the split run did not prepare the bed"
+"$exe" "${args[@]}" --run.sum_order ids --stroke.cycles 2 --out "$work/one" > "$work/one.log" 2>&1 ||
+    fail "one process: $(tail -3 "$work/one.log")"
+ref=$(key state_digest_by_id "$work/one"); series=$(key series_digest "$work/one")
+echo "1 process: state $ref, series $series, dy/L $(key dy_over_L_per_cycle "$work/one")"
+for k in 2 3 4; do
+  [ "$k" = 2 ] || split "$k" --stroke.cycles 2 --out "$work/r$k" > "$work/r$k.log" 2>&1 || fail "$k processes: $(tail -3 "$work/r$k.log")"
+  d=$(key state_digest_by_id "$work/r$k"); sd=$(key series_digest "$work/r$k")
+  line=$(grep "^mpi traffic" "$work/r$k.log")
+  echo "$k processes: state $d, series $sd; $line"
+  [ "$d" = "$ref" ] || fail "$k processes: state $d, one process $ref"
+  [ "$sd" = "$series" ] || fail "$k processes: series $sd, one process $series"
+  [ "$(key identity_digest "$work/r$k")" = "$(key identity_digest "$work/one")" ] || fail "$k processes: another run identity"
+  builds=$(echo "$line" | sed -n 's/.*: \([0-9]*\) ghost builds.*/\1/p')
+  refreshes=$(echo "$line" | sed -n 's/.* \([0-9]*\) refreshes.*/\1/p')
+  migrated=$(echo "$line" | sed -n 's/.* \([0-9]*\) particles migrated.*/\1/p')
+  [ "${builds:-0}" -gt "$k" ] && [ "${refreshes:-0}" -gt 0 ] && [ "${migrated:-0}" -gt 0 ] ||
+      fail "$k processes: expected rebuilds, ghost refreshes and migrations (got $builds, $refreshes, $migrated)"
+done
+# the probes and snapshots of the whole system: the same contacts and forces
+/usr/bin/python3 - "$work/one" "$work/r4" <<'PY' || fail "probes or snapshots of 4 processes differ from one process's"
+import glob, os, sys
+import h5py, numpy as np
+one, four = sys.argv[1:]
+names = sorted(os.path.basename(p) for p in glob.glob(one + "/probes/*.h5"))
+assert len(names) > 5 and names == sorted(os.path.basename(p) for p in glob.glob(four + "/probes/*.h5")), "probe files"
+for n in names:
+    a, b = h5py.File(f"{one}/probes/{n}"), h5py.File(f"{four}/probes/{n}")
+    assert np.array_equal(np.sort(a["contacts/force"][:]), np.sort(b["contacts/force"][:])), n
+    for k in ("zones/n_tip", "zones/n_hub", "mobilised/count", "particles"):
+        assert a[k][()] == b[k][()], (n, k)
+    # sums over particles in the store's order (Morton on one process, ids
+    # in the gathered whole): the same to rounding
+    for k in ("zones/z_tip", "zones/z_hub", "mobilised/mass", "mobilised/momentum"):
+        x, y = float(a[k][()]), float(b[k][()])
+        assert (np.isnan(x) and np.isnan(y)) or abs(x - y) <= 1e-12 * abs(x), (n, k, x, y)
+for n in ("start.h5", "final.h5"):
+    a, b = h5py.File(f"{one}/{n}"), h5py.File(f"{four}/{n}")
+    ia, ib = np.argsort(a["particles/id"][:]), np.argsort(b["particles/id"][:])
+    assert np.array_equal(a["particles/position"][:][ia], b["particles/position"][:][ib]), n
+    assert len(a["contacts/pair/id1"]) == len(b["contacts/pair/id1"]), n
+    fa = np.sort(np.linalg.norm(a["contacts/pair/normal_force"][:], axis=1))
+    assert np.array_equal(fa, np.sort(np.linalg.norm(b["contacts/pair/normal_force"][:], axis=1))), n
+print(f"probes ({len(names)}) and snapshots: the same contacts and forces on 4 processes as on one")
+PY
+# stopped after one cycle on 4 processes, continued on 3, then on 1
+split 4 --stroke.cycles 1 --out "$work/restart" > "$work/s4.log" 2>&1 || fail "restart, 4 processes: $(tail -3 "$work/s4.log")"
+split 3 --stroke.cycles 2 --out "$work/restart" > "$work/s3.log" 2>&1 || fail "restart, 3 processes: $(tail -3 "$work/s3.log")"
+grep -q "resuming from" "$work/s3.log" || fail "3 processes did not resume the 4 processes' checkpoint"
+[ "$(key state_digest_by_id "$work/restart")" = "$ref" ] || fail "4 then 3 processes: state $(key state_digest_by_id "$work/restart"), uninterrupted $ref"
+"$exe" "${args[@]}" --run.sum_order ids --stroke.cycles 3 --out "$work/restart" > "$work/s1.log" 2>&1 || fail "restart, 1 process: $(tail -3 "$work/s1.log")"
+"$exe" "${args[@]}" --run.sum_order ids --stroke.cycles 3 --out "$work/three" > "$work/three.log" 2>&1 || fail "3 cycles: $(tail -3 "$work/three.log")"
+[ "$(key state_digest_by_id "$work/restart")" = "$(key state_digest_by_id "$work/three")" ] && \
+    [ "$(key series_digest "$work/restart")" = "$(key series_digest "$work/three")" ] ||
+    fail "4, then 3, then 1 process: state $(key state_digest_by_id "$work/restart"), uninterrupted $(key state_digest_by_id "$work/three")"
+echo "restart: 1 cycle on 4 processes, the 2nd on 3, the 3rd on 1: the uninterrupted run's state and series"
+# more slabs than the container holds: refused, and every process stops
+set +e
+err=$(timeout 120 "$mpiexec" "${root[@]}" --oversubscribe -np 16 -x OMP_NUM_THREADS "$exe" "${args[@]}" --out "$work/r16" 2>&1)
+rc=$?
+set -e
+[ $rc -ne 0 ] && [ $rc -ne 124 ] && echo "$err" | grep -q "less than the ghost layer" ||
+    fail "16 thin slabs were not refused with a message (rc $rc): $(echo "$err" | tail -3)"
+echo "16 processes: refused: $(echo "$err" | grep -m1 -o 'slab .*ghost layer[^:]*')"
+echo PASS
