@@ -444,12 +444,16 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
         if (by_id) tellin::io::write_checkpoint_by_id(s, paths.checkpoint(), tag, described, rec, series);  // collective
         else tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
-        if (!root) return;
-        series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
-            describe_parameters(f);  // (series.write records the identity itself)
-            tellin::io::write_scene_parameters(f, s);
-        });
-        write_run_record(paths, id, status, cycles_done(), cycles);
+        if (root) {
+            series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
+                describe_parameters(f);  // (series.write records the identity itself)
+                tellin::io::write_scene_parameters(f, s);
+            });
+            write_run_record(paths, id, status, cycles_done(), cycles);
+        }
+        // every process waits for the first one's files: none exits (and has
+        // mpirun stop the others) before they are whole
+        (void)procs.from_root(true);
     };
     if (!resumed) save("running");
     // Single steps where a probe or snapshot follows and for the last step:

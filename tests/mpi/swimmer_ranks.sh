@@ -3,7 +3,8 @@
 # series and contact probes of one process in id order (--run.sum_order ids),
 # bit for bit; each split must have rebuilt its lists, migrated particles and
 # exchanged ghosts. A run stopped after one cycle on 4 processes continues on
-# 3, then on 1, to the same state as an uninterrupted run. A split into more
+# 3, then on 1, to the same state as an uninterrupted run, as does a run whose
+# one process got SIGTERM. A split into more
 # slabs than the container holds is refused with a message, and the other
 # processes stop with it.
 # usage: swimmer_ranks.sh TELLIN_SWIMMER MPIEXEC
@@ -75,6 +76,20 @@ grep -q "resuming from" "$work/s3.log" || fail "3 processes did not resume the 4
     [ "$(key series_digest "$work/restart")" = "$(key series_digest "$work/three")" ] ||
     fail "4, then 3, then 1 process: state $(key state_digest_by_id "$work/restart"), uninterrupted $(key state_digest_by_id "$work/three")"
 echo "restart: 1 cycle on 4 processes, the 2nd on 3, the 3rd on 1: the uninterrupted run's state and series"
+# SIGTERM to one of 2 processes: both checkpoint at the same step and stop (143);
+# 3 processes continue to the uninterrupted run's state
+split 2 --stroke.cycles 16 --out "$work/signal" > "$work/sig.log" 2>&1 &
+launcher=$!
+for _ in $(seq 100); do grep -q "^bed:" "$work/sig.log" 2>/dev/null && break; sleep 0.1; done
+sleep 1
+pkill -TERM -n -f -- "--stroke.cycles 16 --out $work/signal" || true
+set +e; wait $launcher; rc=$?; set -e
+grep -q '^status = "interrupted"' "$work/signal/run.toml" || fail "SIGTERM to one process: no interrupted checkpoint (rc $rc)"
+split 3 --stroke.cycles 16 --out "$work/signal" > "$work/sig3.log" 2>&1 || fail "after SIGTERM, 3 processes: $(tail -3 "$work/sig3.log")"
+"$exe" "${args[@]}" --run.sum_order ids --stroke.cycles 16 --out "$work/sixteen" > "$work/sixteen.log" 2>&1 || fail "16 cycles"
+[ "$(key state_digest_by_id "$work/signal")" = "$(key state_digest_by_id "$work/sixteen")" ] ||
+    fail "SIGTERM at cycle $(sed -n 's/^cycles_done = //p' "$work/signal/run.toml"), continued on 3 processes: another state"
+echo "SIGTERM to one of 2 processes (mpirun exit $rc), continued on 3: $(grep -m1 -o 'resuming from .*' "$work/sig3.log"); the uninterrupted state"
 # more slabs than the container holds: refused, and every process stops
 set +e
 err=$(timeout 120 "$mpiexec" "${root[@]}" --oversubscribe -np 16 -x OMP_NUM_THREADS "$exe" "${args[@]}" --out "$work/r16" 2>&1)
