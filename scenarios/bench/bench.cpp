@@ -69,6 +69,7 @@ struct config {
     std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
     int split_axis = -1;              // under mpirun: the slabs' axis, -1 = the bed's longest extent
     std::string checkpoint;           // write the state by id here after the timed steps, timed
+    double rebalance = 1.25;          // under mpirun: move the cuts at a rebuild above this imbalance (0: never)
     [[nodiscard]] double mu() const { return friction.friction_coefficient; }
 };
 
@@ -229,6 +230,7 @@ int run(const config& c) {
 #if defined(TELLIN_HAVE_MPI)
     if (ranks > 1) {
         domain = std::make_unique<mpi::slab_domain<Scene>>(MPI_COMM_WORLD, c.split_axis);
+        domain->rebalance_above(c.rebalance);
         domain->distribute(s);
         gather = [&](const std::vector<char>& b) { return domain->allgather(b); };
     }
@@ -294,12 +296,12 @@ int run(const config& c) {
         const auto& t = domain->sent();
         fmt::print("  split: {} ranks along axis {}, rank 0 holds {} particles and {} ghosts; its traffic: {} ghost "
                    "builds ({:.0f} ghosts, {:.0f} bytes each), {} refreshes ({:.0f} bytes each), {} migrated "
-                   "particles ({} bytes), {:.3f} s in exchanges\n",
+                   "particles ({} bytes), {} rebalances, {:.3f} s in exchanges\n",
                    ranks, domain->axis(), s.particles.local_count(), s.particles.ghost_count(), t.ghost_builds,
                    double(t.ghosts_received) / double(std::max<std::uint64_t>(1, t.ghost_builds)),
                    double(t.ghost_bytes) / double(std::max<std::uint64_t>(1, t.ghost_builds)), t.refreshes,
                    double(t.refresh_bytes) / double(std::max<std::uint64_t>(1, t.refreshes)), t.migrated,
-                   t.migrate_bytes, t.seconds);
+                   t.migrate_bytes, t.rebalances, t.seconds);
     }
 #endif
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
@@ -332,6 +334,10 @@ int main(int argc, char** argv) {
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
     opt.add("split-axis", c.split_axis, "under mpirun: the axis of the slabs (0, 1, 2; -1 = the bed's longest)", -1, 2);
+    opt.add("rebalance", c.rebalance,
+            "under mpirun: at a rebuild where the fullest slab holds more than this times the mean count, move the "
+            "cuts to equal counts (0: never; it changes no bit of the state)",
+            0, 1e9);
     opt.add("checkpoint", c.checkpoint, "after the timed steps, write the state by id here (a split run's checkpoint), timed");
     opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
 #if defined(TELLIN_HAVE_MPI)

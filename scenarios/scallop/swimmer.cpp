@@ -521,9 +521,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                             refreshes = procs.sum(t.refreshes), refresh_bytes = procs.sum(t.refresh_bytes),
                             migrated = procs.sum(t.migrated), migrate_bytes = procs.sum(t.migrate_bytes);
         fmt::print("mpi traffic ({} processes, this session): {} ghost builds, {} ghosts received, {} refreshes "
-                   "({:.3g} MB), {} particles migrated ({:.3g} MB), {:.3g} s in exchanges on the first process\n",
+                   "({:.3g} MB), {} particles migrated ({:.3g} MB), {} rebalances, {:.3g} s in exchanges on the first "
+                   "process\n",
                    procs.size, builds, ghosts, refreshes, double(refresh_bytes) * 1e-6, migrated, double(migrate_bytes) * 1e-6,
-                   t.seconds);
+                   t.rebalances, t.seconds);
     }
 #endif
     if (!root) return 0;

@@ -25,6 +25,13 @@ for k in 2 3 4; do
   [ "${builds:-0}" -gt 1 ] && [ "${refreshes:-0}" -gt 0 ] && [ "${migrated:-0}" -gt 0 ] ||
     { echo "FAIL: $k ranks: expected rebuilds, ghost refreshes and migrations (got $builds, $refreshes, $migrated)"; exit 1; }
 done
+# the cuts moved at every rebuild where the slabs' counts differ at all: the same bits
+out=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 3 -x OMP_NUM_THREADS "$bench" "${args[@]}" --rebalance 1)
+d=$(echo "$out" | digest)
+rebalances=$(echo "$out" | sed -n 's/.* \([0-9]*\) rebalances.*/\1/p')
+[ "$d" = "$one" ] && [ "${rebalances:-0}" -gt 0 ] ||
+  { echo "FAIL: 3 ranks rebalancing: $d ($rebalances rebalances), one process $one"; exit 1; }
+echo "3 ranks, cuts moved at $rebalances rebuilds: $d"
 # x is 13.8 mm wide here, 12 lattice columns of 1.15 mm: 12 slabs are thinner than 2 r_max + skin = 1.22 mm
 set +e
 err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 12 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-axis 0 2>&1)

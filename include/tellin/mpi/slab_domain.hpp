@@ -26,6 +26,11 @@
 // its pair, wall and part contacts (keyed by ids, as at every rebuild). A
 // pair a process computed as a cross pair arrives twice and is kept once.
 //
+// Rebalancing. At a rebuild where the fullest slab holds more than
+// rebalance_above() times the mean count (1.25 unless set; 0: never), the
+// cuts move to equal counts again from every particle's coordinate, before
+// the migration. In id order this changes no bit of the state.
+//
 // Every call is collective. traffic() counts what was sent.
 #include <tellin/core/bytes.hpp>
 #include <tellin/core/error.hpp>
@@ -76,6 +81,7 @@ struct traffic {
     std::uint64_t ghost_builds = 0, ghosts_received = 0, ghost_bytes = 0;  // at rebuilds
     std::uint64_t refreshes = 0, refresh_bytes = 0;                        // between them
     std::uint64_t migrated = 0, migrate_bytes = 0;                         // particles and their histories
+    std::uint64_t rebalances = 0;                                          // cuts moved (rebalance_above)
     double seconds = 0;                                                    // in these exchanges
 };
 
@@ -94,6 +100,12 @@ public:
     /// The slabs' lower bounds along the axis (the first is -inf).
     [[nodiscard]] const std::vector<real>& cuts() const { return cuts_; }
     [[nodiscard]] const traffic& sent() const { return traffic_; }
+    /// The imbalance (fullest slab's count over the mean) above which a
+    /// rebuild moves the cuts; 0: never.
+    void rebalance_above(real ratio) {
+        if (!(ratio == 0 || ratio >= 1)) fail("slab_domain::rebalance_above({}): 0 (never) or at least 1", ratio);
+        rebalance_above_ = ratio;
+    }
 
     /// Every process holds the same particles, with the same ids: cut the
     /// axis into slabs of equal particle counts and keep this one's. Then
@@ -111,15 +123,7 @@ public:
         }
         std::vector<real> c(n);
         for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][axis_];
-        std::sort(c.begin(), c.end());
-        cuts_.assign(static_cast<std::size_t>(size_), -std::numeric_limits<real>::infinity());
-        for (int r = 1; r < size_; ++r) {
-            const std::size_t q = n * std::size_t(r) / std::size_t(size_);
-            cuts_[std::size_t(r)] = real(0.5) * (c[q - 1] + c[q]);
-            if (!(cuts_[std::size_t(r)] > cuts_[std::size_t(r) - 1]))
-                fail("{} processes cannot split these particles into slabs along axis {}: too many at one coordinate",
-                     size_, axis_);
-        }
+        cut_at_equal_counts(c);
         s.distribute(*this);  // first: it keeps the contact histories by id
         P.remove_if([&](std::size_t i) { return owner(P.x[i]) != rank_; });
     }
@@ -168,6 +172,7 @@ public:
         const double t0 = MPI_Wtime();
         auto& P = s.particles;
         const std::size_t n = P.local_count();
+        if (rebalance_above_ > 0) rebalance(P);
         std::vector<int> dest(n);
         std::vector<std::vector<std::size_t>> leaving(static_cast<std::size_t>(size_));
         std::unordered_map<particle_id, int> dest_of;
@@ -263,6 +268,39 @@ public:
     }
 
 private:
+    // Cuts between equal counts of the sorted coordinates `c` (every particle's).
+    void cut_at_equal_counts(std::vector<real>& c) {
+        std::sort(c.begin(), c.end());
+        const std::size_t n = c.size();
+        cuts_.assign(static_cast<std::size_t>(size_), -std::numeric_limits<real>::infinity());
+        for (int r = 1; r < size_; ++r) {
+            const std::size_t q = n * std::size_t(r) / std::size_t(size_);
+            cuts_[std::size_t(r)] = real(0.5) * (c[q - 1] + c[q]);
+            if (!(cuts_[std::size_t(r)] > cuts_[std::size_t(r) - 1]))
+                fail("{} processes cannot split these particles into slabs along axis {}: too many at one coordinate",
+                     size_, axis_);
+        }
+    }
+
+    // The cuts moved to equal counts if the fullest slab is over the limit.
+    template <class Store>
+    void rebalance(const Store& P) {
+        const std::size_t n = P.local_count();
+        std::uint64_t mine = n, fullest = 0, total = 0;
+        MPI_Allreduce(&mine, &fullest, 1, MPI_UINT64_T, MPI_MAX, comm_);
+        MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, comm_);
+        if (double(fullest) <= rebalance_above_ * double(total) / size_ || total < std::uint64_t(size_)) return;
+        std::vector<real> c(n);
+        for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][axis_];
+        byte_writer b;
+        b.put_range(c.data(), c.size());
+        const auto all = allgather(b.data);
+        std::vector<real> every(all.size() / sizeof(real));
+        std::memcpy(every.data(), all.data(), all.size());
+        cut_at_equal_counts(every);
+        ++traffic_.rebalances;
+    }
+
     real reduce(real local, MPI_Op op) {
         double v = local, out = 0;
         MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, op, comm_);
@@ -378,6 +416,7 @@ private:
 
     MPI_Comm comm_;
     int rank_, size_, axis_;
+    real rebalance_above_ = real(1.25);
     std::vector<real> cuts_;                      // cuts_[r]: slab r's lower bound
     std::vector<std::size_t> send_lo_, send_hi_;  // owned particles that are ghosts on rank - 1, rank + 1
     std::size_t ghosts_lo_ = 0, ghosts_hi_ = 0;   // ghosts from rank - 1, then from rank + 1
