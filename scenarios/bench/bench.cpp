@@ -22,6 +22,7 @@
 // ranks: the same on any rank count in id order.
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
+#include <tellin/app/launcher.hpp>
 #include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
@@ -343,16 +344,7 @@ int main(int argc, char** argv) {
 #if defined(TELLIN_HAVE_MPI)
     mpi::session mpi_session(argc, argv);
 #else
-    // Started by mpirun without MPI in this build, every process would time
-    // the whole bed on its own: say so instead.
-    for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-        if (const char* n = std::getenv(v); n && std::atoi(n) > 1) {
-            std::fprintf(stderr,
-                         "tellin-bench: error: started as one of %s MPI processes, but built without MPI "
-                         "(-DTELLIN_MPI=ON needs libopenmpi-dev)\n",
-                         n);
-            return 2;
-        }
+    if (!app::alone_or_say("tellin-bench")) return 2;  // each process would time the whole bed on its own
 #endif
     const int rc = tellin::app::guarded_main("tellin-bench", [&] {
         if (!opt.parse(argc, argv)) return 0;

@@ -30,6 +30,7 @@
 // any other number. An error on any process stops them all.
 #include <tellin/app/directory_lock.hpp>
 #include <tellin/app/interrupt.hpp>
+#include <tellin/app/launcher.hpp>
 #include <tellin/app/main.hpp>
 #include <tellin/core/build_info.hpp>
 #include <tellin/io/checkpoint.hpp>
@@ -118,36 +119,23 @@ struct processes {
 #endif
         return v;
     }
-    [[nodiscard]] bool any(bool v) const {
 #if defined(TELLIN_HAVE_MPI)
-        if (split()) {
-            int x = v ? 1 : 0, out = 0;
-            MPI_Allreduce(&x, &out, 1, MPI_INT, MPI_LOR, MPI_COMM_WORLD);
-            return out != 0;
-        }
-#endif
-        return v;
+    [[nodiscard]] bool any(bool v) const { return split() ? reduced(int(v), MPI_INT, MPI_LOR) != 0 : v; }
+    [[nodiscard]] int max(int v) const { return split() ? reduced(v, MPI_INT, MPI_MAX) : v; }
+    [[nodiscard]] std::uint64_t sum(std::uint64_t v) const { return split() ? reduced(v, MPI_UINT64_T, MPI_SUM) : v; }
+
+private:
+    template <class T>
+    [[nodiscard]] static T reduced(T v, MPI_Datatype type, MPI_Op op) {
+        T out{};
+        MPI_Allreduce(&v, &out, 1, type, op, MPI_COMM_WORLD);
+        return out;
     }
-    [[nodiscard]] int max(int v) const {
-#if defined(TELLIN_HAVE_MPI)
-        if (split()) {
-            int out = 0;
-            MPI_Allreduce(&v, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-            return out;
-        }
+#else
+    [[nodiscard]] bool any(bool v) const { return v; }
+    [[nodiscard]] int max(int v) const { return v; }
+    [[nodiscard]] std::uint64_t sum(std::uint64_t v) const { return v; }
 #endif
-        return v;
-    }
-    [[nodiscard]] std::uint64_t sum(std::uint64_t v) const {
-#if defined(TELLIN_HAVE_MPI)
-        if (split()) {
-            std::uint64_t out = 0;
-            MPI_Allreduce(&v, &out, 1, MPI_UINT64_T, MPI_SUM, MPI_COMM_WORLD);
-            return out;
-        }
-#endif
-        return v;
-    }
 };
 
 /// f(scene) with the whole system: the scene itself on one process, its
@@ -593,29 +581,16 @@ int main(int argc, char** argv) {
     opt.cli().add_flag("--prepare-only", prepare_only,
                        "make (or find) the case's prepared bed in --beds and exit, without a run directory");
     processes procs;
-    auto mpirun_size = [] {  // the process count mpirun (or a PMI launcher) started, 0 without one
-        for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"})
-            if (const char* n = std::getenv(v)) return std::atoi(n);
-        return 0;
-    };
 #if defined(TELLIN_HAVE_MPI)
     // MPI only under a launcher: a run of its own stays the plain one-process program
     std::optional<tellin::mpi::session> mpi_session;
-    if (mpirun_size() > 0) {
+    if (tellin::app::launched_processes() > 0) {
         mpi_session.emplace(argc, argv);
         procs = {tellin::mpi::session::rank(), tellin::mpi::session::size()};
         if (!procs.root()) (void)std::freopen("/dev/null", "w", stdout);  // one process reports; errors reach stderr
     }
 #else
-    // Started by mpirun without MPI in this build, every process would run
-    // the whole case into the same directory: say so instead.
-    if (const int n = mpirun_size(); n > 1) {
-        std::fprintf(stderr,
-                     "tellin-swimmer: error: started as one of %d MPI processes, but built without MPI "
-                     "(-DTELLIN_MPI=ON needs libopenmpi-dev)\n",
-                     n);
-        return 2;
-    }
+    if (!tellin::app::alone_or_say("tellin-swimmer")) return 2;  // each would run the whole case into one directory
 #endif
     const int rc = tellin::app::guarded_main("tellin-swimmer", [&] {
         tellin::app::install_interrupt_handlers();

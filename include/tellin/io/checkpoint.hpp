@@ -239,6 +239,44 @@ std::string state_digest_by_id(Scene& s) {
     return a.hex();
 }
 
+namespace detail {
+// The file of write_checkpoint(_by_id): the state (save(writer)), then the
+// parts, then what made the state (not read back: the scene is configured;
+// after the parts, so that where a part records a configuration's value of
+// the same key, io::parameters_part, the scene's own value is the one kept),
+// written atomically and synced.
+template <class Scene, class SaveState, class... Parts>
+void write_checkpoint_file(Scene& s, const std::string& path, const std::string& scene_tag, SaveState&& save,
+                           Parts&... parts) {
+    atomic_output out(path);
+    {
+        checkpoint_writer w(out.temp_path(), scene_tag);
+        save(w);
+        (parts.serialize(w), ...);
+        write_scene_parameters(w.file(), s);
+        w.finish();
+    }
+    out.commit(/*durable=*/true);
+}
+
+// load(), its errors named with the checkpoint's path: the reader's messages
+// name the file; the scene's own checks ("checkpoint has 5 walls, the scene
+// 6") and std::logic_error (e.g. std::out_of_range from a record of the
+// wrong length) do not.
+template <class Load>
+void load_naming_path(const std::string& path, Load&& load) {
+    try {
+        load();
+    } catch (const io_error& e) {
+        const std::string m = e.what();
+        if (m.find(path) != std::string::npos) throw;
+        throw io_error(fmt::format("checkpoint '{}': {}", path, m));
+    } catch (const std::logic_error& e) {
+        throw io_error(fmt::format("checkpoint '{}' does not match this scene: {}", path, e.what()));
+    }
+}
+}  // namespace detail
+
 /// Write the state of `s` to `path`, atomically: `path.tmp` is written,
 /// synced and renamed over `path`; on any failure `path` is untouched and
 /// the temporary file removed. `scene_tag` is stored for read_checkpoint's
@@ -247,18 +285,8 @@ std::string state_digest_by_id(Scene& s) {
 /// Each of `parts` (serialize(Archive&)) is written after the scene.
 template <class Scene, class... Parts>
 void write_checkpoint(Scene& s, const std::string& path, const std::string& scene_tag = "", Parts&... parts) {
-    detail::atomic_output out(path);
-    {
-        checkpoint_writer w(out.temp_path(), scene_tag);
-        s.serialize(w);
-        (parts.serialize(w), ...);
-        // what made the state (not read back: the scene is configured); after
-        // the parts, so that where a part records a configuration's value of
-        // the same key (io::parameters_part) the scene's own value is the one kept
-        write_scene_parameters(w.file(), s);
-        w.finish();
-    }
-    out.commit(/*durable=*/true);
+    detail::write_checkpoint_file(
+        s, path, scene_tag, [&](checkpoint_writer& w) { s.serialize(w); }, parts...);
 }
 
 /// Write the state of `s` keyed by ids (scene/id_keyed_state.hpp) to `path`,
@@ -269,16 +297,9 @@ void write_checkpoint(Scene& s, const std::string& path, const std::string& scen
 template <class Scene, class... Parts>
 void write_checkpoint_by_id(Scene& s, const std::string& path, const std::string& scene_tag = "", Parts&... parts) {
     auto st = s.state_by_id();
-    if (!st.whole) return;
-    detail::atomic_output out(path);
-    {
-        checkpoint_writer w(out.temp_path(), scene_tag);
-        st.serialize(w);
-        (parts.serialize(w), ...);
-        write_scene_parameters(w.file(), s);
-        w.finish();
-    }
-    out.commit(/*durable=*/true);
+    if (st.whole)
+        detail::write_checkpoint_file(
+            s, path, scene_tag, [&](checkpoint_writer& w) { st.serialize(w); }, parts...);
 }
 
 /// Whether a checkpoint holds the state keyed by ids (write_checkpoint_by_id)
@@ -296,16 +317,10 @@ void write_checkpoint_by_id(Scene& s, const std::string& path, const std::string
 template <class Scene, class... Parts>
 void read_checkpoint_by_id(Scene& s, checkpoint_reader& r, Parts&... parts) {
     id_keyed_state<Scene> st;
-    try {
+    detail::load_naming_path(r.path(), [&] {
         st.serialize(r);
         (parts.serialize(r), ...);
-    } catch (const io_error& e) {
-        const std::string m = e.what();
-        if (m.find(r.path()) != std::string::npos) throw;
-        throw io_error(fmt::format("checkpoint '{}': {}", r.path(), m));
-    } catch (const std::logic_error& e) {
-        throw io_error(fmt::format("checkpoint '{}' does not match this scene: {}", r.path(), e.what()));
-    }
+    });
     s.restore_by_id(std::move(st));
 }
 
@@ -325,19 +340,10 @@ void read_checkpoint(Scene& s, checkpoint_reader& r, Parts&... parts) {
                         "(then resume())",
                         path));
     auto load = [&](Scene& target) {
-        try {
+        detail::load_naming_path(path, [&] {
             target.serialize(r);
             (parts.serialize(r), ...);
-        } catch (const io_error& e) {
-            // The reader's messages name the file; the scene's own checks
-            // ("checkpoint has 5 walls, the scene 6") do not.
-            const std::string m = e.what();
-            if (m.find(path) != std::string::npos) throw;
-            throw io_error(fmt::format("checkpoint '{}': {}", path, m));
-        } catch (const std::logic_error& e) {
-            // e.g. std::out_of_range from a wall record of the wrong length
-            throw io_error(fmt::format("checkpoint '{}' does not match this scene: {}", path, e.what()));
-        }
+        });
     };
     if constexpr (std::is_copy_constructible_v<Scene> && std::is_move_assignable_v<Scene>) {
         Scene loaded = s;
