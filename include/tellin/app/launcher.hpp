@@ -5,6 +5,7 @@
 // (each would do the whole work alone, into the same files).
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 
 namespace tellin::app {
 

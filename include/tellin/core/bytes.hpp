@@ -5,6 +5,7 @@
 #include <tellin/core/error.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <vector>
 

@@ -24,6 +24,8 @@
 #include <numeric>
 #include <string>
 #include <tuple>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace tellin {

@@ -13,9 +13,11 @@
 #include <tellin/core/types.hpp>
 
 #include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <numeric>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
 namespace tellin {
