@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The `ci` swimmer split across 2, 3 and 4 MPI processes gives the state,
 # series and contact probes of one process in id order (--run.sum_order ids),
-# bit for bit; each split must have rebuilt its lists, migrated particles and
+# bit for bit, and so do its frictionless and mid-body variants on 3; each split must have rebuilt its lists, migrated particles and
 # exchanged ghosts. A run stopped after one cycle on 4 processes continues on
 # 3, then on 1, to the same state as an uninterrupted run, as does a run whose
 # one process got SIGTERM. A split into more
@@ -38,6 +38,15 @@ for k in 2 3 4; do
   migrated=$(echo "$line" | sed -n 's/.* \([0-9]*\) particles migrated.*/\1/p')
   [ "${builds:-0}" -gt "$k" ] && [ "${refreshes:-0}" -gt 0 ] && [ "${migrated:-0}" -gt 0 ] ||
       fail "$k processes: expected rebuilds, ghost refreshes and migrations (got $builds, $refreshes, $migrated)"
+done
+# the frictionless variant (no pair history kept) and the one with an inert mid-body
+for v in frictionless mid_body; do
+  "$exe" "${args[@]}" --variant "$v" --run.sum_order ids --stroke.cycles 1 --out "$work/${v}_1" > "$work/${v}_1.log" 2>&1 ||
+      fail "$v, one process: $(tail -3 "$work/${v}_1.log")"
+  split 3 --variant "$v" --stroke.cycles 1 --out "$work/${v}_3" > "$work/${v}_3.log" 2>&1 || fail "$v, 3 processes: $(tail -3 "$work/${v}_3.log")"
+  [ "$(key state_digest_by_id "$work/${v}_3")" = "$(key state_digest_by_id "$work/${v}_1")" ] ||
+      fail "$v: 3 processes $(key state_digest_by_id "$work/${v}_3"), one process $(key state_digest_by_id "$work/${v}_1")"
+  echo "$v: 3 processes give one process's state $(key state_digest_by_id "$work/${v}_1")"
 done
 # the probes and snapshots of the whole system: the same contacts and forces
 /usr/bin/python3 - "$work/one" "$work/r4" <<'PY' || fail "probes or snapshots of 4 processes differ from one process's"
