@@ -185,14 +185,14 @@ public:
         }
         std::vector<byte_writer> out(static_cast<std::size_t>(size_));
         for (int r = 0; r < size_; ++r)
-            if (r != rank_) pack_particles(P, leaving[std::size_t(r)], out[std::size_t(r)]);
+            if (r != rank_) P.pack(out[std::size_t(r)], leaving[std::size_t(r)]);
         pack_histories(s, dest_of, out);
         P.remove_if([&](std::size_t i) { return dest[i] != rank_; });
         const auto in = exchange(out);
         for (int r = 0; r < size_; ++r) {
             if (r == rank_ || in[std::size_t(r)].empty()) continue;
             byte_reader rd(in[std::size_t(r)].data(), in[std::size_t(r)].size());
-            traffic_.migrated += unpack_particles(P, rd, true);
+            traffic_.migrated += P.append(rd, true);
             unpack_histories(s, rd);
         }
         for (std::size_t r = 0; r < out.size(); ++r) traffic_.migrate_bytes += out[r].data.size();
@@ -220,16 +220,16 @@ public:
             if (rank_ + 1 < size_ && c >= cuts_[std::size_t(rank_) + 1] - halo) send_hi_.push_back(i);
         }
         byte_writer lo, hi;
-        pack_particles(P, send_lo_, lo);
-        pack_particles(P, send_hi_, hi);
+        P.pack(lo, send_lo_);
+        P.pack(hi, send_hi_);
         const auto [from_lo, from_hi] = swap_with_neighbours(lo.data, hi.data);
         if (!from_lo.empty()) {
             byte_reader rd(from_lo.data(), from_lo.size());
-            ghosts_lo_ = unpack_particles(P, rd, false);
+            ghosts_lo_ = P.append(rd, false);
         }
         if (!from_hi.empty()) {
             byte_reader rd(from_hi.data(), from_hi.size());
-            ghosts_hi_ = unpack_particles(P, rd, false);
+            ghosts_hi_ = P.append(rd, false);
         }
         ++traffic_.ghost_builds;
         traffic_.ghosts_received += ghosts_lo_ + ghosts_hi_;
@@ -305,32 +305,6 @@ private:
         double v = local, out = 0;
         MPI_Allreduce(&v, &out, 1, MPI_DOUBLE, op, comm_);
         return real(out);
-    }
-
-    // Every field of particles idx (the store's own list, for_each_field).
-    template <class Store>
-    static void pack_particles(Store& P, const std::vector<std::size_t>& idx, byte_writer& b) {
-        b.put(std::uint64_t(idx.size()));
-        P.for_each_field([&](const char*, auto& a) {
-            for (auto i : idx) b.put(a[i]);
-        });
-    }
-    // Appends them: as owned particles (ghosts dropped) or as ghosts.
-    template <class Store>
-    static std::size_t unpack_particles(Store& P, byte_reader& rd, bool owned) {
-        const auto m = std::size_t(rd.get<std::uint64_t>());
-        const std::size_t first = P.size();
-        if (owned) {
-            if (P.ghost_count() != 0) throw error("mpi: particles arrive while ghosts are present");
-            P.resize_local(first + m);
-        } else {
-            P.for_each_field([&](const char*, auto& a) { a.resize(first + m); });
-        }
-        P.for_each_field([&](const char*, auto& a) {
-            using T = typename std::remove_reference_t<decltype(a)>::value_type;
-            rd.get_range<T>(a.data() + first, m);
-        });
-        return m;
     }
 
     // The saved histories (scene_rebuild::save_histories) of the leaving

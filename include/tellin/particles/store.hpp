@@ -9,11 +9,13 @@
 // are owned, [local_count(), size()) are ghosts copied from neighbours. Every
 // per-particle array is permuted and resized through one function
 // (for_each_field), so migration, sorting and removal cannot forget a field.
+#include <tellin/core/bytes.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <numbers>
 #include <numeric>
 #include <type_traits>
@@ -143,6 +145,43 @@ public:
     void resize_local(std::size_t n) {
         for_each_field([&](const char*, auto& a) { a.resize(n); });
         n_local_ = n;
+    }
+
+    /// Owned particles in increasing id order (the order a state by id keeps).
+    void sort_by_id() {
+        std::vector<std::size_t> perm(n_local_);
+        std::iota(perm.begin(), perm.end(), std::size_t(0));
+        std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return id[a] < id[b]; });
+        permute(perm);
+    }
+
+    /// Particles idx with every field, as bytes: their count, then each
+    /// field's values (the messages between processes; append reads them).
+    void pack(byte_writer& b, const std::vector<std::size_t>& idx) {
+        b.put(std::uint64_t(idx.size()));
+        for_each_field([&](const char*, auto& a) {
+            for (auto i : idx) b.put(a[i]);
+        });
+    }
+    /// Every owned particle, in pack's layout.
+    void pack_owned(byte_writer& b) {
+        b.put(std::uint64_t(n_local_));
+        for_each_field([&](const char*, auto& a) { b.put_range(a.data(), n_local_); });
+    }
+    /// Particles that pack or pack_owned wrote, appended as owned particles
+    /// (no ghosts may be present) or as ghosts. Returns their count.
+    std::size_t append(byte_reader& r, bool owned) {
+        const auto m = std::size_t(r.get<std::uint64_t>());
+        const std::size_t first = size();
+        if (owned) {
+            if (ghost_count() != 0)
+                throw error("particle_store::append: owned particles arrive while ghosts are present");
+            resize_local(first + m);
+        } else {
+            for_each_field([&](const char*, auto& a) { a.resize(first + m); });
+        }
+        for_each_field([&](const char*, auto& a) { r.get_range(a.data() + first, m); });
+        return m;
     }
 
     /// Bytes held by the spare arrays that permutations reuse.

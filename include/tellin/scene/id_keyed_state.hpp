@@ -21,7 +21,6 @@
 
 #include <algorithm>
 #include <cstdint>
-#include <numeric>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -84,27 +83,21 @@ struct id_keyed_state {
         ar.array("bodies/state", bodies);
     }
 
-    /// This state's part as bytes (the processes' parts are gathered and
-    /// merged onto the first: append_from).
-    void pack(byte_writer& w) {
-        w.put(removed_outside);
-        particles.for_each_field([&](const char*, auto& a) { w.put_vector(a); });
-        for_each_set([&](auto& set) {
+    /// One process's part of the state as bytes: its removal count, owned
+    /// particles and saved histories (gathered and merged onto the first
+    /// process: append_from).
+    static void pack(byte_writer& w, std::uint64_t removed, typename Scene::store_type& particles,
+                     typename Scene::saved_histories& saved) {
+        w.put(removed);
+        particles.pack_owned(w);
+        for_each_set(saved, [&](auto& set) {
             if constexpr (requires { set.entries; }) w.put_vector(set.entries);
         });
     }
     void append_from(byte_reader& r) {
         removed_outside += r.get<std::uint64_t>();
-        const std::size_t first = particles.local_count();
-        std::size_t m = 0;
-        particles.for_each_field([&](const char*, auto& a) {
-            auto more = r.get_vector<typename std::remove_reference_t<decltype(a)>::value_type>();
-            m = more.size();
-            a.resize(first);
-            a.insert(a.end(), more.begin(), more.end());
-        });
-        particles.resize_local(first + m);
-        for_each_set([&](auto& set) {
+        (void)particles.append(r, true);
+        for_each_set(saved, [&](auto& set) {
             if constexpr (requires { set.entries; })
                 set.merge(r.get_vector<typename std::remove_reference_t<decltype(set.entries)>::value_type>());
         });
@@ -113,23 +106,19 @@ struct id_keyed_state {
     /// by (a, b) (a rebuild's are in list order within an id): one state,
     /// one layout.
     void sort_by_id() {
-        for_each_set([&](auto& set) {
+        for_each_set(saved, [&](auto& set) {
             if constexpr (requires { set.entries; }) {
                 auto entries = std::move(set.entries);
                 set = {};
                 set.merge(entries);
             }
         });
-        std::vector<std::size_t> perm(particles.local_count());
-        std::iota(perm.begin(), perm.end(), std::size_t(0));
-        std::sort(perm.begin(), perm.end(),
-                  [&](std::size_t a, std::size_t b) { return particles.id[a] < particles.id[b]; });
-        particles.permute(perm);
+        particles.sort_by_id();
     }
 
 private:
     template <class F>
-    void for_each_set(F&& f) {
+    static void for_each_set(typename Scene::saved_histories& saved, F&& f) {
         f(saved.pairs);
         for (std::size_t w = 0; w < saved.walls.size(); ++w) f(saved.walls[w]);
         for (auto& p : saved.parts) f(p);
@@ -167,21 +156,38 @@ private:
 template <class Scene>
 class scene_id_keyed_io {
 public:
-    /// The state keyed by ids. Split across processes: collective, and the
-    /// first process's holds every process's particles and histories
-    /// (whole), the others' only their own (whole = false).
+    /// The state keyed by ids. Split across processes: collective; the first
+    /// process's holds every process's particles and histories (whole), the
+    /// others' is empty (whole = false).
     [[nodiscard]] id_keyed_state<Scene> state_by_id() {
         auto& s = self();
         s.sync_store();
         if (s.ready_ && !s.histories_pending_) s.save_histories();  // into saved_; the lists stay as they are
         id_keyed_state<Scene> st;
+        if (s.distribution_) {  // every process's part, merged onto the first
+            byte_writer mine;
+            id_keyed_state<Scene>::pack(mine, s.removed_outside, s.particles, s.saved_);
+            const auto all = s.distribution_->gather(mine.data);
+            if (!s.distribution_->is_root()) {
+                st.whole = false;
+                return st;
+            }
+            st.particles.set_next_id(s.particles.next_id());
+            st.saved.walls.resize(s.saved_.walls.size());
+            st.saved.parts.resize(s.saved_.parts.size());
+            for (const auto& part : all) {
+                byte_reader r(part);
+                st.append_from(r);
+            }
+        } else {
+            st.removed_outside = s.removed_outside;
+            st.particles = s.particles;
+            st.particles.drop_ghosts();
+            st.saved = s.saved_;
+        }
         st.time = s.time;
         st.step = s.step_count;
-        st.removed_outside = s.removed_outside;
         st.energy = s.energy;
-        st.particles = s.particles;
-        st.particles.drop_ghosts();
-        st.saved = s.saved_;
         if constexpr (Scene::has_walls)
             for (const auto& w : s.walls) st.wall_points.push_back(w.point);
         std::apply(
@@ -189,24 +195,6 @@ public:
                 ((st.bodies.insert(st.bodies.end(), {b.s, b.s_dot, b.axial_force, real(b.free)})), ...);
             },
             s.bodies);
-        if (s.distribution_) {
-            byte_writer mine;
-            st.pack(mine);
-            auto all = s.distribution_->gather(mine.data);
-            if (s.distribution_->is_root()) {
-                st.particles.resize_local(0);
-                st.saved = {};
-                st.saved.walls.resize(s.saved_.walls.size());
-                st.saved.parts.resize(s.saved_.parts.size());
-                st.removed_outside = 0;
-                for (const auto& part : all) {
-                    byte_reader r(part);
-                    st.append_from(r);
-                }
-            } else {
-                st.whole = false;
-            }
-        }
         st.sort_by_id();
         return st;
     }

@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
-#include <numeric>
 #include <optional>
 #include <type_traits>
 #include <vector>
@@ -69,10 +68,7 @@ private:
         auto& s = self();
         auto& P = s.particles;
         const std::size_t n = P.local_count();
-        P.for_each_field([&](const char*, auto& a) {
-            w.put(std::uint64_t(n));
-            w.put_range(a.data(), n);
-        });
+        P.pack_owned(w);
         std::vector<pair_row> pairs;
         s.for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t k, const vec3&, real) {
             // as (smaller id, larger id) with the force on the first: the list's
@@ -105,14 +101,7 @@ private:
         bool recorded = true;
         for (const auto& part : parts) {
             byte_reader r(part);
-            const std::size_t first = P.local_count();
-            std::size_t m = 0;
-            P.for_each_field([&](const char*, auto& a) {
-                m = std::size_t(r.get<std::uint64_t>());
-                a.resize(first + m);
-                r.get_range(a.data() + first, m);
-            });
-            P.resize_local(first + m);
+            (void)P.append(r, true);
             recorded = recorded && r.get<std::uint8_t>() != 0;
             auto more = r.get_vector<pair_row>();
             pairs.insert(pairs.end(), more.begin(), more.end());
@@ -124,10 +113,7 @@ private:
                 ++b;
             });
         }
-        std::vector<std::size_t> perm(P.local_count());
-        std::iota(perm.begin(), perm.end(), std::size_t(0));
-        std::sort(perm.begin(), perm.end(), [&](std::size_t a, std::size_t b) { return P.id[a] < P.id[b]; });
-        P.permute(perm);
+        P.sort_by_id();
         std::vector<index_t> row_of(std::size_t(P.next_id()) + 1, index_t(-1));
         for (std::size_t i = 0; i < P.local_count(); ++i) row_of[std::size_t(P.id[i])] = index_t(i);
         std::sort(pairs.begin(), pairs.end(),
