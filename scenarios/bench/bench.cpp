@@ -16,13 +16,15 @@
 // and one machine-readable line: particle_steps_per_s=<number>.
 //
 // Built with MPI (TELLIN_MPI), `mpirun -np K tellin-bench ...` splits the bed
-// into K slabs (tellin/mpi/slab_domain.hpp), in id order; rank 0 prints, with
+// into a grid of K domains (tellin/mpi/grid_domain.hpp: chosen from the
+// bed's box, or --split-grid AxBxC, or slabs with --split-axis), in id
+// order; rank 0 prints, with
 // the traffic of the split. particle_digest= (--state-digest) hashes every
 // particle's id, position, velocity and spin in id order, gathered from all
 // ranks: the same on any rank count in id order.
+#include <tellin/app/launcher.hpp>
 #include <tellin/app/main.hpp>
 #include <tellin/app/options.hpp>
-#include <tellin/app/launcher.hpp>
 #include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
@@ -32,43 +34,44 @@
 #include <tellin/plugins/mindlin_coulomb.hpp>
 #include <tellin/scene/scene.hpp>
 #if defined(TELLIN_HAVE_MPI)
-#include <tellin/mpi/slab_domain.hpp>
+#include <tellin/mpi/grid_domain.hpp>
 #endif
 
 #include <omp.h>
 
 #include <algorithm>
-#include <functional>
-#include <memory>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <map>
+#include <memory>
 #include <sstream>
 
 using namespace tellin;
 
 namespace {
-using frictional_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>, integrate::velocity_verlet,
-                             field::gravity, boundary::box<>>;
+using frictional_bed = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>,
+                             integrate::velocity_verlet, field::gravity, boundary::box<>>;
 using frictionless_bed = rebind_friction_t<frictional_bed, friction::frictionless>;
 
 struct config {
     std::int64_t n = 32000;
     plugins::mindlin_coulomb::parameters friction{};  // contact.mu; 0 = the frictionless bed
-    int threads = 0;  // 0 = OpenMP default
+    int threads = 0;                                  // 0 = OpenMP default
     std::int64_t steps = 2000, warmup = 500, settle = 20000;
     std::int64_t seed = 12345;
     std::string lammps_data;
-    std::string table;  // append a row to this CSV
-    std::string write_data;  // write the settled bed here (LAMMPS data format)
-    bool state_digest = false;  // print the digest of the state after the timed steps
+    std::string table;                // append a row to this CSV
+    std::string write_data;           // write the settled bed here (LAMMPS data format)
+    bool state_digest = false;        // print the digest of the state after the timed steps
     std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
-    int split_axis = -1;              // under mpirun: the slabs' axis, -1 = the bed's longest extent
+    int split_axis = -1;              // under mpirun: slabs along this axis (-1: the grid of split_grid)
+    std::string split_grid = "auto";  // under mpirun: the grid of domains, AxBxC or auto
     std::string checkpoint;           // write the state by id here after the timed steps, timed
     double rebalance = 1.25;          // under mpirun: move the cuts at a rebuild above this imbalance (0: never)
     [[nodiscard]] double mu() const { return friction.friction_coefficient; }
@@ -124,7 +127,8 @@ lammps_bed read_lammps_data(const std::string& path) {
             }
         }
     }
-    if (bed.x.empty() || bed.x.size() != atoms) throw io_error(fmt::format("LAMMPS data file '{}': found {} of {} atoms", path, bed.x.size(), atoms));
+    if (bed.x.empty() || bed.x.size() != atoms)
+        throw io_error(fmt::format("LAMMPS data file '{}': found {} of {} atoms", path, bed.x.size(), atoms));
     return bed;
 }
 
@@ -138,7 +142,8 @@ void write_lammps_data(const Scene& s, double box, double top, const std::string
         if (!out) throw io_error(fmt::format("cannot write '{}'", tmp));
         const auto& P = s.particles;
         out << fmt::format("tellin-bench settled bed\n\n{} atoms\n1 atom types\n\n", P.local_count());
-        out << fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", box, box, top);
+        out << fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", box, box,
+                           top);
         for (std::size_t i = 0; i < P.local_count(); ++i)
             out << fmt::format("{} 1 {:.17g} 1050 {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, 2 * P.radius[i], P.x[i].x(),
                                P.x[i].y(), P.x[i].z());
@@ -193,7 +198,7 @@ int run(const config& c) {
 #if defined(TELLIN_HAVE_MPI)
     rank = mpi::session::rank();
     ranks = mpi::session::size();
-    std::unique_ptr<mpi::slab_domain<Scene>> domain;
+    std::unique_ptr<mpi::grid_domain<Scene>> domain;
 #endif
     const bool main_rank = rank == 0;
     if (!c.table.empty() && main_rank) tab = open_table(c.table, fresh_table);
@@ -230,7 +235,14 @@ int run(const config& c) {
     std::function<std::vector<char>(const std::vector<char>&)> gather;
 #if defined(TELLIN_HAVE_MPI)
     if (ranks > 1) {
-        domain = std::make_unique<mpi::slab_domain<Scene>>(MPI_COMM_WORLD, c.split_axis);
+        grid_shape shape = parse_grid_shape(c.split_grid);
+        if (c.split_axis >= 0) {
+            if (c.split_grid != "auto")
+                fail("--split-axis {} and --split-grid {}: give one of them", c.split_axis, c.split_grid);
+            shape = {1, 1, 1};
+            shape[std::size_t(c.split_axis)] = ranks;
+        }
+        domain = std::make_unique<mpi::grid_domain<Scene>>(MPI_COMM_WORLD, shape);
         domain->rebalance_above(c.rebalance);
         domain->distribute(s);
         gather = [&](const std::vector<char>& b) { return domain->allgather(b); };
@@ -271,20 +283,24 @@ int run(const config& c) {
     }
     if (!main_rank) return 0;
     if (!c.checkpoint.empty())
-        fmt::print("checkpoint by id: {} ({:.3g} MB, {} processes): gather {:.3f} s, gather and write {:.3f} s\n", c.checkpoint,
-                   double(std::filesystem::file_size(c.checkpoint)) * 1e-6, ranks, gather_s, checkpoint_s);
+        fmt::print("checkpoint by id: {} ({:.3g} MB, {} processes): gather {:.3f} s, gather and write {:.3f} s\n",
+                   c.checkpoint, double(std::filesystem::file_size(c.checkpoint)) * 1e-6, ranks, gather_s,
+                   checkpoint_s);
     const double rate = double(n) * double(c.steps) / wall;
     const auto& t = s.timers;
     const double tot = t.total();
     fmt::print("tellin-bench: N = {}, mu = {}, threads = {}, box = {:.2f} mm, sum order {}, {} steps in {:.3f} s\n", n,
                c.mu(), omp_get_max_threads(), box * 1e3, to_string(s.config.pair_sum_order), c.steps, wall);
-    fmt::print("  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies {:.1f} %, other {:.1f} %\n",
-               100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0,
-               100 * t.pairs / wall, 100 * t.boundaries / wall, 100 * (wall - tot) / wall);
-    fmt::print("  contacts {}, list entries {} ({:.2f} per particle, {:.1f} % across tiles), {:.0f} bytes per particle\n",
-               s.pair_contact_count(), s.neighbor_list().size(), double(s.neighbor_list().size()) / n,
-               100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
-               s.bytes_per_particle());
+    fmt::print(
+        "  split: integrate {:.1f} %, neighbour search {:.1f} % ({} rebuilds), pair forces {:.1f} %, walls and bodies "
+        "{:.1f} %, other {:.1f} %\n",
+        100 * t.integrate / wall, 100 * t.neighbor / wall, s.neighbor_list().builds() - builds0, 100 * t.pairs / wall,
+        100 * t.boundaries / wall, 100 * (wall - tot) / wall);
+    fmt::print(
+        "  contacts {}, list entries {} ({:.2f} per particle, {:.1f} % across tiles), {:.0f} bytes per particle\n",
+        s.pair_contact_count(), s.neighbor_list().size(), double(s.neighbor_list().size()) / n,
+        100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
+        s.bytes_per_particle());
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
     // the whole dynamic state (io::state_digest): a change of the engine that
     // should not change any result must leave it as it was, on any thread count
@@ -295,24 +311,28 @@ int run(const config& c) {
 #if defined(TELLIN_HAVE_MPI)
     if (domain) {
         const auto& t = domain->sent();
-        fmt::print("  split: {} ranks along axis {}, rank 0 holds {} particles and {} ghosts; its traffic: {} ghost "
-                   "builds ({:.0f} ghosts, {:.0f} bytes each), {} refreshes ({:.0f} bytes each), {} migrated "
-                   "particles ({} bytes), {} rebalances, {:.3f} s in exchanges\n",
-                   ranks, domain->axis(), s.particles.local_count(), s.particles.ghost_count(), t.ghost_builds,
-                   double(t.ghosts_received) / double(std::max<std::uint64_t>(1, t.ghost_builds)),
-                   double(t.ghost_bytes) / double(std::max<std::uint64_t>(1, t.ghost_builds)), t.refreshes,
-                   double(t.refresh_bytes) / double(std::max<std::uint64_t>(1, t.refreshes)), t.migrated,
-                   t.migrate_bytes, t.rebalances, t.seconds);
+        fmt::print(
+            "  split: {} ranks in a {} grid of domains, rank 0 holds {} particles and {} ghosts; its traffic: {} ghost "
+            "builds ({:.0f} ghosts, {:.0f} bytes each), {} refreshes ({:.0f} bytes each), {} migrated "
+            "particles ({} bytes), {} rebalances, {:.3f} s in exchanges\n",
+            ranks, domain->shape_text(), s.particles.local_count(), s.particles.ghost_count(), t.ghost_builds,
+            double(t.ghosts_received) / double(std::max<std::uint64_t>(1, t.ghost_builds)),
+            double(t.ghost_bytes) / double(std::max<std::uint64_t>(1, t.ghost_builds)), t.refreshes,
+            double(t.refresh_bytes) / double(std::max<std::uint64_t>(1, t.refreshes)), t.migrated, t.migrate_bytes,
+            t.rebalances, t.seconds);
     }
 #endif
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);
     if (!c.table.empty()) {
-        if (fresh_table) tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_particle\n";
-        tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu(), omp_get_max_threads(),
-                           c.steps, wall, rate, t.integrate / wall, t.neighbor / wall, t.pairs / wall, t.boundaries / wall,
-                           s.bytes_per_particle());
+        if (fresh_table)
+            tab << "N,mu,threads,steps,wall_s,particle_steps_per_s,integrate,neighbor,pairs,boundaries,bytes_per_"
+                   "particle\n";
+        tab << fmt::format("{},{},{},{},{:.4f},{:.6g},{:.4f},{:.4f},{:.4f},{:.4f},{:.0f}\n", n, c.mu(),
+                           omp_get_max_threads(), c.steps, wall, rate, t.integrate / wall, t.neighbor / wall,
+                           t.pairs / wall, t.boundaries / wall, s.bytes_per_particle());
         tab.close();
-        if (!tab) throw io_error(fmt::format("writing the row to --table '{}' failed: {}", c.table, std::strerror(errno)));
+        if (!tab)
+            throw io_error(fmt::format("writing the row to --table '{}' failed: {}", c.table, std::strerror(errno)));
     }
     return 0;
 }
@@ -334,13 +354,18 @@ int main(int argc, char** argv) {
     opt.add("table", c.table, "append a CSV row to this file");
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
-    opt.add("split-axis", c.split_axis, "under mpirun: the axis of the slabs (0, 1, 2; -1 = the bed's longest)", -1, 2);
+    opt.add("split-axis", c.split_axis, "under mpirun: slabs along this axis (0, 1, 2; -1: the grid of --split-grid)",
+            -1, 2);
+    opt.add("split-grid", c.split_grid,
+            "under mpirun: the grid of domains along x, y, z, AxBxC (0: chosen), or auto (the least cut area)");
     opt.add("rebalance", c.rebalance,
-            "under mpirun: at a rebuild where the fullest slab holds more than this times the mean count, move the "
+            "under mpirun: at a rebuild where the fullest domain holds more than this times the mean count, move the "
             "cuts to equal counts (0: never; it changes no bit of the state)",
             0, 1e9);
-    opt.add("checkpoint", c.checkpoint, "after the timed steps, write the state by id here (a split run's checkpoint), timed");
-    opt.add("sum-order", c.sum_order, "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
+    opt.add("checkpoint", c.checkpoint,
+            "after the timed steps, write the state by id here (a split run's checkpoint), timed");
+    opt.add("sum-order", c.sum_order,
+            "order of each particle's pair loads: tiles (fastest) or ids (independent of the particles' order)");
 #if defined(TELLIN_HAVE_MPI)
     mpi::session mpi_session(argc, argv);
 #else

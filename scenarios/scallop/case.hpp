@@ -7,6 +7,7 @@
 #include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/particles/insertion.hpp>
+#include <tellin/scene/domain_grid.hpp>
 
 #include <boost/hana/adapt_struct.hpp>
 
@@ -45,8 +46,9 @@ struct run_config {
     frictional::parameters wall_friction{};  // container walls, frictional in every variant
     double density = 1050;
     std::int64_t seed = 1;
-    double dt = 0;  // 0 = preset
+    double dt = 0;                    // 0 = preset
     std::string sum_order = "tiles";  // the pair loads' order (tellin::sum_order)
+    std::string domains = "auto";     // under mpirun: the grid of domains (tellin/mpi/grid_domain.hpp)
     double ke_threshold = 1e-5;
     double output_interval = 0.002;
     double checkpoint_interval = 120;
@@ -67,19 +69,25 @@ struct run_config {
     static constexpr auto extent = tellin::parameter_role::extent;
     static constexpr auto output = tellin::parameter_role::output;
     static constexpr std::array info{
-        parameter_info{"preset_name", "tiny, small, medium, full (see scenarios/scallop/presets.hpp)", "", {}, "preset"},
+        parameter_info{
+            "preset_name", "tiny, small, medium, full (see scenarios/scallop/presets.hpp)", "", {}, "preset"},
         parameter_info{"out", "output directory (default runs/<variant>_<preset>)", "", {}, "out", operational},
         parameter_info{"beds", "directory of prepared beds (reused across cases)", "", {}, "beds", operational},
         parameter_info{"mass", "swimmer mass m_s", "kg", {1e-9, 1e4}, "swimmer.mass", run_result},
         parameter_info{"period", "period T, 0 = preset", "s", {0, 100}, "stroke.period", run_result},
         parameter_info{"cycles", "number of cycles, 0 = preset", "1", {0, 1000}, "stroke.cycles", extent},
-        parameter_info{"tail", "periods the stroke goes on after the last cycle (for its last retardation)", "1",
-                       {0, 0.99}, "stroke.tail", extent},
+        parameter_info{"tail",
+                       "periods the stroke goes on after the last cycle (for its last retardation)",
+                       "1",
+                       {0, 0.99},
+                       "stroke.tail",
+                       extent},
         parameter_info{"theta_c_deg", "closed angle", "deg", {0, 90}, "stroke.theta_c"},
         parameter_info{"theta_o_deg", "open angle", "deg", {0, 90}, "stroke.theta_o", run_result},
         parameter_info{"gap", "hub gap S", "m", {0, 0.1}, "swimmer.gap"},
         parameter_info{"wing_length", "wing length L, hinge to tip", "m", {0, 0.1, true, false}, "swimmer.wing_length"},
-        parameter_info{"rod_diameter", "mounting rod diameter, rods variant", "m", {1e-5, 0.02}, "swimmer.rod_diameter"},
+        parameter_info{
+            "rod_diameter", "mounting rod diameter, rods variant", "m", {1e-5, 0.02}, "swimmer.rod_diameter"},
         parameter_info{"contact", "the contact law", "", {}, "contact.{}"},
         parameter_info{"friction", "particle-particle and particle-swimmer friction", "", {}, "contact.{}"},
         parameter_info{"wall_friction", "container wall friction", "", {}, "contact.wall_{}"},
@@ -89,20 +97,46 @@ struct run_config {
         parameter_info{"sum_order",
                        "order of each particle's pair loads: tiles (fastest) or ids (the same bits for any order of "
                        "the particles, as a run split across processes has)",
-                       "", {}, "run.sum_order"},
+                       "",
+                       {},
+                       "run.sum_order"},
+        parameter_info{"domains",
+                       "under mpirun: the grid of domains along x, y, z, AxBxC (0: chosen; 4x1x1: slabs along x), or "
+                       "auto (the least cut area); any grid gives the same bits",
+                       "",
+                       {},
+                       "run.domains",
+                       operational},
         parameter_info{"ke_threshold", "equilibrium criterion: mean KE / (m g d)", "1", {1e-12, 1}, "run.ke_threshold"},
-        parameter_info{"output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval", run_result},
-        parameter_info{"checkpoint_interval", "wall seconds between checkpoints (0 = after every output row: for fault tests)",
-                       "1", {0, 1e6}, "run.checkpoint_interval", operational},
-        parameter_info{"fresh", "move the outputs of an earlier run in --out to <out>/replaced/N and start over", "", {},
-                       "run.fresh", operational},
-        parameter_info{"snapshot_angles", "wing angles (deg, comma list) for snapshots in both strokes", "", {},
-                       "output.snapshot_angles", output},
-        parameter_info{"snapshot_cycles", "take snapshots in the last N cycles", "1", {0, 1000}, "output.snapshot_cycles", output},
+        parameter_info{
+            "output_interval", "time-series interval in units of T", "1", {1e-6, 1}, "run.output_interval", run_result},
+        parameter_info{"checkpoint_interval",
+                       "wall seconds between checkpoints (0 = after every output row: for fault tests)",
+                       "1",
+                       {0, 1e6},
+                       "run.checkpoint_interval",
+                       operational},
+        parameter_info{"fresh",
+                       "move the outputs of an earlier run in --out to <out>/replaced/N and start over",
+                       "",
+                       {},
+                       "run.fresh",
+                       operational},
+        parameter_info{"snapshot_angles",
+                       "wing angles (deg, comma list) for snapshots in both strokes",
+                       "",
+                       {},
+                       "output.snapshot_angles",
+                       output},
+        parameter_info{
+            "snapshot_cycles", "take snapshots in the last N cycles", "1", {0, 1000}, "output.snapshot_cycles", output},
         parameter_info{"probe_angles",
                        "wing angles (deg, comma list, within [theta_c, theta_o]) for contact probes in both strokes of "
                        "every cycle",
-                       "", {}, "analysis.probe_angles", output},
+                       "",
+                       {},
+                       "analysis.probe_angles",
+                       output},
         parameter_info{"ps_l", "P_s L for T_c/T", "N/m", {1e-6, 1e6}, "analysis.ps_l", operational},
     };
 };
@@ -111,8 +145,8 @@ struct run_config {
 
 BOOST_HANA_ADAPT_STRUCT(scallop::run_config, preset_name, out, beds, mass, period, cycles, tail, theta_c_deg,
                         theta_o_deg, gap, wing_length, rod_diameter, contact, friction, wall_friction, density, seed,
-                        dt, sum_order, ke_threshold, output_interval, checkpoint_interval, fresh, snapshot_angles,
-                        snapshot_cycles, probe_angles, ps_l);
+                        dt, sum_order, domains, ke_threshold, output_interval, checkpoint_interval, fresh,
+                        snapshot_angles, snapshot_cycles, probe_angles, ps_l);
 static_assert(tellin::is_described<scallop::run_config>);
 
 namespace scallop {
@@ -159,12 +193,13 @@ inline std::shared_ptr<stroke> make_stroke(const run_config& c, const preset& p)
 /// Geometric consistency of a case: clear errors naming the values.
 inline void validate_case(const run_config& c, const preset& p, const geometry& g, const stroke& st) {
     (void)tellin::parse_sum_order(c.sum_order);  // a misspelling stops the case before its bed
+    (void)tellin::parse_grid_shape(c.domains);
     if (!(st.theta_o > st.theta_c))
         tellin::fail("stroke.theta_o = {} deg must exceed stroke.theta_c = {} deg", c.theta_o_deg, c.theta_c_deg);
     const double reach = std::max(g.gap / 2 + g.wing_length * std::sin(st.theta_o), g.wing_length);
     if (!(reach + p.diameter < g.width / 2))
-        tellin::fail("container width {} m is too small for the swimmer (wings reach |x| = {} m, plus d = {} m)", g.width,
-                     reach, p.diameter);
+        tellin::fail("container width {} m is too small for the swimmer (wings reach |x| = {} m, plus d = {} m)",
+                     g.width, reach, p.diameter);
     if (!(g.depth + g.wing_length / 2 < g.height && g.depth > g.wing_length / 2))
         tellin::fail("swimmer depth {} m puts the wings outside the bed of height {} m", g.depth, g.height);
 }
@@ -216,9 +251,11 @@ void settle(Scene& s, double d, double threshold, double t_max, const char* labe
 template <class Scene>
 bool clear_of_swimmer(const Scene& s, const vec3& x, double r) {
     bool clear = true;
-    std::apply([&](const auto&... part) {
-        ((clear = clear && part.shape.closest(part.rotation.transpose() * (x - part.origin)).distance > r), ...);
-    }, std::get<0>(s.bodies).parts);
+    std::apply(
+        [&](const auto&... part) {
+            ((clear = clear && part.shape.closest(part.rotation.transpose() * (x - part.origin)).distance > r), ...);
+        },
+        std::get<0>(s.bodies).parts);
     return clear;
 }
 
@@ -226,7 +263,9 @@ bool clear_of_swimmer(const Scene& s, const vec3& x, double r) {
 /// with the wings closed, settle, lower a deletion plane to H, equilibrate.
 template <class Scene>
 void prepare(Scene& s, const run_config& c, const preset& p, const geometry& g, bool quiet = false) {
-    polydisperse_spheres gen({.mean_diameter = p.diameter, .half_width = 0.12 * p.diameter, .density = c.density,
+    polydisperse_spheres gen({.mean_diameter = p.diameter,
+                              .half_width = 0.12 * p.diameter,
+                              .density = c.density,
                               .seed = std::uint64_t(c.seed)});
     const double half_w = g.width / 2;
     const double v_mean = std::numbers::pi / 6 * std::pow(p.diameter, 3) * (1 + 0.12 * 0.12);  // <d^3> for uniform d
@@ -322,7 +361,8 @@ inline std::vector<double> per_cycle_displacement(const std::vector<double>& t, 
     };
     if (t.empty()) return out;
     // the last sample may fall a fraction of a step short of k T
-    for (int k = 1; k * period <= t.back() + 1e-3 * period; ++k) out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
+    for (int k = 1; k * period <= t.back() + 1e-3 * period; ++k)
+        out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
     return out;
 }
 
@@ -341,7 +381,8 @@ inline std::vector<double> parse_angles(const std::string& text, const char* key
             } catch (const std::exception&) {
                 tellin::fail("{}: '{}' is not a number", key, item);
             }
-            if (item.find_first_not_of(" \t", used) != std::string::npos) tellin::fail("{}: '{}' is not a number", key, item);
+            if (item.find_first_not_of(" \t", used) != std::string::npos)
+                tellin::fail("{}: '{}' is not a number", key, item);
             if (!(v >= 0 && v <= 90)) tellin::fail("{}: {} deg is out of range [0, 90]", key, v);
             out.push_back(v * std::numbers::pi / 180);
         }

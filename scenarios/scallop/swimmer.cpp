@@ -19,8 +19,8 @@
 // exit with 143 / 130. Every output is written whole (temporary file, then
 // rename); checkpoints and beds carry a checksum that is verified on load.
 //
-// Under mpirun (a build with MPI) the bed is split in slabs across the
-// processes (mpi/slab_domain.hpp) and the pair loads are added in id order
+// Under mpirun (a build with MPI) the bed is split in a grid of domains
+// across the processes (mpi/grid_domain.hpp, run.domains) and the pair loads are added in id order
 // (run.sum_order = ids, set when more than one process runs): the state
 // after every step is the one process's of the same run with
 // --run.sum_order ids, bit for bit. The first process prepares the bed and
@@ -47,7 +47,7 @@
 #include <optional>
 
 #if defined(TELLIN_HAVE_MPI)
-#include <tellin/mpi/slab_domain.hpp>
+#include <tellin/mpi/grid_domain.hpp>
 #endif
 
 #include "scallop/case.hpp"
@@ -66,25 +66,27 @@ namespace {
 template <class Body>
 std::vector<std::string> force_columns(const Body& body) {
     std::vector<std::string> cols;
-    std::apply([&](const auto&... part) {
-        ((
-             [&] {
+    std::apply(
+        [&](const auto&... part) {
+            (([&] {
                  if constexpr (std::is_same_v<std::decay_t<decltype(part)>, wing>) {
-                     for (const char* f : {"inner", "outer", "hub", "tip", "edges"}) cols.push_back("Fy_" + part.name + "_" + f);
+                     for (const char* f : {"inner", "outer", "hub", "tip", "edges"})
+                         cols.push_back("Fy_" + part.name + "_" + f);
                  } else {
                      cols.push_back("Fy_" + part.name);
                  }
              }()),
-         ...);
-    }, body.parts);
+             ...);
+        },
+        body.parts);
     return cols;
 }
 
 template <class Body>
 void append_forces(const Body& body, std::vector<double>& row) {
-    std::apply([&](const auto&... part) {
-        ((
-             [&] {
+    std::apply(
+        [&](const auto&... part) {
+            (([&] {
                  if constexpr (std::is_same_v<std::decay_t<decltype(part)>, wing>) {
                      // plate faces: +x, -x, +y (tip), -y (hub), +z, -z; see scenes.hpp
                      const bool right = part.name == "right_wing";
@@ -98,8 +100,9 @@ void append_forces(const Body& body, std::vector<double>& row) {
                      row.push_back(part.total().force.y());
                  }
              }()),
-         ...);
-    }, body.parts);
+             ...);
+        },
+        body.parts);
 }
 
 /// This run's processes: one, or mpirun's. The collectives below are no-ops
@@ -191,13 +194,15 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
     const bool root = procs.root();
     if (prepare_only && !root) return 0;  // the first process prepares the bed alone
-    if (root && (c.out.empty() || c.beds == run_config{}.beds)) fs::create_directories("runs");  // the defaults live under runs/
+    if (root && (c.out.empty() || c.beds == run_config{}.beds))
+        fs::create_directories("runs");  // the defaults live under runs/
     std::vector<std::string> dirs{c.beds};
     if (!prepare_only) dirs.push_back(out);
     for (const auto& dir : dirs) {
         if (!root) break;
         const fs::path parent = fs::absolute(dir).parent_path();
-        if (!fs::is_directory(parent)) fail("output directory '{}': its parent '{}' does not exist", dir, parent.string());
+        if (!fs::is_directory(parent))
+            fail("output directory '{}': its parent '{}' does not exist", dir, parent.string());
         std::error_code ec;
         fs::create_directories(dir, ec);
         if (ec) throw tellin::io_error(fmt::format("cannot create '{}': {}", dir, ec.message()));
@@ -206,8 +211,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     if (prepare_only) {
         double seconds = 0;
         const bed_record bed = obtain_bed(s, c, p, g, id, seconds);
-        fmt::print("prepared bed: {} ({} particles, phi0 = {:.4f}, {:.1f} s)\n", bed_path(c, p, id),
-                   s.particles.size(), bed.phi0, seconds);
+        fmt::print("prepared bed: {} ({} particles, phi0 = {:.4f}, {:.1f} s)\n", bed_path(c, p, id), s.particles.size(),
+                   bed.phi0, seconds);
         return 0;
     }
     (void)procs.from_root(true);  // the run directory exists (the first process made it)
@@ -230,8 +235,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     bool loaded_by_id = false;  // the state came from an id-keyed checkpoint: resume() it
     auto load_checkpoint = [&](tellin::io::checkpoint_reader& r) {
         loaded_by_id = tellin::io::holds_state_by_id(r);
-        if (loaded_by_id) tellin::io::read_checkpoint_by_id(s, r, series);
-        else tellin::io::read_checkpoint(s, r, series);
+        if (loaded_by_id)
+            tellin::io::read_checkpoint_by_id(s, r, series);
+        else
+            tellin::io::read_checkpoint(s, r, series);
     };
     const double dt = s.config.dt;
     // Contact probes at these angles in both strokes of every cycle, by step (scallop/probes.hpp).
@@ -239,12 +246,13 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     const auto probes = probe_schedule(probe_angles, st->theta_c, st->theta_o, st->period, dt, cycles, c.tail);
     // Snapshots: the same schedule at the snapshot angles, in the manifest's cycles.
     std::vector<probe_event> snapshots;
-    for (const auto& e : probe_schedule(snapshot_angles, st->theta_c, st->theta_o, st->period, dt, cycles, 0,
-                                        "output.snapshot_angles"))
+    for (const auto& e :
+         probe_schedule(snapshot_angles, st->theta_c, st->theta_o, st->period, dt, cycles, 0, "output.snapshot_angles"))
         if (want.takes_snapshots_in(e.cycle)) snapshots.push_back(e);
     std::vector<double> probe_deg;
     for (const auto& e : probes)
-        if (std::find(probe_deg.begin(), probe_deg.end(), e.theta_deg) == probe_deg.end()) probe_deg.push_back(e.theta_deg);
+        if (std::find(probe_deg.begin(), probe_deg.end(), e.theta_deg) == probe_deg.end())
+            probe_deg.push_back(e.theta_deg);
     std::sort(probe_deg.begin(), probe_deg.end());
     // The stroke goes on for `tail` periods after the last cycle (the paper's
     // swimmer never stops), so that the last reversal's retardation is seen.
@@ -261,39 +269,42 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         try {
             old.serialize(r);
         } catch (const tellin::io_error& e) {
-            throw tellin::io_error(fmt::format("checkpoint '{}' holds no run record of this version ({}); use "
-                                               "--run.fresh true to start over",
-                                               paths.checkpoint(), e.what()));
+            throw tellin::io_error(
+                fmt::format("checkpoint '{}' holds no run record of this version ({}); use "
+                            "--run.fresh true to start over",
+                            paths.checkpoint(), e.what()));
         }
         if (old.identity_digest != id.digest) refuse_other_run(out, "checkpoint run.h5", old.identity, id.text);
         load_checkpoint(r);
         const std::uint64_t done = s.step_count - old.step_start;
         const double cycles_done = double(done) * dt / st->period;
         if (done > steps)
-            fail("'{}' already holds {:.4g} cycles (tail included); stroke.cycles = {} with stroke.tail = {} asks for "
-                 "fewer. Use a new --out directory or --run.fresh true",
-                 out, cycles_done, cycles, c.tail);
+            fail(
+                "'{}' already holds {:.4g} cycles (tail included); stroke.cycles = {} with stroke.tail = {} asks for "
+                "fewer. Use a new --out directory or --run.fresh true",
+                out, cycles_done, cycles, c.tail);
         if (old.build != tellin::build_description())
             fmt::print("note: this run was written by another build ({}); continuing with {}\n", old.build,
                        tellin::build_description());
         const auto missing = missing_snapshot_cycles(old.manifest, want, cycles_done);
         std::string missing_probe;  // the first probe asked for at an instant passed without it
         for (const auto& e : probes)
-            if (e.step <= done &&
-                std::find(old.probe_angles_deg.begin(), old.probe_angles_deg.end(), e.theta_deg) == old.probe_angles_deg.end()) {
+            if (e.step <= done && std::find(old.probe_angles_deg.begin(), old.probe_angles_deg.end(), e.theta_deg) ==
+                                      old.probe_angles_deg.end()) {
                 missing_probe = e.file_name();
                 break;
             }
         if (!missing.empty() || !missing_probe.empty()) {
             std::string list;
             for (auto m : missing) list += fmt::format("{}{}", list.empty() ? "" : ", ", m);
-            set_aside(out, !missing.empty()
-                               ? fmt::format("snapshots at [{}] deg are requested in cycle(s) {}, which this run has "
-                                             "already passed without them: rerunning from the prepared bed",
-                                             want.angles_text(), list)
-                               : fmt::format("contact probes at [{}] deg are requested at instants this run has already "
-                                             "passed without them ({} first): rerunning from the prepared bed",
-                                             snapshot_manifest{probe_deg, 0, 0}.angles_text(), missing_probe));
+            set_aside(out,
+                      !missing.empty()
+                          ? fmt::format("snapshots at [{}] deg are requested in cycle(s) {}, which this run has "
+                                        "already passed without them: rerunning from the prepared bed",
+                                        want.angles_text(), list)
+                          : fmt::format("contact probes at [{}] deg are requested at instants this run has already "
+                                        "passed without them ({} first): rerunning from the prepared bed",
+                                        snapshot_manifest{probe_deg, 0, 0}.angles_text(), missing_probe));
             s = Scene{};
             configure(s, c, p, g, st);
             series = series_store(cols);
@@ -309,8 +320,9 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                 std::uint64_t(std::llround(series.data[0].back() / dt)) == done)
                 series.truncate(series.rows() - 1);
             if (const auto why = series.compare_file(paths.series()); !why.empty())
-                fmt::print("series.h5 does not match the checkpoint ({}): it is rewritten from the checkpoint's {} rows\n",
-                           why, series.rows());
+                fmt::print(
+                    "series.h5 does not match the checkpoint ({}): it is rewritten from the checkpoint's {} rows\n",
+                    why, series.rows());
             if (done < steps)
                 fmt::print("resuming from {} at cycle {:.3f} of {}\n", paths.checkpoint(), cycles_done, cycles);
             else
@@ -324,12 +336,15 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         bool only_records = true;
         for (const auto& f : run_outputs(out))
             only_records = only_records && (f.filename() == "run.toml" || f.filename() == "config.toml");
-        if (only_records) fmt::print("{} holds this run's record but no checkpoint: starting it\n", out);
-        else set_aside(out, "this run's record but no checkpoint run.h5 (removed?)");
+        if (only_records)
+            fmt::print("{} holds this run's record but no checkpoint: starting it\n", out);
+        else
+            set_aside(out, "this run's record but no checkpoint run.h5 (removed?)");
     } else if (const auto foreign = run_outputs(out); !foreign.empty()) {
-        throw tellin::io_error(fmt::format("'{}' holds files that are not a run of this version ({}{}); use another "
-                                           "--out directory, or --run.fresh true to move them aside",
-                                           out, foreign.front().filename().string(), foreign.size() > 1 ? ", ..." : ""));
+        throw tellin::io_error(
+            fmt::format("'{}' holds files that are not a run of this version ({}{}); use another "
+                        "--out directory, or --run.fresh true to move them aside",
+                        out, foreign.front().filename().string(), foreign.size() > 1 ? ", ..." : ""));
     }
     resumed = procs.from_root(resumed);
     if (resumed && !root) {  // the checkpoint the first process found
@@ -357,14 +372,15 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     }
     rec.build = tellin::build_description();
     if (root) tellin::io::write_text_atomic(paths.config(), id.config_toml);
-    fmt::print("bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
-               s.particles.local_count(), rec.phi0, rec.coordination);
+    fmt::print(
+        "bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
+        s.particles.local_count(), rec.phi0, rec.coordination);
 #if defined(TELLIN_HAVE_MPI)
-    std::unique_ptr<tellin::mpi::slab_domain<Scene>> domain;
-    if (procs.split()) {  // every process holds the whole bed: each keeps its slab
-        domain = std::make_unique<tellin::mpi::slab_domain<Scene>>(MPI_COMM_WORLD);
+    std::unique_ptr<tellin::mpi::grid_domain<Scene>> domain;
+    if (procs.split()) {  // every process holds the whole bed: each keeps its domain
+        domain = std::make_unique<tellin::mpi::grid_domain<Scene>>(MPI_COMM_WORLD, tellin::parse_grid_shape(c.domains));
         domain->distribute(s);
-        fmt::print("split across {} processes in slabs along axis {}\n", procs.size, domain->axis());
+        fmt::print("split across {} processes in a {} grid of domains (x, y, z)\n", procs.size, domain->shape_text());
     }
 #endif
     const double t_start = rec.t_start;
@@ -382,8 +398,12 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     auto cycles_done = [&] { return double(s.step_count - rec.step_start) * dt / st->period; };
 
     auto record = [&] {
-        std::vector<double> row{s.time - t_start, st->theta(s.time) * 180 / std::numbers::pi, st->opening(s.time) ? 1.0 : 0.0,
-                                body.s, body.s_dot, body.axial_force};
+        std::vector<double> row{s.time - t_start,
+                                st->theta(s.time) * 180 / std::numbers::pi,
+                                st->opening(s.time) ? 1.0 : 0.0,
+                                body.s,
+                                body.s_dot,
+                                body.axial_force};
         append_forces(body, row);
         series.append(row);
     };
@@ -410,15 +430,18 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     auto take_snapshots = [&](std::uint64_t k) {
         for (; next_snapshot < snapshots.size() && snapshots[next_snapshot].step == k; ++next_snapshot) {
             const auto& e = snapshots[next_snapshot];
-            const std::string name = fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
-            with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file(name), describe_case); });
+            const std::string name =
+                fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
+            with_whole(s, procs,
+                       [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file(name), describe_case); });
             rec.snapshot_files.push_back(name);
             rec.snapshot_times.push_back(s.time - t_start);
         }
     };
     if (!resumed) {
         // the prepared, static bed with its contact forces, the walls and the swimmer (figures 1 and 11)
-        with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("start.h5"), describe_case); });
+        with_whole(s, procs,
+                   [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("start.h5"), describe_case); });
         take_snapshots(0);
     }
 
@@ -430,8 +453,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     // killed between the two leaves a series that the resume rewrites.
     auto save = [&](const char* status) {
         rec.stroke_wall_s = stroke_wall_before + bar.elapsed();
-        if (by_id) tellin::io::write_checkpoint_by_id(s, paths.checkpoint(), tag, described, rec, series);  // collective
-        else tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
+        if (by_id)
+            tellin::io::write_checkpoint_by_id(s, paths.checkpoint(), tag, described, rec, series);  // collective
+        else
+            tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
         if (root) {
             series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
                 describe_parameters(f);  // (series.write records the identity itself)
@@ -478,9 +503,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         // a signal to any process stops them all at the same step
         if (const int sig = procs.max(tellin::app::interrupt_requested()); sig && k < steps) {
             save("interrupted");
-            fmt::print("{}: checkpoint written at cycle {:.4f} of {} (step {} of {}); rerun the same command to "
-                       "continue\n",
-                       tellin::app::signal_name(sig), cycles_done(), cycles, k, steps);
+            fmt::print(
+                "{}: checkpoint written at cycle {:.4f} of {} (step {} of {}); rerun the same command to "
+                "continue\n",
+                tellin::app::signal_name(sig), cycles_done(), cycles, k, steps);
             return tellin::app::exit_code_for(sig);
         }
         if (procs.any(bar.elapsed() - last_ckpt > c.checkpoint_interval)) {
@@ -493,7 +519,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     if (done0 < steps) {
         save("finished");
         if (s.pair_forces_recorded())
-            with_whole(s, procs, [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("final.h5"), describe_case); });
+            with_whole(s, procs,
+                       [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("final.h5"), describe_case); });
     } else if (root) {
         write_run_record(paths, id, "finished", cycles_done(), cycles);
     }
@@ -508,17 +535,19 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         const std::uint64_t builds = procs.sum(t.ghost_builds), ghosts = procs.sum(t.ghosts_received),
                             refreshes = procs.sum(t.refreshes), refresh_bytes = procs.sum(t.refresh_bytes),
                             migrated = procs.sum(t.migrated), migrate_bytes = procs.sum(t.migrate_bytes);
-        fmt::print("mpi traffic ({} processes, this session): {} ghost builds, {} ghosts received, {} refreshes "
-                   "({:.3g} MB), {} particles migrated ({:.3g} MB), {} rebalances, {:.3g} s in exchanges on the first "
-                   "process\n",
-                   procs.size, builds, ghosts, refreshes, double(refresh_bytes) * 1e-6, migrated, double(migrate_bytes) * 1e-6,
-                   t.rebalances, t.seconds);
+        fmt::print(
+            "mpi traffic ({} processes, this session): {} ghost builds, {} ghosts received, {} refreshes "
+            "({:.3g} MB), {} particles migrated ({:.3g} MB), {} rebalances, {:.3g} s in exchanges on the first "
+            "process\n",
+            procs.size, builds, ghosts, refreshes, double(refresh_bytes) * 1e-6, migrated, double(migrate_bytes) * 1e-6,
+            t.rebalances, t.seconds);
     }
 #endif
     if (!root) return 0;
     if (!fs::exists(paths.file("final.h5")))
-        fmt::print("note: final.h5 is missing; the final step's contact forces are not in the checkpoint (rerun with "
-                   "--run.fresh true to make it again)\n");
+        fmt::print(
+            "note: final.h5 is missing; the final step's contact forces are not in the checkpoint (rerun with "
+            "--run.fresh true to make it again)\n");
     std::vector<std::string> snap_paths;
     std::vector<double> snap_times;
     for (std::size_t k = 0; k < rec.snapshot_files.size(); ++k)
@@ -549,22 +578,24 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         "dy_over_L_per_cycle = [{}]\ndy_over_L_mean = {:.6g}\ndy_over_L_spread = {:.6g}\nfinal_y_over_L = {:.6g}\n"
         "wall_time_s = {:.1f}\npreparation_wall_time_s = {:.1f}\nremoved_outside = {}\nthreads = {}\n"
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
-        "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = {:.4f}\n"
+        "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = "
+        "{:.4f}\n"
         "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\n"
         "state_digest_by_id = '{}'\nprocesses = {}\nseries_digest = '{}'\nbuild = '{}'\ncomplete = true\n{}",
         c.variant, p.name, particles, steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
-        Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter, g.gap / p.diameter, rec.phi0,
-        rec.coordination, dy_list, mean, spread, body.s / g.wing_length, rec.preparation_wall_s + stroke_wall,
-        rec.preparation_wall_s, removed_outside, omp_get_max_threads(), stroke_wall,
-        stroke_wall / (double(steps) * dt), steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(particles)) : 0.0,
-        steps - done0, split(s.timers.pairs), split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies),
-        split(s.timers.integrate), split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, digest, digest_by_id, procs.size,
+        Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter,
+        g.gap / p.diameter, rec.phi0, rec.coordination, dy_list, mean, spread, body.s / g.wing_length,
+        rec.preparation_wall_s + stroke_wall, rec.preparation_wall_s, removed_outside, omp_get_max_threads(),
+        stroke_wall, stroke_wall / (double(steps) * dt),
+        steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(particles)) : 0.0, steps - done0, split(s.timers.pairs),
+        split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies), split(s.timers.integrate),
+        split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, digest, digest_by_id, procs.size,
         series.digest(), tellin::build_description(),
         id.summary_config);  // every option's effective value, from the declarations
     tellin::io::write_text_atomic(paths.summary(), summary);
     fmt::print("\n{}", summary);
-    fmt::print("time series: {}, snapshot: {}/final.h5 (+ .xdmf for ParaView), {:.1f} s this session\n", paths.series(), out,
-               wall.elapsed());
+    fmt::print("time series: {}, snapshot: {}/final.h5 (+ .xdmf for ParaView), {:.1f} s this session\n", paths.series(),
+               out, wall.elapsed());
     return 0;
 }
 
@@ -573,7 +604,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
 int main(int argc, char** argv) {
     std::setvbuf(stdout, nullptr, _IOLBF, 0);  // logs show each line as it happens
     run_config c;
-    tellin::app::options opt("tellin-swimmer", "Scallop-like swimmer in a granular bed (Nazemi & Xiao, J. Fluid Mech.)");
+    tellin::app::options opt("tellin-swimmer",
+                             "Scallop-like swimmer in a granular bed (Nazemi & Xiao, J. Fluid Mech.)");
     add_options(opt, c);
     bool print_identity = false, prepare_only = false;
     opt.cli().add_flag("--print-identity", print_identity,
@@ -601,11 +633,13 @@ int main(int argc, char** argv) {
             // a split adds the pair loads in id order; so does the same run on one
             // process with --run.sum_order ids, which has this identity
             if (c.sum_order != run_config{}.sum_order)
-                fail("run.sum_order = '{}': a run split across {} processes adds the pair loads in id order "
-                     "(run.sum_order = ids)",
-                     c.sum_order, procs.size);
+                fail(
+                    "run.sum_order = '{}': a run split across {} processes adds the pair loads in id order "
+                    "(run.sum_order = ids)",
+                    c.sum_order, procs.size);
             c.sum_order = "ids";
         }
+        if (procs.split()) tellin::check_grid_count(procs.size, tellin::parse_grid_shape(c.domains));  // before the bed
         const case_identity id = identify(opt);
         if (print_identity) {
             fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);

@@ -2,8 +2,12 @@
 # The bed split across 2, 3 and 4 MPI ranks gives the state of one process
 # (id order): the particle digest after settling and timed steps is the same.
 # Each split must have rebuilt its lists, migrated particles and exchanged
-# ghosts, or the test proves nothing. Then a split into slabs thinner than
-# the ghost layer must be refused with a message naming both widths.
+# ghosts, or the test proves nothing. 4 ranks split the tall bed in slabs
+# along z (the least cut area); a 2x2x1 grid on 4 and a 2x2x2 grid on 8
+# (ghosts passed on along y and z to the edge and corner neighbours) and a
+# 3x2x1 grid whose cuts move at every rebuild give the same bits. Then a
+# split into slabs thinner than the ghost layer, and a rank count that does
+# not divide as asked, must be refused with a message.
 # usage: bench_ranks.sh TELLIN_BENCH MPIEXEC
 set -euo pipefail
 bench=$1; mpiexec=$2
@@ -25,19 +29,34 @@ for k in 2 3 4; do
   [ "${builds:-0}" -gt 1 ] && [ "${refreshes:-0}" -gt 0 ] && [ "${migrated:-0}" -gt 0 ] ||
     { echo "FAIL: $k ranks: expected rebuilds, ghost refreshes and migrations (got $builds, $refreshes, $migrated)"; exit 1; }
 done
-# the cuts moved at every rebuild where the slabs' counts differ at all: the same bits
-out=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 3 -x OMP_NUM_THREADS "$bench" "${args[@]}" --rebalance 1)
+# grids: ghosts of ghosts to the edge and corner neighbours
+for g in 4:2x2x1 8:2x2x2; do
+  out=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np "${g%%:*}" -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-grid "${g#*:}")
+  d=$(echo "$out" | digest)
+  echo "$out" | grep -q "in a ${g#*:} grid of domains" || { echo "FAIL: ${g%%:*} ranks: not the ${g#*:} grid"; exit 1; }
+  [ "$d" = "$one" ] || { echo "FAIL: ${g#*:} grid: $d, one process $one"; exit 1; }
+  echo "${g#*:} grid on ${g%%:*} ranks: $d"
+done
+# the cuts moved at every rebuild where the domains' counts differ at all: the same bits
+out=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 6 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-grid 3x2x1 --rebalance 1)
 d=$(echo "$out" | digest)
 rebalances=$(echo "$out" | sed -n 's/.* \([0-9]*\) rebalances.*/\1/p')
 [ "$d" = "$one" ] && [ "${rebalances:-0}" -gt 0 ] ||
-  { echo "FAIL: 3 ranks rebalancing: $d ($rebalances rebalances), one process $one"; exit 1; }
-echo "3 ranks, cuts moved at $rebalances rebuilds: $d"
-# x is 13.8 mm wide here, 12 lattice columns of 1.15 mm: 12 slabs are thinner than 2 r_max + skin = 1.22 mm
+  { echo "FAIL: 3x2x1 grid rebalancing: $d ($rebalances rebalances), one process $one"; exit 1; }
+echo "3x2x1 grid, cuts moved at $rebalances rebuilds: $d"
+# the settled bed is 12.65 mm wide in x: 10 domains of 2 r_max + skin = 1.22 mm fit, 12 slabs do not
 set +e
 err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 12 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-axis 0 2>&1)
 rc=$?
 set -e
-echo "$err" | grep -q "less than the ghost layer" && [ $rc -ne 0 ] ||
+echo "$err" | grep -q "as wide as the ghost layer of 0.00122 m" && [ $rc -ne 0 ] ||
   { echo "FAIL: 12 thin slabs were not refused (rc $rc): $err"; exit 1; }
 echo "12 slabs along x: refused: $(echo "$err" | grep -m1 'ghost layer')"
+set +e
+err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 3 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-grid 2x0x1 2>&1)
+rc=$?
+set -e
+echo "$err" | grep -q "3 processes do not divide as asked (2x?x1)" && [ $rc -ne 0 ] ||
+  { echo "FAIL: 3 ranks as 2x?x1 were not refused (rc $rc): $err"; exit 1; }
+echo "3 ranks as 2x?x1: refused: $(echo "$err" | grep -m1 'divide')"
 echo PASS

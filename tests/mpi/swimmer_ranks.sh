@@ -4,9 +4,10 @@
 # bit for bit, and so do its frictionless and mid-body variants on 3; each split must have rebuilt its lists, migrated particles and
 # exchanged ghosts. A run stopped after one cycle on 4 processes continues on
 # 3, then on 1, to the same state as an uninterrupted run, as does a run whose
-# one process got SIGTERM. A split into more
-# slabs than the container holds is refused with a message, and the other
-# processes stop with it.
+# one process got SIGTERM. 4 processes lay the container out as a 2x2x1 grid
+# of domains (the least cut area). A split into more slabs than the
+# container holds is refused with a message, and the other processes stop
+# with it; so is a process count that does not divide as asked, before the bed.
 # usage: swimmer_ranks.sh TELLIN_SWIMMER MPIEXEC
 set -euo pipefail
 exe=$1; mpiexec=$2
@@ -29,6 +30,7 @@ for k in 2 3 4; do
   [ "$k" = 2 ] || split "$k" --stroke.cycles 2 --out "$work/r$k" > "$work/r$k.log" 2>&1 || fail "$k processes: $(tail -3 "$work/r$k.log")"
   d=$(key state_digest_by_id "$work/r$k"); sd=$(key series_digest "$work/r$k")
   line=$(grep "^mpi traffic" "$work/r$k.log")
+  [ "$k" != 4 ] || grep -q "in a 2x2x1 grid of domains" "$work/r4.log" || fail "4 processes: not a 2x2x1 grid: $(grep 'split across' "$work/r4.log")"
   echo "$k processes: state $d, series $sd; $line"
   [ "$d" = "$ref" ] || fail "$k processes: state $d, one process $ref"
   [ "$sd" = "$series" ] || fail "$k processes: series $sd, one process $series"
@@ -101,10 +103,17 @@ split 3 --stroke.cycles 16 --out "$work/signal" > "$work/sig3.log" 2>&1 || fail 
 echo "SIGTERM to one of 2 processes (mpirun exit $rc), continued on 3: $(grep -m1 -o 'resuming from .*' "$work/sig3.log"); the uninterrupted state"
 # more slabs than the container holds: refused, and every process stops
 set +e
-err=$(timeout 120 "$mpiexec" "${root[@]}" --oversubscribe -np 16 -x OMP_NUM_THREADS "$exe" "${args[@]}" --out "$work/r16" 2>&1)
+err=$(timeout 120 "$mpiexec" "${root[@]}" --oversubscribe -np 16 -x OMP_NUM_THREADS "$exe" "${args[@]}" --run.domains 16x1x1 --out "$work/r16" 2>&1)
 rc=$?
 set -e
-[ $rc -ne 0 ] && [ $rc -ne 124 ] && echo "$err" | grep -q "less than the ghost layer" ||
+[ $rc -ne 0 ] && [ $rc -ne 124 ] && echo "$err" | grep -q "as wide as the ghost layer" ||
     fail "16 thin slabs were not refused with a message (rc $rc): $(echo "$err" | tail -3)"
-echo "16 processes: refused: $(echo "$err" | grep -m1 -o 'slab .*ghost layer[^:]*')"
+echo "16 slabs: refused: $(echo "$err" | grep -m1 -o 'no grid of 16 domains.*')"
+set +e
+err=$(timeout 60 "$mpiexec" "${root[@]}" --oversubscribe -np 3 -x OMP_NUM_THREADS "$exe" "${args[@]}" --run.domains 2x2x1 --out "$work/r3bad" 2>&1)
+rc=$?
+set -e
+[ $rc -ne 0 ] && [ $rc -ne 124 ] && echo "$err" | grep -q "holds 4 domains, but 3 processes run" && [ ! -e "$work/r3bad/run.toml" ] ||
+    fail "3 processes as 2x2x1 were not refused before the run (rc $rc): $(echo "$err" | tail -3)"
+echo "3 processes as 2x2x1: refused: $(echo "$err" | grep -m1 -o 'the domain grid.*')"
 echo PASS

@@ -72,7 +72,7 @@ public:
         }
         /// Adds `extra` (entries with a <= b, as save_into makes them) and
         /// regroups by a. A pair present twice (a contact that two processes
-        /// both computed, mpi/slab_domain.hpp) is kept once: both copies
+        /// both computed, mpi/grid_domain.hpp) is kept once: both copies
         /// hold the same bits.
         void merge(const std::vector<saved>& extra) {
             if (extra.empty()) return;

@@ -1,6 +1,6 @@
 #pragma once
 // Flat byte buffers of plain values (copied as their bytes: numbers, vec3), written and read back in
-// the same order: the messages between processes (mpi/slab_domain.hpp) and
+// the same order: the messages between processes (mpi/grid_domain.hpp) and
 // the id-keyed state they gather (scene/id_keyed_state.hpp).
 #include <tellin/core/error.hpp>
 

@@ -1,7 +1,7 @@
 #pragma once
 // What a scene split across processes asks of its domain decomposition. The
 // scene holds a pointer to one (null on one process: then none of this
-// runs) and calls it at fixed points of its step; tellin/mpi/slab_domain.hpp
+// runs) and calls it at fixed points of its step; tellin/mpi/grid_domain.hpp
 // implements it over MPI. Every call is collective: every process makes it at
 // the same point, and the reductions return the same value on all of them.
 //

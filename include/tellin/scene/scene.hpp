@@ -38,7 +38,7 @@
 //   scene/tiles.hpp           the pair pass's tiles and crossing loads
 //   scene/pair_pass.hpp       the tiled pair pass (tiles on threads, blocks, loads)
 //   scene/id_order_pass.hpp   the pair pass in id order (settings::pair_sum_order)
-//   scene/distribution.hpp    what a scene split across processes asks (mpi/slab_domain.hpp)
+//   scene/distribution.hpp    what a scene split across processes asks (mpi/grid_domain.hpp)
 //   scene/boundary_pass.hpp   wall contacts and body-part contacts
 //   scene/integration.hpp     integrate_begin/_end, sync_store, the energy sums
 //   scene/rebuild.hpp         when and how lists and candidates are rebuilt
@@ -100,7 +100,7 @@ namespace tellin {
 
 namespace mpi {
 template <class Scene>
-class slab_domain;  // tellin/mpi/slab_domain.hpp
+class grid_domain;  // tellin/mpi/grid_domain.hpp
 }
 
 /// The order of a particle's pair loads (scene::settings::pair_sum_order).
@@ -148,7 +148,7 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
     friend class scene_id_keyed_io<scene>;
     friend class scene_whole_output<scene>;
     friend struct id_keyed_state<scene>;
-    friend class mpi::slab_domain<scene>;
+    friend class mpi::grid_domain<scene>;
     using rebuilder = scene_rebuild<scene>;
     using rebuilder::needs_rebuild, rebuilder::parts_moved, rebuilder::rebuild, rebuilder::rebuild_from,
         rebuilder::reselect_parts, rebuilder::save_histories;

@@ -6,7 +6,7 @@
 // process would see them. It is for reading, not for stepping (its lists
 // hold the touching pairs only). A base of tellin::scene (CRTP).
 //
-// A pair across a cut is computed by both of its processes (mpi/slab_domain.hpp);
+// A pair across a cut is computed by both of its processes (mpi/grid_domain.hpp);
 // it is taken from the one that owns its smaller-id particle, as (smaller id,
 // larger id) with the force on the first.
 #include <tellin/core/bytes.hpp>

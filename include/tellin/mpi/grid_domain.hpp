@@ -1,54 +1,75 @@
 #pragma once
-// One scene split across MPI processes in slabs along one axis
+// One scene split across MPI processes in a Cartesian grid of domains
 // (scene/distribution.hpp says what the scene asks of it, and when).
 //
 //   tellin::mpi::session mpi(argc, argv);          // MPI_Init ... MPI_Finalize
 //   my_scene s;  ... every process adds the same particles (the same ids) ...
-//   tellin::mpi::slab_domain<my_scene> domain;      // on MPI_COMM_WORLD
-//   domain.distribute(s);                           // keeps this process's slab
+//   tellin::mpi::grid_domain<my_scene> domain;      // on MPI_COMM_WORLD, grid chosen
+//   domain.distribute(s);                           // keeps this process's domain
 //   s.run(n);
 //
-// Slabs. The axis is the longest extent of the particles (or the one asked
-// for). Its cuts put equal particle counts in the slabs at distribute().
-// A slab must be at least as wide as the ghost layer, or the layer of one
-// neighbour would reach past it (an error naming both widths).
+// The grid. nx x ny x nz = the process count, chosen at distribute() from
+// the particles' box: of the layouts whose domains are all at least one ghost
+// layer wide, the one with the least cut area (the ghosts' volume), so a flat
+// bed is cut in columns before it is cut in layers. A shape may be asked for
+// (grid_domain(comm, {4, 1, 1}) for slabs along x; a 0 leaves that axis to
+// the choice): one whose product is not the process count, or that the count
+// does not divide, is an error naming both, as is a process count that no
+// layout of the box can hold. The cuts along each axis put equal particle
+// counts in its layers at distribute(); the grid is a tensor product, so the
+// domains of one layer share its cuts.
 //
-// Ghosts. At each rebuild a process receives copies of its neighbours'
-// particles within halo = 2 r_max + skin of its slab, all of their fields.
-// Between rebuilds, before each force evaluation, their positions,
-// velocities and spins (refresh_ghosts). A pair across a cut is computed by
-// both processes, in the same orientation (smaller id first) and from the
-// same bits, so each gets the same force and history without sending forces
-// back: one message per neighbour and step, 48 or 72 bytes per ghost.
+// Ghosts. At each rebuild a process receives copies of the particles of
+// other domains within halo = 2 r_max + skin of its own, all of their
+// fields, axis by axis: along x from its two neighbours, then along y from
+// its neighbours in y, which pass on what they got along x with their own,
+// then along z (corners and edges so arrive once, from one neighbour). A
+// domain must be at least as wide as the ghost layer along every cut axis,
+// or the layer of one neighbour would reach past it (an error naming both
+// widths). Between rebuilds, before each force evaluation, the ghosts'
+// positions, velocities and spins, in the same order (refresh_ghosts). A
+// pair across a cut is computed by both processes, in the same orientation
+// (smaller id first) and from the same bits, so each gets the same force
+// and history without sending forces back: one message per neighbour, axis
+// and step, 48 or 72 bytes per ghost.
 //
-// Migration. At a rebuild an owned particle outside the slab goes to its
-// slab's process with every field. It also carries the saved histories of
-// its pair, wall and part contacts (keyed by ids, as at every rebuild). A
-// pair a process computed as a cross pair arrives twice and is kept once.
+// Migration. At a rebuild an owned particle outside the domain goes to its
+// domain's process with every field (directly, to any process). It also
+// carries the saved histories of its pair, wall and part contacts (keyed by
+// ids, as at every rebuild). A pair a process computed as a cross pair
+// arrives twice and is kept once.
 //
-// Rebalancing. At a rebuild where the fullest slab holds more than
+// Rebalancing. At a rebuild where the fullest domain holds more than
 // rebalance_above() times the mean count (1.25 unless set; 0: never), the
-// cuts move to equal counts again from every particle's coordinate, before
-// the migration. In id order this changes no bit of the state.
+// cuts of every cut axis move to equal counts again from every particle's
+// coordinate, before the migration. In id order this changes no bit of the
+// state.
 //
 // Every call is collective. traffic() counts what was sent.
 #include <tellin/core/bytes.hpp>
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
 #include <tellin/scene/distribution.hpp>
+#include <tellin/scene/domain_grid.hpp>
 
 #include <fmt/core.h>
 #include <mpi.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
 namespace tellin::mpi {
+
+using tellin::grid_shape;
 
 /// MPI for a program's lifetime (threads: only the main thread calls MPI).
 class session {
@@ -86,51 +107,66 @@ struct traffic {
 };
 
 template <class Scene>
-class slab_domain final : public distribution<Scene> {
+class grid_domain final : public distribution<Scene> {
 public:
-    /// axis: 0, 1 or 2, or -1 for the particles' longest extent.
-    explicit slab_domain(MPI_Comm comm = MPI_COMM_WORLD, int axis = -1)
-        : comm_(comm), rank_(session::rank(comm)), size_(session::size(comm)), axis_(axis) {
-        if (axis < -1 || axis > 2) fail("slab_domain: axis = {} must be 0, 1, 2 or -1 (the longest)", axis);
+    /// shape: the domains along x, y and z; 0 (all, by default): chosen from
+    /// the particles' box at distribute() (choose_grid).
+    explicit grid_domain(MPI_Comm comm = MPI_COMM_WORLD, grid_shape shape = {0, 0, 0})
+        : comm_(comm), rank_(session::rank(comm)), size_(session::size(comm)), asked_(shape) {
+        for (int n : shape)
+            if (n < 0)
+                fail("grid_domain: the domain counts {}x{}x{} must be >= 0 (0: chosen)", shape[0], shape[1], shape[2]);
     }
 
     [[nodiscard]] int rank() const { return rank_; }
     [[nodiscard]] int size() const { return size_; }
-    [[nodiscard]] int axis() const { return axis_; }
-    /// The slabs' lower bounds along the axis (the first is -inf).
-    [[nodiscard]] const std::vector<real>& cuts() const { return cuts_; }
+    /// The domains along x, y and z (after distribute()).
+    [[nodiscard]] const grid_shape& shape() const { return shape_; }
+    /// "AxBxC" (after distribute()).
+    [[nodiscard]] std::string shape_text() const { return fmt::format("{}x{}x{}", shape_[0], shape_[1], shape_[2]); }
+    /// This process's place in the grid.
+    [[nodiscard]] const grid_shape& place() const { return place_; }
+    /// The domains' lower bounds along axis a (the first is -inf).
+    [[nodiscard]] const std::vector<real>& cuts(int a) const { return cuts_[std::size_t(a)]; }
     [[nodiscard]] const traffic& sent() const { return traffic_; }
-    /// The imbalance (fullest slab's count over the mean) above which a
+    /// The imbalance (fullest domain's count over the mean) above which a
     /// rebuild moves the cuts; 0: never.
     void rebalance_above(real ratio) {
-        if (!(ratio == 0 || ratio >= 1)) fail("slab_domain::rebalance_above({}): 0 (never) or at least 1", ratio);
+        if (!(ratio == 0 || ratio >= 1)) fail("grid_domain::rebalance_above({}): 0 (never) or at least 1", ratio);
         rebalance_above_ = ratio;
     }
 
-    /// Every process holds the same particles, with the same ids: cut the
-    /// axis into slabs of equal particle counts and keep this one's. Then
-    /// the scene is split (s.distribute): call before its first step.
+    /// Every process holds the same particles, with the same ids: lay out
+    /// the grid, cut each axis into layers of equal particle counts and keep
+    /// this process's domain. Then the scene is split (s.distribute): call
+    /// before its first step.
     void distribute(Scene& s) {
         auto& P = s.particles;
         const std::size_t n = P.local_count();
         if (n < std::size_t(size_))
-            fail("{} processes for {} particles: each slab needs at least one (use at most {} processes)", size_, n, n);
-        if (axis_ < 0) {
-            vec3 lo = vec3::Constant(std::numeric_limits<real>::infinity()), hi = -lo;
-            for (std::size_t i = 0; i < n; ++i) lo = lo.cwiseMin(P.x[i]), hi = hi.cwiseMax(P.x[i]);
-            const vec3 extent = hi - lo;
-            axis_ = extent.x() >= extent.y() && extent.x() >= extent.z() ? 0 : (extent.y() >= extent.z() ? 1 : 2);
+            fail("{} processes for {} particles: each domain needs at least one (use at most {} processes)", size_, n,
+                 n);
+        vec3 lo = vec3::Constant(std::numeric_limits<real>::infinity()), hi = -lo;
+        real r_max = 0;
+        for (std::size_t i = 0; i < n; ++i)
+            lo = lo.cwiseMin(P.x[i]), hi = hi.cwiseMax(P.x[i]), r_max = std::max(r_max, P.radius[i]);
+        shape_ = choose_grid(size_, hi - lo, 2 * r_max + s.config.skin, asked_);
+        place_ = {rank_ % shape_[0], (rank_ / shape_[0]) % shape_[1], rank_ / (shape_[0] * shape_[1])};
+        for (int a = 0; a < 3; ++a) {
+            std::vector<real> c(n);
+            for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][a];
+            cut_at_equal_counts(a, c);
         }
-        std::vector<real> c(n);
-        for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][axis_];
-        cut_at_equal_counts(c);
         s.distribute(*this);  // first: it keeps the contact histories by id
         P.remove_if([&](std::size_t i) { return owner(P.x[i]) != rank_; });
     }
 
-    /// The process whose slab holds x.
+    /// The process whose domain holds x.
     [[nodiscard]] int owner(const vec3& x) const {
-        return int(std::upper_bound(cuts_.begin() + 1, cuts_.end(), x[axis_]) - (cuts_.begin() + 1));
+        grid_shape c{};
+        for (std::size_t a = 0; a < 3; ++a)
+            c[a] = int(std::upper_bound(cuts_[a].begin() + 1, cuts_[a].end(), x[int(a)]) - (cuts_[a].begin() + 1));
+        return rank_at(c);
     }
 
     bool any(bool local) override {
@@ -200,40 +236,47 @@ public:
     }
 
     void gather_ghosts(Scene& s, real halo) override {
-        send_lo_.clear(), send_hi_.clear();
-        ghosts_lo_ = ghosts_hi_ = 0;
+        for (auto& x : exchanges_) x = {};
         if (size_ == 1) return;
         const double t0 = MPI_Wtime();
-        for (int r = 1; r + 1 < size_; ++r) {
-            const real width = cuts_[std::size_t(r) + 1] - cuts_[std::size_t(r)];
-            if (width < halo)
-                fail(
-                    "slab {} of {} along axis {} is {} m wide, less than the ghost layer of {} m (2 r_max + skin): "
-                    "use fewer processes",
-                    r, size_, axis_, width, halo);
-        }
+        for (std::size_t a = 0; a < 3; ++a)
+            for (int r = 1; r + 1 < shape_[a]; ++r) {
+                const real width = cuts_[a][std::size_t(r) + 1] - cuts_[a][std::size_t(r)];
+                if (width < halo)
+                    fail(
+                        "domain layer {} of {} along axis {} is {} m wide, less than the ghost layer of {} m "
+                        "(2 r_max + skin): use fewer processes along that axis",
+                        r, shape_[a], a, width, halo);
+            }
         auto& P = s.particles;
-        const std::size_t n = P.local_count();
-        for (std::size_t i = 0; i < n; ++i) {
-            const real c = P.x[i][axis_];
-            if (rank_ > 0 && c < cuts_[std::size_t(rank_)] + halo) send_lo_.push_back(i);
-            if (rank_ + 1 < size_ && c >= cuts_[std::size_t(rank_) + 1] - halo) send_hi_.push_back(i);
-        }
-        byte_writer lo, hi;
-        P.pack(lo, send_lo_);
-        P.pack(hi, send_hi_);
-        const auto [from_lo, from_hi] = swap_with_neighbours(lo.data, hi.data);
-        if (!from_lo.empty()) {
-            byte_reader rd(from_lo.data(), from_lo.size());
-            ghosts_lo_ = P.append(rd, false);
-        }
-        if (!from_hi.empty()) {
-            byte_reader rd(from_hi.data(), from_hi.size());
-            ghosts_hi_ = P.append(rd, false);
+        for (std::size_t a = 0; a < 3; ++a) {
+            if (shape_[a] == 1) continue;
+            auto& x = exchanges_[a];
+            const auto& cut = cuts_[a];
+            const int c = place_[a];
+            // owned particles and the ghosts of the earlier axes
+            for (std::size_t i = 0; i < P.size(); ++i) {
+                const real v = P.x[i][int(a)];
+                if (c > 0 && v < cut[std::size_t(c)] + halo) x.send_lo.push_back(i);
+                if (c + 1 < shape_[a] && v >= cut[std::size_t(c) + 1] - halo) x.send_hi.push_back(i);
+            }
+            byte_writer lo, hi;
+            P.pack(lo, x.send_lo);
+            P.pack(hi, x.send_hi);
+            const auto [from_lo, from_hi] = swap_with_neighbours(int(a), lo.data, hi.data);
+            x.first = P.size();
+            if (!from_lo.empty()) {
+                byte_reader rd(from_lo.data(), from_lo.size());
+                x.from_lo = P.append(rd, false);
+            }
+            if (!from_hi.empty()) {
+                byte_reader rd(from_hi.data(), from_hi.size());
+                x.from_hi = P.append(rd, false);
+            }
+            traffic_.ghosts_received += x.from_lo + x.from_hi;
+            traffic_.ghost_bytes += lo.data.size() + hi.data.size();
         }
         ++traffic_.ghost_builds;
-        traffic_.ghosts_received += ghosts_lo_ + ghosts_hi_;
-        traffic_.ghost_bytes += lo.data.size() + hi.data.size();
         traffic_.seconds += MPI_Wtime() - t0;
     }
 
@@ -250,8 +293,6 @@ public:
             }
             return b;
         };
-        const byte_writer lo = pack(send_lo_), hi = pack(send_hi_);
-        const auto [from_lo, from_hi] = swap_with_neighbours(lo.data, hi.data);
         auto unpack = [&](const std::vector<char>& in, std::size_t first, std::size_t count) {
             byte_reader rd(in.data(), in.size());
             for (std::size_t g = first; g < first + count; ++g) {
@@ -260,29 +301,40 @@ public:
                 if constexpr (Scene::store_type::has_rotation) P.rot.w[g] = rd.get<vec3>();
             }
         };
-        unpack(from_lo, P.local_count(), ghosts_lo_);
-        unpack(from_hi, P.local_count() + ghosts_lo_, ghosts_hi_);
+        // axis by axis, as gathered: a ghost passed on along y was refreshed along x first
+        for (std::size_t a = 0; a < 3; ++a) {
+            if (shape_[a] == 1) continue;
+            const auto& x = exchanges_[a];
+            const byte_writer lo = pack(x.send_lo), hi = pack(x.send_hi);
+            const auto [from_lo, from_hi] = swap_with_neighbours(int(a), lo.data, hi.data);
+            unpack(from_lo, x.first, x.from_lo);
+            unpack(from_hi, x.first + x.from_lo, x.from_hi);
+            traffic_.refresh_bytes += lo.data.size() + hi.data.size();
+        }
         ++traffic_.refreshes;
-        traffic_.refresh_bytes += lo.data.size() + hi.data.size();
         traffic_.seconds += MPI_Wtime() - t0;
     }
 
 private:
-    // Cuts between equal counts of the sorted coordinates `c` (every particle's).
-    void cut_at_equal_counts(std::vector<real>& c) {
+    [[nodiscard]] int rank_at(const grid_shape& c) const { return c[0] + shape_[0] * (c[1] + shape_[1] * c[2]); }
+
+    // Axis a's cuts between equal counts of the coordinates `c` (every particle's).
+    void cut_at_equal_counts(int a, std::vector<real>& c) {
+        auto& cut = cuts_[std::size_t(a)];
+        const int layers = shape_[std::size_t(a)];
+        cut.assign(static_cast<std::size_t>(layers), -std::numeric_limits<real>::infinity());
+        if (layers == 1) return;
         std::sort(c.begin(), c.end());
         const std::size_t n = c.size();
-        cuts_.assign(static_cast<std::size_t>(size_), -std::numeric_limits<real>::infinity());
-        for (int r = 1; r < size_; ++r) {
-            const std::size_t q = n * std::size_t(r) / std::size_t(size_);
-            cuts_[std::size_t(r)] = real(0.5) * (c[q - 1] + c[q]);
-            if (!(cuts_[std::size_t(r)] > cuts_[std::size_t(r) - 1]))
-                fail("{} processes cannot split these particles into slabs along axis {}: too many at one coordinate",
-                     size_, axis_);
+        for (int r = 1; r < layers; ++r) {
+            const std::size_t q = n * std::size_t(r) / std::size_t(layers);
+            cut[std::size_t(r)] = real(0.5) * (c[q - 1] + c[q]);
+            if (!(cut[std::size_t(r)] > cut[std::size_t(r) - 1]))
+                fail("{} layers of domains along axis {}: too many particles at one coordinate to cut them", layers, a);
         }
     }
 
-    // The cuts moved to equal counts if the fullest slab is over the limit.
+    // The cuts moved to equal counts if the fullest domain is over the limit.
     template <class Store>
     void rebalance(const Store& P) {
         const std::size_t n = P.local_count();
@@ -290,14 +342,17 @@ private:
         MPI_Allreduce(&mine, &fullest, 1, MPI_UINT64_T, MPI_MAX, comm_);
         MPI_Allreduce(&mine, &total, 1, MPI_UINT64_T, MPI_SUM, comm_);
         if (double(fullest) <= rebalance_above_ * double(total) / size_ || total < std::uint64_t(size_)) return;
-        std::vector<real> c(n);
-        for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][axis_];
-        byte_writer b;
-        b.put_range(c.data(), c.size());
-        const auto all = allgather(b.data);
-        std::vector<real> every(all.size() / sizeof(real));
-        std::memcpy(every.data(), all.data(), all.size());
-        cut_at_equal_counts(every);
+        for (int a = 0; a < 3; ++a) {
+            if (shape_[std::size_t(a)] == 1) continue;
+            std::vector<real> c(n);
+            for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][a];
+            byte_writer b;
+            b.put_range(c.data(), c.size());
+            const auto all = allgather(b.data);
+            std::vector<real> every(all.size() / sizeof(real));
+            std::memcpy(every.data(), all.data(), all.size());
+            cut_at_equal_counts(a, every);
+        }
         ++traffic_.rebalances;
     }
 
@@ -349,12 +404,15 @@ private:
             for (auto& p : saved.parts) f(p);
     }
 
-    // Sends `to_lo` to rank - 1 and `to_hi` to rank + 1; returns what they
-    // sent here (empty at the ends).
-    std::pair<std::vector<char>, std::vector<char>> swap_with_neighbours(const std::vector<char>& to_lo,
+    // Sends `to_lo` to the neighbour below along axis a and `to_hi` to the
+    // one above; returns what they sent here (empty at the grid's ends).
+    std::pair<std::vector<char>, std::vector<char>> swap_with_neighbours(int a, const std::vector<char>& to_lo,
                                                                          const std::vector<char>& to_hi) {
-        const int lo = rank_ > 0 ? rank_ - 1 : MPI_PROC_NULL;
-        const int hi = rank_ + 1 < size_ ? rank_ + 1 : MPI_PROC_NULL;
+        const auto ax = std::size_t(a);
+        grid_shape below = place_, above = place_;
+        --below[ax], ++above[ax];
+        const int lo = place_[ax] > 0 ? rank_at(below) : MPI_PROC_NULL;
+        const int hi = place_[ax] + 1 < shape_[ax] ? rank_at(above) : MPI_PROC_NULL;
         std::uint64_t n_lo = to_lo.size(), n_hi = to_hi.size(), from_lo = 0, from_hi = 0;
         MPI_Sendrecv(&n_lo, 1, MPI_UINT64_T, lo, 0, &from_hi, 1, MPI_UINT64_T, hi, 0, comm_, MPI_STATUS_IGNORE);
         MPI_Sendrecv(&n_hi, 1, MPI_UINT64_T, hi, 1, &from_lo, 1, MPI_UINT64_T, lo, 1, comm_, MPI_STATUS_IGNORE);
@@ -388,12 +446,20 @@ private:
         return in;
     }
 
+    // One axis's ghost exchange: what this process sends each way (owned
+    // particles and earlier axes' ghosts) and where its ghosts from below,
+    // then from above, start in the store.
+    struct axis_exchange {
+        std::vector<std::size_t> send_lo, send_hi;
+        std::size_t first = 0, from_lo = 0, from_hi = 0;
+    };
+
     MPI_Comm comm_;
-    int rank_, size_, axis_;
+    int rank_, size_;
+    grid_shape asked_, shape_{1, 1, 1}, place_{0, 0, 0};
     real rebalance_above_ = real(1.25);
-    std::vector<real> cuts_;                      // cuts_[r]: slab r's lower bound
-    std::vector<std::size_t> send_lo_, send_hi_;  // owned particles that are ghosts on rank - 1, rank + 1
-    std::size_t ghosts_lo_ = 0, ghosts_hi_ = 0;   // ghosts from rank - 1, then from rank + 1
+    std::array<std::vector<real>, 3> cuts_;  // cuts_[a][l]: layer l's lower bound along axis a
+    std::array<axis_exchange, 3> exchanges_;
     traffic traffic_;
 };
 
