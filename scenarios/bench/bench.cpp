@@ -40,6 +40,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <chrono>
 #include <cstdio>
@@ -69,6 +70,7 @@ struct config {
     std::string table;                // append a row to this CSV
     std::string write_data;           // write the settled bed here (LAMMPS data format)
     bool state_digest = false;        // print the digest of the state after the timed steps
+    bool track_energy = false;        // keep the energy budget (scene/energy.hpp) and print it
     std::string sum_order = "tiles";  // the pair loads' order (scene::settings::pair_sum_order)
     int split_axis = -1;              // under mpirun: slabs along this axis (-1: the grid of split_grid)
     std::string split_grid = "auto";  // under mpirun: the grid of domains, AxBxC or auto
@@ -210,6 +212,7 @@ int run(const config& c) {
     s.config.dt = 1e-5;
     s.config.skin = 1e-4;  // as the LAMMPS input (neighbor 1.0e-4 bin)
     s.config.pair_sum_order = parse_sum_order(c.sum_order);
+    s.config.track_energy = c.track_energy;
     double box = 0;
     if (!c.lammps_data.empty()) {
         const auto bed = read_lammps_data(c.lammps_data);
@@ -281,7 +284,19 @@ int run(const config& c) {
         if (domain) gather_s = domain->max(gather_s), checkpoint_s = domain->max(checkpoint_s);
 #endif
     }
+    // collective on a split bed: the whole system's (scene/observe.hpp)
+    const std::size_t contacts = s.pair_contact_count();
+    std::array<double, 6> budget{};  // kinetic, elastic, potential, dissipated normal, tangential, the balance
+    if (c.track_energy)
+        budget = {s.kinetic_energy(),        s.elastic_energy(),           s.potential_energy(),
+                  s.energy.dissipated_normal, s.energy.dissipated_tangential, s.energy_balance()};
     if (!main_rank) return 0;
+    if (c.track_energy)
+        fmt::print(
+            "  energy (J): kinetic {:.6e}, elastic {:.6e}, potential {:.6e}, dissipated normal {:.6e}, tangential "
+            "{:.6e}; balance {:.9e}\nenergy_bits={:a},{:a},{:a},{:a},{:a},{:a}\n",
+            budget[0], budget[1], budget[2], budget[3], budget[4], budget[5], budget[0], budget[1], budget[2],
+            budget[3], budget[4], budget[5]);
     if (!c.checkpoint.empty())
         fmt::print("checkpoint by id: {} ({:.3g} MB, {} processes): gather {:.3f} s, gather and write {:.3f} s\n",
                    c.checkpoint, double(std::filesystem::file_size(c.checkpoint)) * 1e-6, ranks, gather_s,
@@ -298,7 +313,7 @@ int run(const config& c) {
         100 * t.boundaries / wall, 100 * (wall - tot) / wall);
     fmt::print(
         "  contacts {}, list entries {} ({:.2f} per particle, {:.1f} % across tiles), {:.0f} bytes per particle\n",
-        s.pair_contact_count(), s.neighbor_list().size(), double(s.neighbor_list().size()) / n,
+        contacts, s.neighbor_list().size(), double(s.neighbor_list().size()) / n,
         100.0 * double(s.cross_tile_entries()) / double(std::max<std::size_t>(1, s.neighbor_list().size())),
         s.bytes_per_particle());
     fmt::print("particle_steps_per_s={:.6g}\n", rate);
@@ -354,6 +369,9 @@ int main(int argc, char** argv) {
     opt.add("table", c.table, "append a CSV row to this file");
     opt.add("write-data", c.write_data, "write the bed tellin settled to this LAMMPS data file");
     opt.add("state-digest", c.state_digest, "print the digest of the whole state after the timed steps");
+    opt.add("track-energy", c.track_energy,
+            "keep the energy budget and print it after the timed steps (energy_bits=: its terms' bits, the same on "
+            "any process count in id order)");
     opt.add("split-axis", c.split_axis, "under mpirun: slabs along this axis (0, 1, 2; -1: the grid of --split-grid)",
             -1, 2);
     opt.add("split-grid", c.split_grid,

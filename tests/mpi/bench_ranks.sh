@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The bed split across 2, 3 and 4 MPI ranks gives the state of one process
-# (id order): the particle digest after settling and timed steps is the same.
+# (id order): the particle digest after settling and timed steps is the same,
+# and so are the bits of the energy budget's terms and energies.
 # Each split must have rebuilt its lists, migrated particles and exchanged
 # ghosts, or the test proves nothing. 4 ranks split the tall bed in slabs
 # along z (the least cut area); a 2x2x1 grid on 4 and a 2x2x2 grid on 8
@@ -12,8 +13,9 @@
 set -euo pipefail
 bench=$1; mpiexec=$2
 root=(); [ "$(id -u)" -eq 0 ] && root=(--allow-run-as-root)
-args=(--n 4000 --settle 1500 --warmup 50 --steps 200 --contact.mu 0.4 --state-digest true --threads 1)
-digest() { sed -n 's/^particle_digest=//p'; }
+args=(--n 4000 --settle 1500 --warmup 50 --steps 200 --contact.mu 0.4 --state-digest true --threads 1 --track-energy true)
+# the state, and the energy budget's terms (exact sums over the ranks)
+digest() { tr '\n' ' ' | sed -n 's/.*energy_bits=\([^ ]*\) .*particle_digest=\([^ ]*\).*/\2 energy \1/p'; }
 one=$(OMP_NUM_THREADS=1 "$bench" "${args[@]}" --sum-order ids | digest)
 [ -n "$one" ] || { echo "FAIL: no particle_digest from one process"; exit 1; }
 echo "1 process: $one"

@@ -3,6 +3,8 @@
 #include <tellin/particles/insertion.hpp>
 #include <tellin/scene/scene.hpp>
 
+#include <utility>
+
 #include "support.hpp"
 
 using namespace tellin;
@@ -133,8 +135,9 @@ struct budget_run {
     real worst = 0, released = 0;
     frictional_incline::energy_budget e;
 };
-budget_run settle_with_budget(bool moving_wall, real dt) {
+budget_run settle_with_budget(bool moving_wall, real dt, sum_order order) {
     frictional_incline s;  // frictional, gravity
+    s.config.pair_sum_order = order;  // ids: the budget's sums are exact (core/exact_sum.hpp)
     const aabb box{vec3::Zero(), vec3(6e-3, 6e-3, 12e-3)};
     s.config.domain = {vec3::Constant(-1e-3), vec3(7e-3, 7e-3, 14e-3)};
     s.walls = boundary::box_container(box);
@@ -157,12 +160,15 @@ budget_run settle_with_budget(bool moving_wall, real dt) {
 }
 }  // namespace
 
-TEST_CASE("energy budget closes for a frictional bed settling in a box, and with a moving wall") {
-    for (bool moving_wall : {false, true}) {
-        const auto a = settle_with_budget(moving_wall, 2e-6), b = settle_with_budget(moving_wall, 1e-6);
+TEST_CASE("energy budget closes for a frictional bed settling in a box, and with a moving wall, in both sum orders") {
+    for (auto [moving_wall, order] : {std::pair{false, sum_order::tiles}, std::pair{true, sum_order::tiles},
+                                      std::pair{false, sum_order::ids}, std::pair{true, sum_order::ids}}) {
+        const std::string order_name = to_string(order);
+        CAPTURE(order_name);
+        const auto a = settle_with_budget(moving_wall, 2e-6, order), b = settle_with_budget(moving_wall, 1e-6, order);
         const auto& e = a.e;
         const real scale = a.released + std::abs(e.prescribed_work);
-        MESSAGE(std::string(moving_wall ? "moving wall" : "static box") << ": PE released " << a.released << " J, dissipated normal "
+        MESSAGE(std::string(moving_wall ? "moving wall" : "static box") << ", sum order " << std::string(to_string(order)) << ": PE released " << a.released << " J, dissipated normal "
                 << e.dissipated_normal << " J, tangential " << e.dissipated_tangential << " J, stored tangential "
                 << e.tangential_stored << " J, prescribed work " << e.prescribed_work << " J; worst imbalance "
                 << a.worst / scale << " (dt = 2 us), " << b.worst / scale << " (1 us) of the energy released, order "

@@ -27,7 +27,9 @@
 // domain must be at least as wide as the ghost layer along every cut axis,
 // or the layer of one neighbour would reach past it (an error naming both
 // widths). Between rebuilds, before each force evaluation, the ghosts'
-// positions, velocities and spins, in the same order (refresh_ghosts). A
+// positions, velocities and spins, in the same order (refresh_ghosts), and
+// their last forces and torques where the evaluation reads them (a
+// predicting integrator, the energy budget: scene::ghosts_need_forces). A
 // pair across a cut is computed by both processes, in the same orientation
 // (smaller id first) and from the same bits, so each gets the same force
 // and history without sending forces back: one message per neighbour, axis
@@ -63,6 +65,7 @@
 #include <cstring>
 #include <limits>
 #include <numeric>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -176,6 +179,21 @@ public:
     }
     real min(real local) override { return reduce(local, MPI_MIN); }
     real max(real local) override { return reduce(local, MPI_MAX); }
+    void sum(std::span<exact_sum> sums) override {
+        constexpr std::size_t w = exact_sum::digit_count + 1;  // the digits, then the non-finite flag
+        std::vector<std::int64_t> mine(w * sums.size()), all(w * sums.size());
+        for (std::size_t j = 0; j < sums.size(); ++j) {
+            const auto& d = sums[j].digits();
+            std::copy(d.begin(), d.end(), mine.begin() + std::ptrdiff_t(w * j));
+            mine[w * j + w - 1] = sums[j].non_finite() ? 1 : 0;
+        }
+        MPI_Allreduce(mine.data(), all.data(), int(mine.size()), MPI_INT64_T, MPI_SUM, comm_);
+        for (std::size_t j = 0; j < sums.size(); ++j) {
+            exact_sum::digits_type d{};
+            std::copy_n(all.begin() + std::ptrdiff_t(w * j), d.size(), d.begin());
+            sums[j].assign_digits(d, all[w * j + w - 1] != 0);
+        }
+    }
 
     std::vector<char> allgather(const std::vector<char>& local) override {
         const int mine = int(local.size());
@@ -284,12 +302,17 @@ public:
         if (size_ == 1) return;
         const double t0 = MPI_Wtime();
         auto& P = s.particles;
+        const bool forces = s.ghosts_need_forces();  // and the last forces and torques
         auto pack = [&](const std::vector<std::size_t>& idx) {
             byte_writer b;
             for (auto i : idx) {
                 b.put(P.x[i]);
                 b.put(P.v[i]);
                 if constexpr (Scene::store_type::has_rotation) b.put(P.rot.w[i]);
+                if (forces) {
+                    b.put(P.f[i]);
+                    if constexpr (Scene::store_type::has_rotation) b.put(P.rot.t[i]);
+                }
             }
             return b;
         };
@@ -299,6 +322,10 @@ public:
                 P.x[g] = rd.get<vec3>();
                 P.v[g] = rd.get<vec3>();
                 if constexpr (Scene::store_type::has_rotation) P.rot.w[g] = rd.get<vec3>();
+                if (forces) {
+                    P.f[g] = rd.get<vec3>();
+                    if constexpr (Scene::store_type::has_rotation) P.rot.t[g] = rd.get<vec3>();
+                }
             }
         };
         // axis by axis, as gathered: a ghost passed on along y was refreshed along x first

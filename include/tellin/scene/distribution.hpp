@@ -9,15 +9,18 @@
 //             owned particles sorted                  -> gather_ghosts
 //   between rebuilds, before each force evaluation    -> refresh_ghosts
 //   the rebuild decision, the time-step check, r_max  -> any, min, max
+//   the energy budget and the energies (exact sums)   -> sum
 //   a body part's face loads                          -> allgather
 //   the state by id (a checkpoint), onto the first    -> gather
 //
 // The split gives the bits of one process only in id order
 // (settings::sum_order::ids, scene/id_order_pass.hpp), which the scene's
 // distribute() sets.
+#include <tellin/core/exact_sum.hpp>
 #include <tellin/core/types.hpp>
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 namespace tellin {
@@ -30,6 +33,9 @@ public:
     [[nodiscard]] virtual bool any(bool local) = 0;
     [[nodiscard]] virtual real min(real local) = 0;
     [[nodiscard]] virtual real max(real local) = 0;
+    /// Each of `sums` replaced by its sum over the processes (exactly: the
+    /// same bits for any split of the same terms).
+    virtual void sum(std::span<exact_sum> sums) = 0;
     /// Every process's bytes, concatenated in rank order, on every process.
     [[nodiscard]] virtual std::vector<char> allgather(const std::vector<char>& local) = 0;
     /// Every process's bytes, one buffer each in rank order, on the first

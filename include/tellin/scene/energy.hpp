@@ -10,11 +10,10 @@
 // Each contact of an evaluation leaves its terms (contact/pair_kernel.hpp,
 // scene::boundary_contact): the dissipated normal work, the tangential work,
 // the stored tangential energy, and for boundary contacts the work of the
-// prescribed motion. add_evaluation sums them serially in a fixed order.
+// prescribed motion. scene::accumulate_energy (scene/integration.hpp) sums
+// them, serially in a fixed order, or in id order exactly and over all
+// processes (core/exact_sum.hpp), and hands the sums to add_evaluation.
 #include <tellin/core/types.hpp>
-
-#include <array>
-#include <vector>
 
 namespace tellin {
 
@@ -25,30 +24,14 @@ struct energy_budget {
     real prescribed_work = 0;        // sum of F . v_prescribed dt done by moving walls and prescribed parts
     real tangential_work = 0;        // sum of -F_t . v_t dt (kept to split the tangential terms)
 
-    /// One evaluation's per-contact terms: the pairs' {normal, tangential
-    /// work, stored}, then each boundary's {normal, tangential work, stored,
-    /// prescribed work}, visited by for_each_boundary(f) as f(terms).
-    template <class ForEachBoundary>
-    void add_evaluation(const std::vector<std::array<real, 3>>& pairs, ForEachBoundary&& for_each_boundary) {
-        real dn = 0, wt = 0, et = 0, wb = 0;
-        for (const auto& e : pairs) {
-            dn += e[0];
-            wt += e[1];
-            et += e[2];
-        }
-        for_each_boundary([&](const std::vector<std::array<real, 4>>& terms) {
-            for (const auto& e : terms) {
-                dn += e[0];
-                wt += e[1];
-                et += e[2];
-                wb += e[3];
-            }
-        });
-        dissipated_normal += dn;
-        tangential_work += wt;
-        dissipated_tangential += wt - (et - tangential_stored);
-        tangential_stored = et;
-        prescribed_work += wb;
+    /// One evaluation's sums over its contacts: dissipated normal work,
+    /// tangential work, tangential stored energy, prescribed work.
+    void add_evaluation(real normal, real tangential_work_done, real stored, real prescribed) {
+        dissipated_normal += normal;
+        tangential_work += tangential_work_done;
+        dissipated_tangential += tangential_work_done - (stored - tangential_stored);
+        tangential_stored = stored;
+        prescribed_work += prescribed;
     }
 };
 

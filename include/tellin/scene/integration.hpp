@@ -119,11 +119,39 @@ inline void scene<Model, Int, Field, Container, Bodies...>::prepare_force_veloci
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::accumulate_energy() {
-    energy.add_evaluation(pair_energy_, [&](auto&& add) {
+    // {dissipated normal, tangential work, tangential stored, prescribed work}:
+    // the pairs' first three, in list order, then each boundary's four
+    auto add_terms = [&](auto& sums) {
+        for (std::size_t k = 0; k < pair_energy_.size(); ++k) {
+            if (!counts_pair(k)) continue;
+            const auto& e = pair_energy_[k];
+            sums[0] += e[0];
+            sums[1] += e[1];
+            sums[2] += e[2];
+        }
+        auto add = [&](const std::vector<std::array<real, 4>>& terms) {
+            for (const auto& e : terms) {
+                sums[0] += e[0];
+                sums[1] += e[1];
+                sums[2] += e[2];
+                sums[3] += e[3];
+            }
+        };
         if constexpr (has_walls)
             for (const auto& bc : wall_contacts_) add(bc.energy);
         for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
-    });
+    };
+    if (exact_sums()) {
+        std::array<exact_sum, 4> sums{};
+        add_terms(sums);
+        if (distribution_) distribution_->sum(sums);
+        energy.add_evaluation(real(sums[0].value()), real(sums[1].value()), real(sums[2].value()),
+                              real(sums[3].value()));
+    } else {
+        std::array<real, 4> sums{};
+        add_terms(sums);
+        energy.add_evaluation(sums[0], sums[1], sums[2], sums[3]);
+    }
 }
 
 }  // namespace tellin

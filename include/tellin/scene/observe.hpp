@@ -4,9 +4,16 @@
 // A base of tellin::scene (CRTP), so that these read as members
 // (kinetic_energy(), for_each_pair_contact(f)) and live apart from the
 // step.
+//
+// On a scene split across processes the energies and the contact count are
+// of the whole system: collective calls (every process makes them), each
+// pair across two processes counted once. In id order they are exact sums
+// (core/exact_sum.hpp), the same bits for any split and store order.
 #include <tellin/core/error.hpp>
+#include <tellin/core/exact_sum.hpp>
 #include <tellin/core/types.hpp>
 
+#include <array>
 #include <cstddef>
 #include <tuple>
 
@@ -17,49 +24,51 @@ class scene_observers {
 public:
     [[nodiscard]] real kinetic_energy() const {
         const auto& s = self();
-        real e = 0;
-        for (std::size_t i = 0; i < s.particles.local_count(); ++i) {
-            e += real(0.5) * s.particles.mass[i] * s.particles.v[i].squaredNorm();
-            if constexpr (Scene::has_rotation)  // a fixed particle (zero inverse inertia) does not turn
-                if (s.particles.rot.inv_inertia[i] > 0)
-                    e += real(0.5) * s.particles.rot.w[i].squaredNorm() / s.particles.rot.inv_inertia[i];
-        }
-        return e;
+        return summed([&](auto& e) {
+            for (std::size_t i = 0; i < s.particles.local_count(); ++i) {
+                e += real(0.5) * s.particles.mass[i] * s.particles.v[i].squaredNorm();
+                if constexpr (Scene::has_rotation)  // a fixed particle (zero inverse inertia) does not turn
+                    if (s.particles.rot.inv_inertia[i] > 0)
+                        e += real(0.5) * s.particles.rot.w[i].squaredNorm() / s.particles.rot.inv_inertia[i];
+            }
+        });
     }
     /// Potential energy in the field, -m g . x (zero without a field).
     [[nodiscard]] real potential_energy() const {
         const auto& s = self();
-        real e = 0;
-        if constexpr (Scene::field_type::active)
-            for (std::size_t i = 0; i < s.particles.local_count(); ++i)
-                e -= s.particles.mass[i] * s.field.acceleration().dot(s.particles.x[i]);
-        return e;
+        return summed([&](auto& e) {
+            if constexpr (Scene::field_type::active)
+                for (std::size_t i = 0; i < s.particles.local_count(); ++i)
+                    e -= s.particles.mass[i] * s.field.acceleration().dot(s.particles.x[i]);
+        });
     }
     /// Normal elastic energy stored in all contacts.
     [[nodiscard]] real elastic_energy() const {
         const auto& s = self();
-        real e = 0;
         const auto& x = s.particles.x;
         const auto& r = s.particles.radius;
         const auto& m = s.particles.mass;
-        for (std::size_t k = 0; k < s.list_.size(); ++k) {
-            const auto i = s.list_.first()[k], j = s.list_.second()[k];
-            const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
-            if (xi > 0) e += s.law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
-        }
-        if constexpr (Scene::has_walls)
-            for (std::size_t w = 0; w < s.walls.size(); ++w)
-                for (auto i : s.wall_contacts_[w].particle) {
-                    const real xi = r[i] - s.walls[w].distance(x[i]);
+        return summed([&](auto& e) {
+            for (std::size_t k = 0; k < s.list_.size(); ++k) {
+                if (!s.counts_pair(k)) continue;
+                const auto i = s.list_.first()[k], j = s.list_.second()[k];
+                const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
+                if (xi > 0) e += s.law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
+            }
+            if constexpr (Scene::has_walls)
+                for (std::size_t w = 0; w < s.walls.size(); ++w)
+                    for (auto i : s.wall_contacts_[w].particle) {
+                        const real xi = r[i] - s.walls[w].distance(x[i]);
+                        if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
+                    }
+            s.for_each_part([&](auto& part, auto& bc, auto&) {
+                for (auto i : bc.particle) {
+                    const real xi =
+                        r[i] - part.shape.closest(part.rotation.transpose() * (x[i] - part.origin)).distance;
                     if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
                 }
-        s.for_each_part([&](auto& part, auto& bc, auto&) {
-            for (auto i : bc.particle) {
-                const real xi = r[i] - part.shape.closest(part.rotation.transpose() * (x[i] - part.origin)).distance;
-                if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
-            }
+            });
         });
-        return e;
     }
     /// Kinetic energy of the free coordinates of the bodies.
     [[nodiscard]] real body_kinetic_energy() const {
@@ -81,7 +90,13 @@ public:
     [[nodiscard]] std::size_t pair_contact_count() const {
         const auto& s = self();
         std::size_t c = 0;
-        for (std::size_t k = 0; k < s.list_.size(); ++k) c += s.touching(k);
+        for (std::size_t k = 0; k < s.list_.size(); ++k) c += s.touching(k) && s.counts_pair(k);
+        if (s.distribution_) {
+            std::array<exact_sum, 1> all{};
+            all[0] += double(c);
+            s.distribution_->sum(all);
+            c = std::size_t(all[0].value());
+        }
         return c;
     }
 
@@ -148,6 +163,21 @@ public:
     }
 
 private:
+    // The sum of the terms that add(e) adds to e: in the store's order, or
+    // exactly and over all processes (Scene::exact_sums).
+    template <class Add>
+    [[nodiscard]] real summed(Add&& add) const {
+        const auto& s = self();
+        if (!s.exact_sums()) {
+            real e = 0;
+            add(e);
+            return e;
+        }
+        std::array<exact_sum, 1> e{};
+        add(e[0]);
+        if (s.distribution_) s.distribution_->sum(e);
+        return real(e[0].value());
+    }
     [[nodiscard]] const Scene& self() const { return static_cast<const Scene&>(*this); }
 };
 

@@ -61,6 +61,7 @@
 #include <tellin/contact/pair_kernel.hpp>
 #include <tellin/contact/response.hpp>
 #include <tellin/contact/time_step.hpp>
+#include <tellin/core/exact_sum.hpp>
 #include <tellin/core/packed.hpp>
 #include <tellin/core/parallel.hpp>
 #include <tellin/friction/frictionless.hpp>
@@ -227,10 +228,6 @@ public:
             fail("config.domain: lo = ({}, {}, {}) m must be below hi = ({}, {}, {}) m in every direction",
                  config.domain.lo.x(), config.domain.lo.y(), config.domain.lo.z(), config.domain.hi.x(),
                  config.domain.hi.y(), config.domain.hi.z());
-        if (distribution_ && config.track_energy)
-            fail(
-                "config.track_energy: the energy budget of a scene split across processes is not summed across them "
-                "(run it on one process)");
         if (distribution_ && config.pair_sum_order != sum_order::ids)
             fail(
                 "a scene split across processes adds its pair loads in id order: config.pair_sum_order must be "
@@ -547,8 +544,24 @@ private:
     // integrator that predicts them, v + a dt/2 with the previous a.
     void prepare_force_velocities(real dt);
 
-    // Serial, fixed-order sums of the per-contact terms of this evaluation.
+    // The sums of the per-contact terms of this evaluation: serial in a fixed
+    // order, or exact and over all processes (exact_sums()).
     void accumulate_energy();
+    // In id order the energy budget and the energies (scene/observe.hpp) are
+    // exact sums (core/exact_sum.hpp) over all processes: the same bits for
+    // any split and store order, as the state.
+    [[nodiscard]] bool exact_sums() const { return config.pair_sum_order == sum_order::ids; }
+    // Whether an evaluation reads the ghosts' last forces and torques too: a
+    // predicting integrator's velocities (prepare_force_velocities) and the
+    // energy budget's (energy_velocity) do; the split refreshes them then.
+    [[nodiscard]] bool ghosts_need_forces() const { return integrate::predicts_velocity_v<Int> || config.track_energy; }
+    // A pair across processes is in both of their lists: it counts on the one
+    // that owns its particle of smaller id.
+    [[nodiscard]] bool counts_pair(std::size_t k) const {
+        if (particles.ghost_count() == 0) return true;
+        const auto i = std::size_t(list_.first()[k]), j = std::size_t(list_.second()[k]);
+        return (particles.id[i] < particles.id[j] ? i : j) < particles.local_count();
+    }
 
     // The pair pass runs over the list in blocks of pair_block entries, each
     // block through one branch-free kernel (pair_block_kernel) that the

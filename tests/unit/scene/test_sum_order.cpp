@@ -35,6 +35,7 @@ struct variant {
     bool shuffle = false;  // the store permuted before the first step
     std::uint64_t checkpoint_at = 0;  // steps: save, load into a new scene, go on
     bool by_id = false;               // ... as the state keyed by ids (scene/id_keyed_state.hpp), then resume()
+    bool energy = false;              // config.track_energy
 };
 
 template <class Scene>
@@ -43,6 +44,7 @@ void set_up(Scene& s, const variant& v) {
     s.config.pair_sum_order = v.order;
     s.config.sort_on_rebuild = v.sort;
     s.config.skin = v.skin;
+    s.config.track_energy = v.energy;
     test::small_bed(s, 400, 5);
     if (v.shuffle) {
         std::vector<std::size_t> perm(s.particles.local_count());
@@ -66,6 +68,15 @@ void set_up(Scene& s, const variant& v) {
 }
 
 std::size_t last_contacts = 0;  // touching pairs at the end of the last run
+std::vector<real> last_energy;   // the energy budget's terms and energies at the end of the last run (energy)
+
+template <class Scene>
+void note_end(const Scene& s) {
+    last_contacts = s.pair_contact_count();
+    last_energy = {s.energy.dissipated_normal, s.energy.dissipated_tangential, s.energy.tangential_stored,
+                   s.energy.prescribed_work,   s.kinetic_energy(),             s.elastic_energy(),
+                   s.potential_energy(),       s.energy_balance()};
+}
 
 /// The state by id after `steps`.
 template <class Scene>
@@ -94,11 +105,11 @@ std::vector<vec3> run(const variant& v, std::uint64_t steps) {
         std::filesystem::remove(path);
         r.run(steps - v.checkpoint_at);
         out = test::state_by_id(r);
-        last_contacts = r.pair_contact_count();
+        note_end(r);
     } else {
         s.run(steps);
         out = test::state_by_id(s);
-        last_contacts = s.pair_contact_count();
+        note_end(s);
     }
     omp_set_num_threads(before);
     return out;
@@ -109,6 +120,10 @@ bool same_bits(const std::vector<vec3>& a, const std::vector<vec3>& b) {
     for (std::size_t i = 0; i < a.size(); ++i)
         if (std::memcmp(a[i].data(), b[i].data(), sizeof(vec3)) != 0) return false;
     return true;
+}
+
+bool same_bits(const std::vector<real>& a, const std::vector<real>& b) {
+    return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(real)) == 0;
 }
 
 real largest_position_difference(const std::vector<vec3>& a, const std::vector<vec3>& b, std::size_t n) {
@@ -133,6 +148,24 @@ TEST_CASE_TEMPLATE("in id order the bits do not depend on the store's order, thr
     // the state by id: no lists, the histories by id, the store in id order
     CHECK(same_bits(ref, run<Scene>({.checkpoint_at = 2500, .by_id = true}, steps)));
     CHECK(same_bits(ref, run<Scene>({.threads = 2, .shuffle = true, .checkpoint_at = 3001, .by_id = true}, steps)));
+}
+
+TEST_CASE_TEMPLATE("in id order the energy budget's bits do not depend on the store's order, threads, skin or a "
+                   "checkpoint either",
+                   Scene, winged, bed_only) {
+    // its sums are exact (core/exact_sum.hpp): a split scene's processes add them in parts
+    constexpr std::uint64_t steps = 6000;
+    const auto plain = run<Scene>({}, steps);
+    const auto ref = run<Scene>({.energy = true}, steps);
+    CHECK(same_bits(ref, plain));  // keeping the budget changes no bit of the state
+    const auto budget = last_energy;
+    CHECK(budget[0] > 0);  // dissipated normal
+    for (const variant& v : {variant{.threads = 2, .energy = true}, variant{.shuffle = true, .energy = true},
+                             variant{.skin = real(0.25e-3), .energy = true},
+                             variant{.threads = 2, .shuffle = true, .checkpoint_at = 3001, .by_id = true, .energy = true}}) {
+        CHECK(same_bits(ref, run<Scene>(v, steps)));
+        CHECK(same_bits(budget, last_energy));
+    }
 }
 
 TEST_CASE("an id-keyed checkpoint is refused by the list reader, and the reverse, with a message") {
