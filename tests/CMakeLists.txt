@@ -168,7 +168,7 @@ if(TELLIN_BUILD_SCENARIOS)
   add_test(NAME bench_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bench_bad_input.sh $<TARGET_FILE:tellin-bench>)
 endif()
 
-# One bed on 1, 2, 3 and 4 MPI ranks, the same state (tests/mpi/bench_ranks.sh).
+# One bed on 1, 2, 3 and 4 MPI ranks and in 2x2x1, 2x2x2 and 3x2x1 grids, the same state and energy budget (tests/mpi/bench_ranks.sh).
 if(TELLIN_MPI)
   add_test(NAME mpi_bench_ranks
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi/bench_ranks.sh $<TARGET_FILE:tellin-bench> ${MPIEXEC_EXECUTABLE})

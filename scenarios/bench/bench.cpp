@@ -286,6 +286,16 @@ int run(const config& c) {
     }
     // collective on a split bed: the whole system's (scene/observe.hpp)
     const std::size_t contacts = s.pair_contact_count();
+    double most_ghosts = 0, all_refresh_bytes = 0;  // over the ranks: the busiest's ghosts, every rank's bytes per refresh
+#if defined(TELLIN_HAVE_MPI)
+    if (domain) {
+        most_ghosts = domain->max(real(s.particles.ghost_count()));
+        std::array<exact_sum, 1> b{};
+        b[0] += double(domain->sent().refresh_bytes) / double(std::max<std::uint64_t>(1, domain->sent().refreshes));
+        domain->sum(b);
+        all_refresh_bytes = b[0].value();
+    }
+#endif
     std::array<double, 6> budget{};  // kinetic, elastic, potential, dissipated normal, tangential, the balance
     if (c.track_energy)
         budget = {s.kinetic_energy(),        s.elastic_energy(),           s.potential_energy(),
@@ -335,6 +345,8 @@ int run(const config& c) {
             double(t.ghost_bytes) / double(std::max<std::uint64_t>(1, t.ghost_builds)), t.refreshes,
             double(t.refresh_bytes) / double(std::max<std::uint64_t>(1, t.refreshes)), t.migrated, t.migrate_bytes,
             t.rebalances, t.seconds);
+        fmt::print("  all ranks: at most {:.0f} ghosts on one rank, {:.0f} bytes per refresh in all\n", most_ghosts,
+                   all_refresh_bytes);
     }
 #endif
     if (s.removed_outside > 0) fmt::print("  {} particles left the box and were removed\n", s.removed_outside);

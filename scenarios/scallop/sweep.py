@@ -103,7 +103,7 @@ def write_slurm(jobdir, cases, commands, sweep_cmd, cpus, time_limit, partition,
         for (name, _), cmd in zip(cases, commands):
             f.write(name + "\t" + shlex.join(cmd) + "\n")
     head = ["#!/bin/bash", f"#SBATCH --cpus-per-task={cpus}", f"#SBATCH --time={time_limit}"]
-    # an array task of `ranks` MPI processes: the case split in slabs (mpi/slab_domain.hpp)
+    # an array task of `ranks` MPI processes: the case split in a grid of domains (mpi/grid_domain.hpp)
     launch = ('root=; [ "$(id -u)" -eq 0 ] && root=--allow-run-as-root; '
               f'launch="${{TELLIN_MPIRUN:-mpirun}} $root -np {ranks} -x OMP_NUM_THREADS"') if ranks > 1 else 'launch='
     task_head = head + ([f"#SBATCH --ntasks={ranks}"] if ranks > 1 else [])

@@ -186,7 +186,7 @@ public:
         real safe_fraction = 0.1;     // of the collision time, see contact/time_step.hpp
         bool allow_unsafe_dt = false;
         real characteristic_speed = 0;  // m/s, impact/boundary speed for the time-step check
-        bool track_energy = false;      // accumulate the energy budget (a few % slower)
+        bool track_energy = false;      // accumulate the energy budget (a diagnostic: about 3x slower on a dense bed)
         // keep each pair's force of the step, for for_each_pair_contact and
         // snapshots (~5 % slower: 24 bytes per list entry written each step)
         bool record_pair_forces = false;
