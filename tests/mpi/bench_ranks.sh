@@ -46,19 +46,17 @@ rebalances=$(echo "$out" | sed -n 's/.* \([0-9]*\) rebalances.*/\1/p')
 [ "$d" = "$one" ] && [ "${rebalances:-0}" -gt 0 ] ||
   { echo "FAIL: 3x2x1 grid rebalancing: $d ($rebalances rebalances), one process $one"; exit 1; }
 echo "3x2x1 grid, cuts moved at $rebalances rebuilds: $d"
+# refused(NAME, RANKS, MESSAGE, ARGS...): the split fails with MESSAGE
+refused() {
+  local name=$1 k=$2 want=$3 err rc; shift 3
+  set +e
+  err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np "$k" -x OMP_NUM_THREADS "$bench" "${args[@]}" "$@" 2>&1)
+  rc=$?
+  set -e
+  echo "$err" | grep -qF "$want" && [ $rc -ne 0 ] || { echo "FAIL: $name was not refused (rc $rc): $err"; exit 1; }
+  echo "$name: refused: $(echo "$err" | grep -m1 -F "$want")"
+}
 # the settled bed is 12.65 mm wide in x: 10 domains of 2 r_max + skin = 1.22 mm fit, 12 slabs do not
-set +e
-err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 12 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-axis 0 2>&1)
-rc=$?
-set -e
-echo "$err" | grep -q "as wide as the ghost layer of 0.00122 m" && [ $rc -ne 0 ] ||
-  { echo "FAIL: 12 thin slabs were not refused (rc $rc): $err"; exit 1; }
-echo "12 slabs along x: refused: $(echo "$err" | grep -m1 'ghost layer')"
-set +e
-err=$(OMP_NUM_THREADS=1 "$mpiexec" "${root[@]}" --oversubscribe -np 3 -x OMP_NUM_THREADS "$bench" "${args[@]}" --split-grid 2x0x1 2>&1)
-rc=$?
-set -e
-echo "$err" | grep -q "3 processes do not divide as asked (2x?x1)" && [ $rc -ne 0 ] ||
-  { echo "FAIL: 3 ranks as 2x?x1 were not refused (rc $rc): $err"; exit 1; }
-echo "3 ranks as 2x?x1: refused: $(echo "$err" | grep -m1 'divide')"
+refused "12 slabs along x" 12 "as wide as the ghost layer of 0.00122 m" --split-axis 0
+refused "3 ranks as 2x?x1" 3 "3 processes do not divide as asked (2x?x1)" --split-grid 2x0x1
 echo PASS

@@ -4,8 +4,9 @@
 // time.
 //
 // The particles' data come staged per lane (core/packed.hpp, stage_block);
-// the kernel loads them as SIMD batches (core/simd.hpp: real_batch, as wide
-// as the target) and runs the law and friction on basic_v3<real_batch>,
+// the kernel loads them as pairs of SIMD batches (core/simd.hpp: pair_batch,
+// twice as wide as the target's register, so that two registers' dependency
+// chains interleave) and runs the law and friction on basic_v3<pair_batch>,
 // without data-dependent branches (selects instead). Lanes that do not touch,
 // and padding lanes >= `valid`, are computed with a safe overlap of zero and
 // masked out. Every operation is lane-wise IEEE arithmetic, so a lane's bits
@@ -121,8 +122,8 @@ template <bool Track, bool Torques, class Law, class Friction, std::size_t Group
                                          const staged_block<Groups, Lanes>& __restrict sj, std::size_t valid,
                                          pair_block_outputs<Torques, Lanes, History> out, real dt,
                                          const EnergySampler& energy) {
-    using S = std::conditional_t<Track, real, real_batch>;
-    static_assert(Lanes % lanes_v<real_batch> == 0, "a block is whole registers");
+    using S = std::conditional_t<Track, real, pair_batch>;
+    static_assert(Lanes % lanes_v<pair_batch> == 0, "a block is whole registers");
     // local copies: the stores below cannot change them, so the laws'
     // constants (E* = E / (1 - nu^2), a division) leave the loop
     const auto law_k = law;

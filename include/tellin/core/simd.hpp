@@ -8,7 +8,13 @@
 //                   the energy budget, probes, tests;
 //   S = real_batch  a register of contacts (xsimd::batch<real>, as wide as
 //                   the target: 2 lanes for SSE2 / NEON64, 4 for AVX2,
-//                   8 for AVX-512), inside the pair and wall kernels.
+//                   8 for AVX-512), inside the wall kernel;
+//   S = twin<real_batch>  two registers of contacts, inside the pair kernel
+//                   (pair_batch): each operation is issued for both, so the
+//                   two contacts' long chains of dependent sqrt, divisions
+//                   and selects run interleaved. One register's chain is
+//                   longer than the CPU's out-of-order window can hide
+//                   (docs/performance/simd.md: 16 % faster on AVX2).
 // The operations that differ between the two (the comparison's result type,
 // select, sqrt, max) are spelled here, so that a law's code is the same text
 // for both. Every one of them is an IEEE operation lane by lane: sqrt and
@@ -172,4 +178,74 @@ TELLIN_INLINE S lane_index(std::size_t first) {
 }
 
 }  // namespace simd
+
+/// Two batches as one scalar type of the contact arithmetic: lane l of the
+/// pair is lane l of `a` for l < lanes of B, else lane l - lanes of `b`.
+/// Every operation is B's, on each half: the same bits as B lane by lane.
+template <class B>
+struct twin_mask {
+    typename lane_traits<B>::mask a, b;
+    TELLIN_INLINE friend twin_mask operator&(const twin_mask& x, const twin_mask& y) { return {x.a & y.a, x.b & y.b}; }
+    TELLIN_INLINE friend twin_mask operator|(const twin_mask& x, const twin_mask& y) { return {x.a | y.a, x.b | y.b}; }
+    TELLIN_INLINE friend twin_mask operator!(const twin_mask& x) { return {!x.a, !x.b}; }
+};
+
+template <class B>
+struct twin {
+    B a, b;
+    static constexpr std::size_t half = lane_traits<B>::lanes;
+    twin() = default;
+    TELLIN_INLINE twin(real x) : a(x), b(x) {}  // NOLINT(google-explicit-constructor): as B's, a real broadcasts
+    TELLIN_INLINE twin(const B& x, const B& y) : a(x), b(y) {}
+    TELLIN_INLINE static twin load_aligned(const real* p) { return {B::load_aligned(p), B::load_aligned(p + half)}; }
+    TELLIN_INLINE static twin load_unaligned(const real* p) {
+        return {B::load_unaligned(p), B::load_unaligned(p + half)};
+    }
+    TELLIN_INLINE void store_aligned(real* p) const { a.store_aligned(p), b.store_aligned(p + half); }
+    TELLIN_INLINE void store_unaligned(real* p) const { a.store_unaligned(p), b.store_unaligned(p + half); }
+    TELLIN_INLINE twin& operator+=(const twin& y) { return *this = *this + y; }
+    TELLIN_INLINE twin& operator-=(const twin& y) { return *this = *this - y; }
+    TELLIN_INLINE twin& operator*=(const twin& y) { return *this = *this * y; }
+    TELLIN_INLINE twin& operator/=(const twin& y) { return *this = *this / y; }
+    TELLIN_INLINE friend twin operator-(const twin& x) { return {-x.a, -x.b}; }
+    TELLIN_INLINE friend twin operator+(const twin& x, const twin& y) { return {x.a + y.a, x.b + y.b}; }
+    TELLIN_INLINE friend twin operator-(const twin& x, const twin& y) { return {x.a - y.a, x.b - y.b}; }
+    TELLIN_INLINE friend twin operator*(const twin& x, const twin& y) { return {x.a * y.a, x.b * y.b}; }
+    TELLIN_INLINE friend twin operator/(const twin& x, const twin& y) { return {x.a / y.a, x.b / y.b}; }
+    TELLIN_INLINE friend twin_mask<B> operator<(const twin& x, const twin& y) { return {x.a < y.a, x.b < y.b}; }
+    TELLIN_INLINE friend twin_mask<B> operator<=(const twin& x, const twin& y) { return {x.a <= y.a, x.b <= y.b}; }
+    TELLIN_INLINE friend twin_mask<B> operator>(const twin& x, const twin& y) { return {x.a > y.a, x.b > y.b}; }
+    TELLIN_INLINE friend twin_mask<B> operator>=(const twin& x, const twin& y) { return {x.a >= y.a, x.b >= y.b}; }
+};
+
+template <class B>
+struct lane_traits<twin<B>> {
+    static constexpr bool is_lane_scalar = true;
+    static constexpr std::size_t lanes = 2 * lane_traits<B>::lanes;
+    using mask = twin_mask<B>;
+};
+
+/// The pair kernel's scalar type: two registers (twin), or one entry at a
+/// time where the target has no batch.
+#if defined(XSIMD_NO_SUPPORTED_ARCHITECTURE)
+using pair_batch = real;
+#else
+using pair_batch = twin<real_batch>;
+#endif
+
+namespace simd {
+template <class B>
+TELLIN_INLINE twin<B> select(const twin_mask<B>& c, const twin<B>& x, const twin<B>& y) {
+    return {simd::select(c.a, x.a, y.a), simd::select(c.b, x.b, y.b)};
+}
+template <class B>
+TELLIN_INLINE twin<B> sqrt(const twin<B>& x) {
+    return {simd::sqrt(x.a), simd::sqrt(x.b)};
+}
+template <class B>
+TELLIN_INLINE twin<B> max(const twin<B>& x, const twin<B>& y) {
+    return {simd::max(x.a, y.a), simd::max(x.b, y.b)};
+}
+}  // namespace simd
+
 }  // namespace tellin

@@ -132,9 +132,15 @@ v3 lane(const basic_v3<B>& b, std::size_t l) {
 #else
 #define TELLIN_NEON64_BATCH(L, F)
 #endif
+// and the pair kernel's two registers as one (twin)
+#if defined(XSIMD_NO_SUPPORTED_ARCHITECTURE)
+#define TELLIN_TWIN_BATCH(L, F)
+#else
+#define TELLIN_TWIN_BATCH(L, F) , lane_case<L, F, twin<real_batch>>
+#endif
 #define TELLIN_BATCHES(L, F)                                                                                 \
     lane_case<L, F, real_batch> TELLIN_SSE2_BATCH(L, F) TELLIN_AVX2_BATCH(L, F) TELLIN_AVX512_BATCH(L, F) \
-        TELLIN_NEON64_BATCH(L, F)
+        TELLIN_NEON64_BATCH(L, F) TELLIN_TWIN_BATCH(L, F)
 #define TELLIN_LANE_CASES                                                                                      \
     TELLIN_BATCHES(plugins::hertz_viscoelastic, friction::frictionless),                                       \
         TELLIN_BATCHES(plugins::hertz_viscoelastic, plugins::mindlin_coulomb),                                 \
@@ -212,7 +218,7 @@ TEST_CASE_TEMPLATE("negating a batch flips the sign bit, as the scalar -x (-0 fr
 
 TEST_CASE_TEMPLATE("the pair kernel: batched blocks give the bits of the same block one entry at a time", C,
                    TELLIN_BATCHES(plugins::hertz_viscoelastic, plugins::mindlin_coulomb)) {
-    // the kernel runs real_batch; the energy-tracking path runs S = real
+    // the kernel runs pair_batch (two registers); the energy-tracking path runs S = real
     if constexpr (std::is_same_v<typename C::batch, real_batch>) {
         constexpr std::size_t lanes = 64;
         constexpr bool torques = true;
