@@ -156,8 +156,7 @@ public:
         shape_ = choose_grid(size_, hi - lo, 2 * r_max + s.config.skin, asked_);
         place_ = {rank_ % shape_[0], (rank_ / shape_[0]) % shape_[1], rank_ / (shape_[0] * shape_[1])};
         for (int a = 0; a < 3; ++a) {
-            std::vector<real> c(n);
-            for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][a];
+            std::vector<real> c = coordinates(P, a);
             cut_at_equal_counts(a, c);
         }
         s.distribute(*this);  // first: it keeps the contact histories by id
@@ -345,6 +344,16 @@ public:
 private:
     [[nodiscard]] int rank_at(const grid_shape& c) const { return c[0] + shape_[0] * (c[1] + shape_[1] * c[2]); }
 
+    // The owned particles' coordinates along axis a; none where the axis is
+    // not cut (one layer: its cuts need none).
+    template <class Store>
+    [[nodiscard]] std::vector<real> coordinates(const Store& P, int a) const {
+        if (shape_[std::size_t(a)] == 1) return {};
+        std::vector<real> c(P.local_count());
+        for (std::size_t i = 0; i < c.size(); ++i) c[i] = P.x[i][a];
+        return c;
+    }
+
     // Axis a's cuts between equal counts of the coordinates `c` (every particle's).
     void cut_at_equal_counts(int a, std::vector<real>& c) {
         auto& cut = cuts_[std::size_t(a)];
@@ -371,8 +380,7 @@ private:
         if (double(fullest) <= rebalance_above_ * double(total) / size_ || total < std::uint64_t(size_)) return;
         for (int a = 0; a < 3; ++a) {
             if (shape_[std::size_t(a)] == 1) continue;
-            std::vector<real> c(n);
-            for (std::size_t i = 0; i < n; ++i) c[i] = P.x[i][a];
+            const std::vector<real> c = coordinates(P, a);
             byte_writer b;
             b.put_range(c.data(), c.size());
             const auto all = allgather(b.data);

@@ -141,17 +141,8 @@ inline void scene<Model, Int, Field, Container, Bodies...>::accumulate_energy() 
             for (const auto& bc : wall_contacts_) add(bc.energy);
         for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
     };
-    if (exact_sums()) {
-        std::array<exact_sum, 4> sums{};
-        add_terms(sums);
-        if (distribution_) distribution_->sum(sums);
-        energy.add_evaluation(real(sums[0].value()), real(sums[1].value()), real(sums[2].value()),
-                              real(sums[3].value()));
-    } else {
-        std::array<real, 4> sums{};
-        add_terms(sums);
-        energy.add_evaluation(sums[0], sums[1], sums[2], sums[3]);
-    }
+    const auto sums = summed<4>(add_terms);
+    energy.add_evaluation(sums[0], sums[1], sums[2], sums[3]);
 }
 
 }  // namespace tellin

@@ -163,20 +163,11 @@ public:
     }
 
 private:
-    // The sum of the terms that add(e) adds to e: in the store's order, or
-    // exactly and over all processes (Scene::exact_sums).
+    // The sum of the terms that add(e) adds to e (Scene::summed: exact and
+    // over all processes in id order).
     template <class Add>
     [[nodiscard]] real summed(Add&& add) const {
-        const auto& s = self();
-        if (!s.exact_sums()) {
-            real e = 0;
-            add(e);
-            return e;
-        }
-        std::array<exact_sum, 1> e{};
-        add(e[0]);
-        if (s.distribution_) s.distribution_->sum(e);
-        return real(e[0].value());
+        return self().template summed<1>([&](auto& e) { add(e[0]); })[0];
     }
     [[nodiscard]] const Scene& self() const { return static_cast<const Scene&>(*this); }
 };

@@ -551,6 +551,23 @@ private:
     // exact sums (core/exact_sum.hpp) over all processes: the same bits for
     // any split and store order, as the state.
     [[nodiscard]] bool exact_sums() const { return config.pair_sum_order == sum_order::ids; }
+    // N sums of the terms that add(sums) adds to sums[0], ..., sums[N - 1]: in
+    // the order they are added, or, with exact_sums(), exactly and over all
+    // processes. The energy budget (accumulate_energy) and the energies
+    // (scene/observe.hpp) are summed here.
+    template <std::size_t N, class Add>
+    [[nodiscard]] std::array<real, N> summed(Add&& add) const {
+        std::array<real, N> out{};
+        if (!exact_sums()) {
+            add(out);
+            return out;
+        }
+        std::array<exact_sum, N> e{};
+        add(e);
+        if (distribution_) distribution_->sum(e);
+        for (std::size_t k = 0; k < N; ++k) out[k] = real(e[k].value());
+        return out;
+    }
     // Whether an evaluation reads the ghosts' last forces and torques too: a
     // predicting integrator's velocities (prepare_force_velocities) and the
     // energy budget's (energy_velocity) do; the split refreshes them then.
