@@ -55,10 +55,11 @@ struct pair_block_outputs {
 TELLIN_SIMD_WARNINGS_OFF
 
 /// Entries [t, t + lanes_v<S>) of a block: the response of every lane,
-/// its loads written to the output rows and its history updated.
+/// its loads written to the output rows and its history updated. Returns
+/// whether any of them touches.
 template <bool Track, bool Torques, class S, class Law, class Friction, std::size_t Groups, std::size_t Lanes,
           class History, class EnergySampler>
-TELLIN_INLINE void pair_lanes(const Law& law, const Friction& friction, [[maybe_unused]] const index_t* __restrict fi,
+TELLIN_INLINE bool pair_lanes(const Law& law, const Friction& friction, [[maybe_unused]] const index_t* __restrict fi,
                               [[maybe_unused]] const index_t* __restrict se, const staged_block<Groups, Lanes>& si,
                               const staged_block<Groups, Lanes>& sj, std::size_t valid,
                               pair_block_outputs<Torques, Lanes, History> out, real dt,
@@ -76,6 +77,21 @@ TELLIN_INLINE void pair_lanes(const Law& law, const Friction& friction, [[maybe_
     const S rsum = ri + rj;
     const S dist2 = d.squaredNorm();
     const mask_t<S> touch = (simd::lane_index<S>(t) < S(real(valid))) & (dist2 < rsum * rsum);
+    // A register of entries that all lie apart writes what the arithmetic
+    // below would (+0 loads, a fresh history) without doing it. The list
+    // keeps each tile's entries that touched at its build before those that
+    // did not (neighbor::verlet_list::build), so most registers of the
+    // second part are skipped: a third of the entries of a dense bed.
+    if constexpr (!Track)
+        if (!simd::any(touch)) {
+            if constexpr (Friction::has_friction) {
+                store_v3_lanes<S>(out.history, t, state{});
+                put(layout::torque_i, V::Zero());
+                put(layout::torque_j, V::Zero());
+            }
+            put(layout::force, V::Zero());
+            return false;
+        }
     const S dist = simd::select(touch, simd::sqrt(dist2), rsum);  // padding lanes have i = j, dist2 = 0
     const S xi = rsum - dist;                                     // 0 where not touching
     const S r_eff = ri * rj / rsum;                               // its own division: off the sqrt chain
@@ -110,14 +126,17 @@ TELLIN_INLINE void pair_lanes(const Law& law, const Friction& friction, [[maybe_
         put(layout::torque_j, masked(touch, contact_torque(aj, n, ft)));
     }
     put(layout::force, masked(touch, force));
+    return simd::any(touch);
 }
 
 /// One block of `Lanes` list entries (i = fi[t], j = se[t]); lanes >= valid
-/// are padding. `energy` samples the velocities and spins of the energy
-/// budget (velocity(i), spin(i), Eigen vectors), read only when Track.
+/// are padding. Returns whether any entry touches: a block that returns
+/// false wrote +0 loads only, which the caller need not add (a decision of
+/// the block's entries, so it is the same for every width and thread count). `energy` samples the velocities and spins
+/// of the energy budget (velocity(i), spin(i), Eigen vectors), read only when Track.
 template <bool Track, bool Torques, class Law, class Friction, std::size_t Groups, std::size_t Lanes, class History,
           class EnergySampler>
-[[gnu::noinline]] void pair_block_kernel(const Law& law, const Friction& friction, const index_t* __restrict fi,
+[[gnu::noinline]] bool pair_block_kernel(const Law& law, const Friction& friction, const index_t* __restrict fi,
                                          const index_t* __restrict se, const staged_block<Groups, Lanes>& __restrict si,
                                          const staged_block<Groups, Lanes>& __restrict sj, std::size_t valid,
                                          pair_block_outputs<Torques, Lanes, History> out, real dt,
@@ -128,8 +147,10 @@ template <bool Track, bool Torques, class Law, class Friction, std::size_t Group
     // constants (E* = E / (1 - nu^2), a division) leave the loop
     const auto law_k = law;
     const auto friction_k = friction;
+    bool touched = false;
     for (std::size_t t = 0; t < Lanes; t += lanes_v<S>)
-        pair_lanes<Track, Torques, S>(law_k, friction_k, fi, se, si, sj, valid, out, dt, energy, t);
+        touched |= pair_lanes<Track, Torques, S>(law_k, friction_k, fi, se, si, sj, valid, out, dt, energy, t);
+    return touched;
 }
 
 TELLIN_SIMD_WARNINGS_ON

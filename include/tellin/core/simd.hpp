@@ -246,6 +246,18 @@ template <class B>
 TELLIN_INLINE twin<B> max(const twin<B>& x, const twin<B>& y) {
     return {simd::max(x.a, y.a), simd::max(x.b, y.b)};
 }
+/// Whether any lane of a comparison is true.
+TELLIN_INLINE bool any(bool c) { return c; }
+#if !defined(XSIMD_NO_SUPPORTED_ARCHITECTURE)
+template <class A>
+TELLIN_INLINE bool any(const xsimd::batch_bool<real, A>& c) {
+    return xsimd::any(c);
+}
+#endif
+template <class B>
+TELLIN_INLINE bool any(const twin_mask<B>& c) {
+    return simd::any(c.a | c.b);
+}
 }  // namespace simd
 
 }  // namespace tellin

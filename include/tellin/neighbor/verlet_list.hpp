@@ -11,6 +11,15 @@
 //
 // Ghost particles (index >= n_local) take part as partners of owned
 // particles; ghost-ghost pairs are never listed.
+//
+// Touching first: built with a tile of T particles, the entries of each
+// range of T consecutive first particles are reordered so that the pairs
+// that touch at the build (|x_i - x_j| < r_i + r_j) come before those that
+// do not, each part in the list's order. The pair kernel then finds the
+// apart entries together, in whole registers that it skips (a third of a
+// dense bed's entries: docs/performance/simd.md). The rows then bound the
+// ranges only: a particle's entries are no longer contiguous
+// (rows_by_particle() is false), and an entry's first particle is first[k].
 #include <tellin/core/simd.hpp>
 #include <tellin/neighbor/cell_list.hpp>
 
@@ -20,6 +29,7 @@
 #include <immintrin.h>
 #endif
 
+#include <algorithm>
 #include <array>
 #include <vector>
 
@@ -30,8 +40,10 @@ public:
     real skin = 0;
     parallel_policy parallel{};  // which of its loops are threaded
 
+    /// `touching_tile` > 0: touching entries first in each range of that
+    /// many particles (above); 0: each particle's entries in row order.
     void build(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local, const aabb& domain,
-               real r_max) {
+               real r_max, std::size_t touching_tile = 0) {
         const std::size_t n = x.size();
         cells_.build(x, n, domain, 2 * r_max + skin, parallel);
         bin_positions(x, r);
@@ -65,6 +77,8 @@ public:
             std::copy(mine.begin(), mine.begin() + std::ptrdiff_t(used),
                       second_.begin() + row_[b]);  // mine keeps its size
         }
+        rows_by_particle_ = touching_tile == 0;
+        if (touching_tile > 0) put_touching_first(x, r, n_local, touching_tile);
         build_transpose(n);
         x_ref_.assign(x.begin(), x.end());
         ++builds_;
@@ -79,6 +93,9 @@ public:
         row_.assign(n + 1, 0);
         for (auto i : first_) ++row_[std::size_t(i) + 1];
         for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
+        // a list saved touching first keeps its order: the same sums as the
+        // run that saved it (its row ends still bound its ranges)
+        rows_by_particle_ = std::is_sorted(first_.begin(), first_.end());
         build_transpose(n);
     }
 
@@ -97,15 +114,19 @@ public:
     [[nodiscard]] std::size_t size() const { return first_.size(); }
     [[nodiscard]] const std::vector<index_t>& first() const { return first_; }
     [[nodiscard]] const std::vector<index_t>& second() const { return second_; }
+    /// row()[p] .. row()[p + 1]: the entries of first particle p when
+    /// rows_by_particle(); otherwise only range ends (row()[T t]) bound
+    /// entries, those of the first particles [T t, T (t + 1)).
     [[nodiscard]] const std::vector<index_t>& row() const { return row_; }
+    [[nodiscard]] bool rows_by_particle() const { return rows_by_particle_; }
     [[nodiscard]] const std::vector<index_t>& transpose_row() const { return trow_; }
     [[nodiscard]] const std::vector<index_t>& transpose_entries() const { return tent_; }
     [[nodiscard]] const std::vector<vec3>& reference_positions() const { return x_ref_; }
     [[nodiscard]] const cell_list& cells() const { return cells_; }
     [[nodiscard]] std::size_t builds() const { return builds_; }
     [[nodiscard]] std::size_t bytes() const {
-        std::size_t ints =
-            first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() + sort_ws_.counts.size();
+        std::size_t ints = first_.size() + second_.size() + row_.size() + trow_.size() + tent_.size() +
+                           sort_ws_.counts.size() + reorder_first_.capacity() + reorder_second_.capacity();
         for (const auto& p : partners_) ints += p.list.capacity();
         return ints * sizeof(index_t) + x_ref_.size() * sizeof(vec3) + cells_.bytes() +
                (bin_x_.capacity() + bin_y_.capacity() + bin_z_.capacity() + bin_r_.capacity()) * sizeof(real);
@@ -213,6 +234,29 @@ private:
             used += count;
         });
     }
+    // Within each range of `tile` owned first particles, the entries that
+    // touch first (stable), into a scratch copy and back.
+    void put_touching_first(const std::vector<vec3>& x, const std::vector<real>& r, std::size_t n_local,
+                            std::size_t tile) {
+        const std::size_t ranges = (n_local + tile - 1) / tile;
+        reorder_first_.resize(first_.size());
+        reorder_second_.resize(second_.size());
+#pragma omp parallel for schedule(static) if (parallel.worth(first_.size()))
+        for (std::size_t t = 0; t < ranges; ++t) {
+            const auto k0 = std::size_t(row_[t * tile]), k1 = std::size_t(row_[std::min(n_local, (t + 1) * tile)]);
+            auto touches = [&](std::size_t k) {
+                const auto i = std::size_t(first_[k]), j = std::size_t(second_[k]);
+                const real reach = r[i] + r[j];
+                return (x[i] - x[j]).squaredNorm() < reach * reach;
+            };
+            std::size_t o = k0;
+            for (const bool part : {true, false})
+                for (std::size_t k = k0; k < k1; ++k)
+                    if (touches(k) == part) reorder_first_[o] = first_[k], reorder_second_[o++] = second_[k];
+        }
+        first_.swap(reorder_first_);
+        second_.swap(reorder_second_);
+    }
     void build_transpose(std::size_t n) {
         counting_sort(
             second_.size(), n, [&](std::size_t k) { return second_[k]; }, trow_, tent_, sort_ws_, parallel);
@@ -220,6 +264,8 @@ private:
 
     cell_list cells_;
     std::vector<index_t> row_, first_, second_, trow_, tent_;
+    std::vector<index_t> reorder_first_, reorder_second_;  // put_touching_first's scratch
+    bool rows_by_particle_ = true;
     std::vector<vec3> x_ref_;
     struct alignas(64) thread_partners {  // aligned: one thread's vector per cache line
         std::vector<index_t> list;

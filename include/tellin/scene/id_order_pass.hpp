@@ -40,6 +40,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::orient_pairs() {
     by_id_ = config.pair_sum_order == settings::sum_order::ids;
     if (!by_id_) {
         id_first_.clear(), id_second_.clear(), id_sum_row_.clear(), id_sum_slot_.clear();
+        id_row_.clear(), id_entry_.clear();
         return;
     }
     const auto& id = particles.id;
@@ -55,9 +56,12 @@ inline void scene<Model, Int, Field, Container, Bodies...>::orient_pairs() {
         id_first_[k] = keep ? fi[k] : se[k];
         id_second_[k] = keep ? se[k] : fi[k];
     }
-    // each owned particle's entries: those it is first of in the list, and
-    // (the transpose) those it is second of
-    const auto& row = list_.row();
+    // each owned particle's entries: those it is first of in the list (by
+    // particle: a list restored from a tiled run keeps its touching-first
+    // order, neighbor/verlet_list.hpp), and (the transpose) those it is second of
+    counting_sort(
+        m, particles.size(), [&](std::size_t k) { return fi[k]; }, id_row_, id_entry_, id_sort_, config.parallel);
+    const auto& row = id_row_;
     const auto& trow = list_.transpose_row();
     const auto& tent = list_.transpose_entries();
     id_sum_row_.assign(n + 1, 0);
@@ -74,7 +78,10 @@ inline void scene<Model, Int, Field, Container, Bodies...>::orient_pairs() {
                 const bool first = std::size_t(id_first_[k]) == p;
                 mine.emplace_back(id[partner], index_t(first ? k : pad + k));
             };
-            for (auto k = std::size_t(row[p]); k < std::size_t(row[p + 1]); ++k) add(k, std::size_t(se[k]));
+            for (auto e = std::size_t(row[p]); e < std::size_t(row[p + 1]); ++e) {
+                const auto k = std::size_t(id_entry_[e]);
+                add(k, std::size_t(se[k]));
+            }
             for (auto t = std::size_t(trow[p]); t < std::size_t(trow[p + 1]); ++t) {
                 const auto k = std::size_t(tent[t]);
                 add(k, std::size_t(fi[k]));

@@ -132,7 +132,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::pair_tile(std::size_
     const std::size_t k_end = std::size_t(row[p1]);
     auto [slot, slot_end] = crossing_.tile_slots(tile);
     for (std::size_t k0 = std::size_t(row[p0]); k0 < k_end; k0 += pair_block) {
-        pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
+        const bool touched = pair_block_at<Track>(fi, se, k0, k_end, dt, scratch);
         const std::size_t count = std::min(pair_block, k_end - k0);
         if constexpr (Record)
             for (std::size_t t = 0; t < count; ++t) pair_force_[k0 + t] = load_at(pair_layout::force, t);
@@ -144,6 +144,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::pair_tile(std::size_
             else
                 crossing_.put(slot, load_at(pair_layout::force, t), vec3());
         }
+        if (!touched) continue;  // its loads are +0: nothing to add (pair_block_kernel)
         unstage_loads<load_width, pair_block>(rows, scratch.on_i.data(), scratch.on_j.data());
         for (std::size_t r = 0; r < accumulation_stride; ++r)
             for (std::size_t t = r; t < count; t += accumulation_stride) {
@@ -204,7 +205,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::add_crossing_loads(s
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
 template <bool Track>
-inline void scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const index_t* fi, const index_t* se,
+inline bool scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const index_t* fi, const index_t* se,
                                                                           std::size_t k0, std::size_t m, real dt,
                                                                           tile_scratch& sc) {
     pair_outputs dst{&sc.rows, nullptr, nullptr};  // per block: summed right away
@@ -219,8 +220,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const 
         if constexpr (stores_history_v<pp_friction>)
             if (prefetches_history() && k0 + (history_ahead_blocks + 1) * pair_block <= m)
                 prefetch_history(dst.history + history_ahead_blocks * pair_block);
-        pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
-        return;
+        return pair_block_kernel<Track>(fi + k0, se + k0, si, sj, pair_block, dst, dt);
     }
     const std::size_t rest = m - k0;
     std::array<index_t, pair_block> ti{}, tj{};
@@ -234,11 +234,12 @@ inline void scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const 
     }
     stage_block(kernel_particles_.data(), ti.data(), si);
     stage_block(kernel_particles_.data(), tj.data(), sj);
-    pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
+    const bool touched = pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
     for (std::size_t t = 0; t < rest; ++t) {
         if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];
         if constexpr (Track) dst.energy[t] = te[t];
     }
+    return touched;
 }
 
 }  // namespace tellin

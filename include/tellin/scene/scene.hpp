@@ -710,7 +710,7 @@ private:
     // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
     // the same kernel on a padded copy (lanes >= the valid count are masked).
     template <bool Track>
-    void pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc);
+    bool pair_block_at(const index_t* fi, const index_t* se, std::size_t k0, std::size_t m, real dt, tile_scratch& sc);
 
     // The second particles of the next block, fetched while this block
     // computes: in beds larger than the cache their packed data are the
@@ -752,10 +752,10 @@ private:
         [[nodiscard]] vec3 spin(std::size_t i) const { return s->energy_spin(i); }
     };
     template <bool Track>
-    void pair_block_kernel(const index_t* fi, const index_t* se, const staged& si, const staged& sj, std::size_t valid,
+    bool pair_block_kernel(const index_t* fi, const index_t* se, const staged& si, const staged& sj, std::size_t valid,
                            pair_outputs out, real dt) const {
-        tellin::pair_block_kernel<Track, pair_torques>(law, friction_pp, fi, se, si, sj, valid, out, dt,
-                                                       energy_sampler{this});
+        return tellin::pair_block_kernel<Track, pair_torques>(law, friction_pp, fi, se, si, sj, valid, out, dt,
+                                                              energy_sampler{this});
     }
 
     // Position and velocities of particle i that the contact laws see, in a
@@ -838,6 +838,8 @@ private:
     bool by_id_ = false;
     std::vector<index_t> id_first_, id_second_;
     std::vector<index_t> id_sum_row_, id_sum_slot_;
+    std::vector<index_t> id_row_, id_entry_;  // the list's entries by first particle (orient_pairs)
+    counting_sort_workspace id_sort_;
     std::vector<particle_load> entry_loads_;
     // pair_sum_order's members (scene/id_order_pass.hpp)
     void orient_pairs();

@@ -19,6 +19,7 @@
 #include <tellin/plugins/linear_spring_dashpot.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstring>
@@ -258,6 +259,34 @@ TEST_CASE_TEMPLATE("the pair kernel: batched blocks give the bits of the same bl
                                          dt, zero_energy{});
         CHECK(std::memcmp(rows_a, rows_b, sizeof(rows_a)) == 0);
         CHECK(std::memcmp(hist_a.data(), hist_b.data(), sizeof(hist_a)) == 0);
+
+        // Registers of entries that all lie apart are skipped: the same bits
+        // as computing them, +0 loads and fresh (+0) histories, wherever
+        // they sit, in a block with touching entries or in a block alone.
+        for (const std::size_t first_apart : {std::size_t(0), std::size_t(19), std::size_t(32), std::size_t(40)}) {
+            staged_block<3, lanes> sa = si;
+            for (std::size_t t = first_apart; t < lanes; ++t)  // 1.3 times as far apart: not touching
+                for (std::size_t c = srow::x; c <= srow::z; ++c)
+                    sa.row[c][t] = sj.row[c][t] + real(1.3) * (si.row[c][t] - sj.row[c][t]);
+            std::array<vec3, lanes> ha{}, hb{};
+            for (std::size_t t = 0; t < lanes; ++t) ha[t] = hb[t] = to_vec3(random_v3(g, 2e-6));  // stale springs too
+            alignas(64) typename pair_block_layout<torques, lanes>::load_rows ra{}, rb{};
+            for (auto& r : ra) std::fill(std::begin(r), std::end(r), real(7));  // every lane is written
+            const bool touched = pair_block_kernel<false, torques>(
+                law, fr, fi.data(), se.data(), sa, sj, valid,
+                pair_block_outputs<torques, lanes, vec3>{&ra, ha.data(), nullptr}, dt, zero_energy{});
+            const bool touched_one_by_one = pair_block_kernel<true, torques>(
+                law, fr, fi.data(), se.data(), sa, sj, valid,
+                pair_block_outputs<torques, lanes, vec3>{&rb, hb.data(), energy.data()}, dt, zero_energy{});
+            CHECK(touched == (first_apart > 0));
+            CHECK(touched_one_by_one == touched);
+            CHECK(std::memcmp(ra, rb, sizeof(ra)) == 0);
+            CHECK(std::memcmp(ha.data(), hb.data(), sizeof(ha)) == 0);
+            for (std::size_t t = first_apart; t < lanes; ++t) {
+                for (const auto& r : ra) CHECK((r[t] == 0 && !std::signbit(r[t])));
+                for (int c = 0; c < 3; ++c) CHECK((ha[t][c] == 0 && !std::signbit(ha[t][c])));
+            }
+        }
     }
 }
 

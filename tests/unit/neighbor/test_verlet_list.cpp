@@ -43,6 +43,59 @@ TEST_CASE("verlet_list: same pairs as brute force for polydisperse radii") {
     CHECK(count == list.size());
 }
 
+TEST_CASE("verlet_list: touching first within each tile, the same entries, each part in row order") {
+    // random clouds overlap heavily: many pairs touch, many lie within the skin only
+    const auto c = random_cloud(1500, 12e-3, 3);
+    const aabb box{vec3::Zero(), vec3::Constant(12e-3)};
+    neighbor::verlet_list rows, tiled;
+    rows.skin = tiled.skin = 0.3e-3;
+    rows.build(c.x, c.r, c.x.size(), box, 0.8e-3);
+    const std::size_t tile = 100;
+    tiled.build(c.x, c.r, c.x.size(), box, 0.8e-3, tile);
+    CHECK(rows.rows_by_particle());
+    CHECK_FALSE(tiled.rows_by_particle());
+    REQUIRE(tiled.size() == rows.size());
+    CHECK(tiled.row() == rows.row());  // the same ranges
+    auto touches = [&](const neighbor::verlet_list& l, std::size_t k) {
+        const auto i = std::size_t(l.first()[k]), j = std::size_t(l.second()[k]);
+        return (c.x[i] - c.x[j]).norm() < c.r[i] + c.r[j];
+    };
+    std::size_t touching = 0, apart = 0;
+    for (std::size_t p0 = 0; p0 < c.x.size(); p0 += tile) {
+        const auto k0 = std::size_t(rows.row()[p0]), k1 = std::size_t(rows.row()[std::min(c.x.size(), p0 + tile)]);
+        // the expected order: the range's touching entries in row order, then the others
+        std::vector<std::pair<index_t, index_t>> expect;
+        for (const bool part : {true, false})
+            for (std::size_t k = k0; k < k1; ++k)
+                if (touches(rows, k) == part) expect.emplace_back(rows.first()[k], rows.second()[k]);
+        std::vector<std::pair<index_t, index_t>> got;
+        bool apart_seen = false;
+        for (std::size_t k = k0; k < k1; ++k) {
+            got.emplace_back(tiled.first()[k], tiled.second()[k]);
+            CHECK(std::size_t(tiled.first()[k]) >= p0);
+            CHECK(std::size_t(tiled.first()[k]) < p0 + tile);
+            const bool t = touches(tiled, k);
+            CHECK_FALSE((t && apart_seen));  // no touching entry after an apart one
+            apart_seen |= !t;
+            (t ? touching : apart) += 1;
+        }
+        CHECK(got == expect);
+    }
+    CHECK(touching > 1000);
+    CHECK(apart > 1000);
+    // the transpose follows the new order
+    for (std::size_t j = 0; j < c.x.size(); ++j)
+        for (auto q = tiled.transpose_row()[j]; q < tiled.transpose_row()[j + 1]; ++q)
+            CHECK(tiled.second()[tiled.transpose_entries()[q]] == index_t(j));
+    // restored from its entries, the list keeps their order
+    neighbor::verlet_list back;
+    back.restore(tiled.first(), tiled.second(), tiled.reference_positions());
+    CHECK(back.first() == tiled.first());
+    CHECK(back.second() == tiled.second());
+    CHECK(back.row() == tiled.row());
+    CHECK_FALSE(back.rows_by_particle());
+}
+
 TEST_CASE("verlet_list: rebuild criterion is half the skin") {
     cloud c = random_cloud(50, 5e-3, 5);
     neighbor::verlet_list list;
