@@ -286,7 +286,8 @@ int run(const config& c) {
     }
     // collective on a split bed: the whole system's (scene/observe.hpp)
     const std::size_t contacts = s.pair_contact_count();
-    [[maybe_unused]] double most_ghosts = 0, all_refresh_bytes = 0;  // over the ranks: the busiest's ghosts, every rank's bytes per refresh
+    // over the ranks: the busiest's ghosts, every rank's bytes per refresh
+    [[maybe_unused]] double most_ghosts = 0, all_refresh_bytes = 0;
 #if defined(TELLIN_HAVE_MPI)
     if (domain) {
         most_ghosts = domain->max(real(s.particles.ghost_count()));

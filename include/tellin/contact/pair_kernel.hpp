@@ -77,13 +77,15 @@ TELLIN_INLINE bool pair_lanes(const Law& law, const Friction& friction, [[maybe_
     const S rsum = ri + rj;
     const S dist2 = d.squaredNorm();
     const mask_t<S> touch = (simd::lane_index<S>(t) < S(real(valid))) & (dist2 < rsum * rsum);
+    const bool any_touch = simd::any(touch);
     // A register of entries that all lie apart writes what the arithmetic
     // below would (+0 loads, a fresh history) without doing it. The list
     // keeps each tile's entries that touched at its build before those that
     // did not (neighbor::verlet_list::build), so most registers of the
     // second part are skipped: a third of the entries of a dense bed.
     if constexpr (!Track)
-        if (!simd::any(touch)) {
+        if (!any_touch) {
+            // the same stores as at the end, of zeros
             if constexpr (Friction::has_friction) {
                 store_v3_lanes<S>(out.history, t, state{});
                 put(layout::torque_i, V::Zero());
@@ -120,20 +122,24 @@ TELLIN_INLINE bool pair_lanes(const Law& law, const Friction& friction, [[maybe_
             out.energy[t][2] = touch ? tangential_spring_energy(fn.tangential_stiffness, h) : real(0);
         }
     }
+    // Each output is stored as soon as it is computed: computing all of
+    // them first (one store helper for both paths) kept them live at once,
+    // and the AVX2 build spilled (2-3 % slower, paired).
     if constexpr (Friction::has_friction) {
         store_v3_lanes<S>(out.history, t, select(touch, h, state{}));
         put(layout::torque_i, masked(touch, contact_torque(ai, n, ft)));
         put(layout::torque_j, masked(touch, contact_torque(aj, n, ft)));
     }
     put(layout::force, masked(touch, force));
-    return simd::any(touch);
+    return any_touch;
 }
 
 /// One block of `Lanes` list entries (i = fi[t], j = se[t]); lanes >= valid
 /// are padding. Returns whether any entry touches: a block that returns
 /// false wrote +0 loads only, which the caller need not add (a decision of
-/// the block's entries, so it is the same for every width and thread count). `energy` samples the velocities and spins
-/// of the energy budget (velocity(i), spin(i), Eigen vectors), read only when Track.
+/// the block's entries, so it is the same for every width and thread
+/// count). `energy` samples the velocities and spins of the energy budget
+/// (velocity(i), spin(i), Eigen vectors), read only when Track.
 template <bool Track, bool Torques, class Law, class Friction, std::size_t Groups, std::size_t Lanes, class History,
           class EnergySampler>
 [[gnu::noinline]] bool pair_block_kernel(const Law& law, const Friction& friction, const index_t* __restrict fi,

@@ -77,7 +77,6 @@ public:
             std::copy(mine.begin(), mine.begin() + std::ptrdiff_t(used),
                       second_.begin() + row_[b]);  // mine keeps its size
         }
-        rows_by_particle_ = touching_tile == 0;
         if (touching_tile > 0) put_touching_first(x, r, n_local, touching_tile);
         build_transpose(n);
         x_ref_.assign(x.begin(), x.end());
@@ -95,7 +94,6 @@ public:
         for (std::size_t i = 0; i < n; ++i) row_[i + 1] += row_[i];
         // a list saved touching first keeps its order: the same sums as the
         // run that saved it (its row ends still bound its ranges)
-        rows_by_particle_ = std::is_sorted(first_.begin(), first_.end());
         build_transpose(n);
     }
 
@@ -118,7 +116,7 @@ public:
     /// rows_by_particle(); otherwise only range ends (row()[T t]) bound
     /// entries, those of the first particles [T t, T (t + 1)).
     [[nodiscard]] const std::vector<index_t>& row() const { return row_; }
-    [[nodiscard]] bool rows_by_particle() const { return rows_by_particle_; }
+    [[nodiscard]] bool rows_by_particle() const { return std::is_sorted(first_.begin(), first_.end()); }
     [[nodiscard]] const std::vector<index_t>& transpose_row() const { return trow_; }
     [[nodiscard]] const std::vector<index_t>& transpose_entries() const { return tent_; }
     [[nodiscard]] const std::vector<vec3>& reference_positions() const { return x_ref_; }
@@ -265,7 +263,6 @@ private:
     cell_list cells_;
     std::vector<index_t> row_, first_, second_, trow_, tent_;
     std::vector<index_t> reorder_first_, reorder_second_;  // put_touching_first's scratch
-    bool rows_by_particle_ = true;
     std::vector<vec3> x_ref_;
     struct alignas(64) thread_partners {  // aligned: one thread's vector per cache line
         std::vector<index_t> list;

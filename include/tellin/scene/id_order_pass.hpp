@@ -37,7 +37,7 @@ namespace tellin {
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::orient_pairs() {
-    by_id_ = config.pair_sum_order == settings::sum_order::ids;
+    by_id_ = in_id_order();
     if (!by_id_) {
         id_first_.clear(), id_second_.clear(), id_sum_row_.clear(), id_sum_slot_.clear();
         id_row_.clear(), id_entry_.clear();

@@ -137,8 +137,7 @@ protected:
         if (sc.distribution_) sc.distribution_->gather_ghosts(sc, 2 * r_max + sc.config.skin);
         // in tiles, each tile's touching entries first (the pair kernel skips
         // the others' registers); in id order the list keeps particle rows
-        const bool by_id = sc.config.pair_sum_order == Scene::settings::sum_order::ids;
-        const std::size_t touching_tile = by_id ? 0 : Scene::tile_size(P.local_count());
+        const std::size_t touching_tile = sc.in_id_order() ? 0 : Scene::tile_size(P.local_count());
         sc.list_.build(P.x, P.radius, P.local_count(), sc.config.domain, r_max, touching_tile);
         sc.orient_pairs();  // the orientation of the new list's entries (config.pair_sum_order)
         sc.pair_history_.restore(

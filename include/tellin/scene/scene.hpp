@@ -550,7 +550,9 @@ private:
     // In id order the energy budget and the energies (scene/observe.hpp) are
     // exact sums (core/exact_sum.hpp) over all processes: the same bits for
     // any split and store order, as the state.
-    [[nodiscard]] bool exact_sums() const { return config.pair_sum_order == sum_order::ids; }
+    [[nodiscard]] bool exact_sums() const { return in_id_order(); }
+    // Whether the pair loads are summed in id order (config.pair_sum_order).
+    [[nodiscard]] bool in_id_order() const { return config.pair_sum_order == sum_order::ids; }
     // N sums of the terms that add(sums) adds to sums[0], ..., sums[N - 1]: in
     // the order they are added, or, with exact_sums(), exactly and over all
     // processes. The energy budget (accumulate_energy) and the energies

@@ -13,8 +13,8 @@ namespace tellin {
 // The pair pass works on tiles: fixed ranges of pair_pass_tile_size(n)
 // particles (the list keeps a tile's entries contiguous: by first
 // particle, the pairs that touched at the build first,
-// neighbor/verlet_list.hpp). A thread runs the kernel over a tile's entries a
-// block at a time and adds each block's loads at once into per-tile
+// neighbor/verlet_list.hpp). A thread runs the kernel over a tile's
+// entries a block at a time and adds each block's loads at once into per-tile
 // accumulators in its cache: first particle always, second particle
 // when it is in the same tile. An entry whose second particle lies in a
 // later tile (5-7 % in the dense beds of 32k-512k, 12 % at 8k) leaves
@@ -36,8 +36,8 @@ namespace tellin {
 // three-vectors took four read-modify-writes of 24 bytes. Within a block
 // the entries are added in the order t = 0, 8, 16, ..., 1, 9, ...: the
 // entries of one particle are consecutive in the list (in each of the
-// tile's two parts), and added one
-// after the other each waited for the previous add to its accumulator
+// tile's two parts), and added one after the other each waited for the
+// previous add to its accumulator
 // to reach memory; the two together gain what neither gains alone
 // (a stride of 16 is as good as 8, 4 is worse).
 // Larger tiles leave fewer entries crossing into a later tile, and a
