@@ -23,8 +23,8 @@ namespace {
 using test::two_wings;
 using base = test::winged_bed;
 using medium_frictionless = rebind_friction_t<base, friction::frictionless>;
-using all_frictionless =
-    scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity, boundary::box<>, two_wings>;
+using all_frictionless = scene<contact_model<plugins::hertz_viscoelastic>, integrate::velocity_verlet, field::gravity,
+                               boundary::box<>, two_wings>;
 
 // no bodies: its pair pass integrates ahead within run(n)
 using bed_only = scene<contact_model<plugins::hertz_viscoelastic, plugins::mindlin_coulomb>>;
@@ -87,8 +87,8 @@ TEST_CASE("frictionless medium: no pair history, fewer bytes per particle") {
     CHECK(a.pair_history().bytes() == a.neighbor_list().size() * sizeof(vec3));
     CHECK(c.bytes_per_particle() < b.bytes_per_particle());
     CHECK(b.bytes_per_particle() < a.bytes_per_particle());
-    MESSAGE("bytes/particle: frictional " << a.bytes_per_particle() << ", frictionless medium " << b.bytes_per_particle()
-                                          << ", all frictionless " << c.bytes_per_particle());
+    MESSAGE("bytes/particle: frictional " << a.bytes_per_particle() << ", frictionless medium "
+                                          << b.bytes_per_particle() << ", all frictionless " << c.bytes_per_particle());
 }
 
 TEST_CASE("results are bit-identical for 1 and 2 threads") {
@@ -151,7 +151,7 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
     std::get<0>(b.parts).shape = body::plate(vec3(2.5e-3, 0.5e-3, 0.5e-3));
     std::get<1>(b.parts).shape = body::plate(vec3(2.5e-3, 0.5e-3, 0.5e-3));
     std::get<1>(b.parts).motion.offset = vec3(0, 0, 20e-3);  // the second plate stays above the bed
-    s.initialize();  // places the parts
+    s.initialize();                                          // places the parts
     const auto& lower = std::get<0>(b.parts);
     polydisperse_spheres gen({.seed = 3});
     insert_random(s.particles, gen, box, 400, [&](const vec3& p, real r) {
@@ -171,20 +171,24 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
 
 TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to separate passes") {
     // run(n) integrates each step's particles tile by tile in the pair
-    // pass: on one thread right after each tile, on two after the barrier
-    // (four tiles here); step() keeps the separate pass
+    // pass: on one thread right after each tile; on several each thread
+    // right after the tiles of its own share that it does in order, but for
+    // the particles with loads from an earlier share, which wait for the
+    // barrier (four tiles here: shares of 2 + 2 and 1 + 1 + 2); step()
+    // keeps the separate pass
     const auto ahead = run_with_threads<bed_only>(1, 600);
     const auto stepped = run_with_threads<bed_only>(1, 600, true);
-    const auto two = run_with_threads<bed_only>(2, 600);
     REQUIRE(ahead.size() == stepped.size());
-    REQUIRE(ahead.size() == two.size());
-    bool same_as_stepped = true, same_as_two = true;
-    for (std::size_t i = 0; i < ahead.size(); ++i) {
-        same_as_stepped = same_as_stepped && ahead[i] == stepped[i];
-        same_as_two = same_as_two && ahead[i] == two[i];
-    }
+    bool same_as_stepped = true;
+    for (std::size_t i = 0; i < ahead.size(); ++i) same_as_stepped = same_as_stepped && ahead[i] == stepped[i];
     CHECK(same_as_stepped);
-    CHECK(same_as_two);
+    for (int threads : {2, 3}) {
+        const auto several = run_with_threads<bed_only>(threads, 600);
+        REQUIRE(ahead.size() == several.size());
+        bool same = true;
+        for (std::size_t i = 0; i < ahead.size(); ++i) same = same && ahead[i] == several[i];
+        CHECK_MESSAGE(same, threads << " threads");
+    }
 }
 
 TEST_CASE("scene: a domain with lo > hi is refused; particles leaving it are counted, or an error") {

@@ -1,0 +1,98 @@
+// scene/tiles.hpp: the tile size and the crossing entries (slots, receivers,
+// their earliest source tile) against a count over the whole list.
+#include <doctest/doctest.h>
+#include <tellin/neighbor/verlet_list.hpp>
+#include <tellin/scene/tiles.hpp>
+
+#include <algorithm>
+#include <limits>
+#include <map>
+
+#include "../neighbor/clouds.hpp"
+
+using namespace tellin;
+
+TEST_CASE("pair_pass_tile_size: a multiple of 4 tiles, at least 16 above 32k particles, at most 16384 each") {
+    for (std::size_t n : {1u, 100u, 400u, 8000u, 32000u, 128000u, 512000u}) {
+        const std::size_t size = pair_pass_tile_size(n), tiles = (n + size - 1) / size;
+        CHECK(size <= max_tile_particles);
+        if (n >= 4) CHECK(tiles % 4 == 0);
+        if (n >= min_tiles * min_tile_particles) CHECK(tiles >= min_tiles);
+    }
+}
+
+TEST_CASE("crossing_loads: every entry into a later tile, its receiver and the earliest tile it hears from") {
+    const auto c = test::random_cloud(3000, 14e-3, 11);
+    neighbor::verlet_list list;
+    list.skin = 0.1e-3;
+    const std::size_t n = c.x.size(), tile = 400;  // 8 tiles
+    list.build(c.x, c.r, n, {vec3::Zero(), vec3::Constant(14e-3)}, 0.8e-3, tile);
+    crossing_loads<false> crossing;
+    crossing.build(list, n, tile);
+
+    // by brute force over the list: the entries whose second particle lies in
+    // a later tile than their first, and per second particle the earliest
+    // such first particle's tile
+    std::size_t expected = 0;
+    std::map<std::size_t, std::size_t> earliest;  // receiver -> tile
+    for (std::size_t k = 0; k < list.size(); ++k) {
+        const auto i = std::size_t(list.first()[k]), j = std::size_t(list.second()[k]);
+        if (i / tile == j / tile) continue;
+        REQUIRE(i / tile < j / tile);  // second > first always
+        ++expected;
+        auto [it, fresh] = earliest.try_emplace(j, i / tile);
+        if (!fresh) it->second = std::min(it->second, i / tile);
+    }
+    CHECK(crossing.size() == expected);
+    CHECK(expected > 0);
+
+    const std::size_t tiles = (n + tile - 1) / tile;
+    std::size_t receivers = 0;
+    for (std::size_t t = 0; t < tiles; ++t) {
+        const auto [c0, c1] = crossing.tile_receivers(t);
+        std::size_t previous = 0;
+        for (std::size_t r = c0; r < c1; ++r) {
+            const std::size_t p = crossing.receiver(r);
+            CHECK(p / tile == t);             // in its tile
+            if (r > c0) CHECK(p > previous);  // in particle order
+            previous = p;
+            REQUIRE(earliest.count(p) == 1);
+            CHECK(crossing.earliest_source(r) == earliest[p]);
+            CHECK(crossing.earliest_source(r) < t);
+            ++receivers;
+        }
+        // the slots of tile t are its entries that cross, in list order
+        const auto [s0, s1] = crossing.tile_slots(t);
+        for (std::size_t s = s0; s < s1; ++s) {
+            const std::size_t k = crossing.entry(s);
+            CHECK(std::size_t(list.first()[k]) / tile == t);
+            CHECK(std::size_t(list.second()[k]) / tile > t);
+            if (s > s0) CHECK(k > crossing.entry(s - 1));
+        }
+    }
+    CHECK(receivers == earliest.size());  // no particle without crossing loads is a receiver
+
+    // the loads left in the slots arrive at their receivers, summed in list order
+    std::vector<vec3> f(n, vec3::Zero()), expected_f(n, vec3::Zero());
+    for (std::size_t t = 0; t < tiles; ++t) {
+        const auto [s0, s1] = crossing.tile_slots(t);
+        for (std::size_t s = s0; s < s1; ++s) {
+            const std::size_t k = crossing.entry(s);
+            const vec3 load(real(k), 1, -real(s));
+            crossing.put(s, load, vec3::Zero());
+        }
+    }
+    for (std::size_t j = 0; j < n; ++j)
+        for (auto q = list.transpose_row()[j]; q < list.transpose_row()[j + 1]; ++q) {
+            const auto k = std::size_t(list.transpose_entries()[q]);
+            if (std::size_t(list.first()[k]) / tile == j / tile) continue;
+            // the slot of entry k: its position among the crossing entries
+            std::size_t s = 0;
+            while (crossing.entry(s) != k) ++s;
+            expected_f[j] -= vec3(real(k), 1, -real(s));
+        }
+    for (std::size_t t = 0; t < tiles; ++t) crossing.add_tile(t, f.data(), nullptr);
+    bool same = true;
+    for (std::size_t j = 0; j < n; ++j) same = same && f[j] == expected_f[j];
+    CHECK(same);
+}
