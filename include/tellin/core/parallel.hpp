@@ -44,7 +44,6 @@ public:
             const std::uint64_t b = chunks * std::size_t(s) / std::size_t(shares);
             const std::uint64_t e = chunks * std::size_t(s + 1) / std::size_t(shares);
             ranges_[std::size_t(s)].front_back.store(pack(b, e), std::memory_order_relaxed);
-            ranges_[std::size_t(s)].begin = b;
         }
         std::atomic_thread_fence(std::memory_order_release);
     }
@@ -57,19 +56,11 @@ public:
             return reset(chunks, shares);
         reserve(shares);
         shares_ = shares;
-        for (int s = 0; s < shares; ++s) {
+        for (int s = 0; s < shares; ++s)
             ranges_[std::size_t(s)].front_back.store(pack(starts[std::size_t(s)], starts[std::size_t(s) + 1]),
                                                      std::memory_order_relaxed);
-            ranges_[std::size_t(s)].begin = starts[std::size_t(s)];
-        }
         std::atomic_thread_fence(std::memory_order_release);
     }
-
-    /// The first chunk of share s at the last reset. Thread s takes its
-    /// share's chunks from there in order (the others steal from its back),
-    /// so when it takes chunk c from its own share, it has done
-    /// [share_begin(s), c) itself.
-    [[nodiscard]] std::size_t share_begin(int s) const { return std::size_t(ranges_[std::size_t(s % shares_)].begin); }
 
     /// The next chunk for thread `tid`: the front of its own share, else the
     /// back of the next share that has any left; -1 when all are taken.
@@ -92,7 +83,6 @@ private:
     static std::uint64_t pack(std::uint64_t f, std::uint64_t b) { return f | (b << 32); }
     struct alignas(64) range {
         std::atomic<std::uint64_t> front_back{0};
-        std::uint64_t begin = 0;  // set by reset only
     };
     // One chunk off the front (own work) or the back (stealing) of share s.
     std::int64_t take(int s, bool from_back) {

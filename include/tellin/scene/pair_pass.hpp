@@ -71,21 +71,11 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass_blocks(r
         tile_cost_.assign(tiles, 1.0);
         tile_seconds_.assign(tiles, 0.0);
     }
-    tile_closed_from_.assign(tiles, not_closed);
-    // each thread closes its own share's tiles as it does them in order
-    // (close_tile_from); a tile it stole waits for the barrier
-    auto run_tiles = [&](std::size_t& in_order, std::size_t b, std::size_t e) {
-        const int tid = omp_get_thread_num();
-        auto& scratch = scratch_[std::size_t(tid)];
+    auto run_tiles = [&](std::size_t b, std::size_t e) {
+        auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
         for (std::size_t t = b; t < e; ++t) {
             const double t0 = omp_get_wtime();
             pair_tile<Track, Record>(t, scratch, dt);
-            if (t == in_order) {
-                const std::size_t s = tile_queue_.share_begin(tid);
-                close_tile_from(t, s, scratch);
-                tile_closed_from_[t] = s;
-                ++in_order;
-            }
             tile_seconds_[t] = omp_get_wtime() - t0;
         }
     };
@@ -95,12 +85,7 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass_blocks(r
     // (written by another core, its cache lines would move twice)
     auto close_tiles = [&](std::size_t b, std::size_t e) {
         auto& scratch = scratch_[std::size_t(omp_get_thread_num())];
-        for (std::size_t t = b; t < e; ++t) {
-            if (tile_closed_from_[t] == not_closed)
-                close_tile(t, scratch);
-            else
-                close_tile_rest(t, tile_closed_from_[t], scratch);
-        }
+        for (std::size_t t = b; t < e; ++t) close_tile(t, scratch);
     };
     if (threads <= 1 || tiles <= 1) {
         // One thread does the tiles in order, so all entries into a tile
@@ -116,9 +101,7 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass_blocks(r
     cross_queue_.reset(tiles, threads, tile_shares_);
 #pragma omp parallel num_threads(threads)
     {
-        std::size_t in_order = tile_queue_.share_begin(omp_get_thread_num());  // this thread's next own tile
-        parallel::for_chunks_in_region(tile_queue_, tiles, 1,
-                                       [&](std::size_t b, std::size_t e) { run_tiles(in_order, b, e); });
+        parallel::for_chunks_in_region(tile_queue_, tiles, 1, run_tiles);
 #pragma omp barrier
         parallel::for_chunks_in_region(cross_queue_, tiles, 1, close_tiles);
     }
@@ -204,55 +187,13 @@ inline void scene<Model, Int, Field, Container, Bodies...>::timed_tile_walls(std
 template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::close_tile(std::size_t t, tile_scratch& scratch) {
     add_crossing_loads(t);
-    const auto [p0, p1] = tile_bounds(t);
-    const double a0 = omp_get_wtime();
-    integrate_ahead(p0, p1, scratch);
-    scratch.ahead_seconds += omp_get_wtime() - a0;
-}
-
-template <class Model, class Int, class Field, class Container, class... Bodies>
-inline void scene<Model, Int, Field, Container, Bodies...>::integrate_ahead(std::size_t b, std::size_t e,
-                                                                            tile_scratch& scratch) {
-    if constexpr (rows_hold_state)
-        if (b < e && packed_.integrating_ahead()) scratch.moved |= kick_drift_.template over<true, true, true>(b, e);
-}
-
-template <class Model, class Int, class Field, class Container, class... Bodies>
-inline void scene<Model, Int, Field, Container, Bodies...>::close_tile_from(std::size_t t, std::size_t s,
-                                                                            tile_scratch& scratch) {
-    vec3* torque = nullptr;
-    if constexpr (pair_torques) torque = particles.rot.t.data();
-    const double a0 = omp_get_wtime();
-    const auto [p0, p1] = tile_bounds(t);
-    const auto [c0, c1] = crossing_.tile_receivers(t);
-    std::size_t from = p0;  // the particles [from, p) wait for nothing
-    for (std::size_t c = c0; c < c1; ++c) {
-        const std::size_t p = crossing_.receiver(c);
-        if (crossing_.earliest_source(c) < s) {  // a load from before this share: after the barrier
-            integrate_ahead(from, p, scratch);
-            from = p + 1;
-        } else {
-            crossing_.add_to(p, particles.f.data(), torque);
-        }
+    if constexpr (rows_hold_state) {
+        if (!packed_.integrating_ahead()) return;
+        const double a0 = omp_get_wtime();
+        const auto [p0, p1] = tile_bounds(t);
+        scratch.moved |= kick_drift_.template over<true, true, true>(p0, p1);
+        scratch.ahead_seconds += omp_get_wtime() - a0;
     }
-    integrate_ahead(from, p1, scratch);
-    scratch.ahead_seconds += omp_get_wtime() - a0;
-}
-
-template <class Model, class Int, class Field, class Container, class... Bodies>
-inline void scene<Model, Int, Field, Container, Bodies...>::close_tile_rest(std::size_t t, std::size_t s,
-                                                                            tile_scratch& scratch) {
-    vec3* torque = nullptr;
-    if constexpr (pair_torques) torque = particles.rot.t.data();
-    const double a0 = omp_get_wtime();
-    const auto [c0, c1] = crossing_.tile_receivers(t);
-    for (std::size_t c = c0; c < c1; ++c)
-        if (crossing_.earliest_source(c) < s) {
-            const std::size_t p = crossing_.receiver(c);
-            crossing_.add_to(p, particles.f.data(), torque);
-            integrate_ahead(p, p + 1, scratch);
-        }
-    scratch.ahead_seconds += omp_get_wtime() - a0;
 }
 
 template <class Model, class Int, class Field, class Container, class... Bodies>

@@ -669,21 +669,6 @@ private:
     // order are those of the separate passes.
     void close_tile(std::size_t t, tile_scratch& scratch);
     void add_crossing_loads(std::size_t t);
-    // On several threads, a thread that takes its own share's tiles in order
-    // from tile s has done tiles [s, t) when it has done tile t: every entry
-    // from those tiles into t is in. So it closes right away the particles of
-    // t whose crossing loads all come from tiles >= s (all of them in the
-    // first share; in the others all but those bordering an earlier share),
-    // with their data still in its caches, as one thread does
-    // (close_tile_from); the rest wait for the barrier (close_tile_rest).
-    // A particle read as a partner by a later entry always receives a
-    // crossing load from that entry's tile, so none is integrated while
-    // another entry still needs its old position.
-    void close_tile_from(std::size_t t, std::size_t s, tile_scratch& scratch);
-    void close_tile_rest(std::size_t t, std::size_t s, tile_scratch& scratch);
-    // Tile t's particles [b, e) integrated ahead (when the pass integrates).
-    void integrate_ahead(std::size_t b, std::size_t e, tile_scratch& scratch);
-    static constexpr std::size_t not_closed = std::size_t(-1);
 
     // Integrating ahead: the pair pass of a step that the same run's next
     // step follows also does that step's opening kick-drift (with this
@@ -840,7 +825,6 @@ private:
     // (integration), balanced by the tiles' smoothed times: a thread keeps
     // its particles in its own caches from pass to pass.
     std::vector<double> tile_cost_, tile_seconds_;
-    std::vector<std::size_t> tile_closed_from_;  // per tile: s of close_tile_from, or not_closed
     std::vector<std::size_t> tile_shares_, tile_cut_;
     std::vector<tile_scratch> scratch_;            // per thread
     saved_histories saved_;                        // save_histories, reused by every rebuild

@@ -19,11 +19,9 @@ namespace tellin {
 // when it is in the same tile. An entry whose second particle lies in a
 // later tile (5-7 % in the dense beds of 32k-512k, 12 % at 8k) leaves
 // its load in a slot of its own, and those particles add them in list
-// order (crossing_loads::add_to) once all the tiles they hear from are done:
-// right after their own tile on one thread (close_tile); on several, right
-// after it too when all those tiles lie in the share of the thread that did
-// them in order, else after the barrier (close_tile_from, close_tile_rest;
-// crossing_loads::earliest_source). Every particle's sum thus has one fixed order,
+// order (crossing_loads::add_to) once all earlier tiles are done: after the
+// tiles on several threads, right after their own tile on one
+// (close_tile). Every particle's sum thus has one fixed order,
 // set by the list and the tile size, not by the threads: results are
 // bit-identical for any thread count. Tiles go to threads through
 // parallel::chunk_queue (own share first, then stealing).
@@ -113,21 +111,12 @@ public:
         if constexpr (Torques) assign_with_headroom(torque_, std::size_t(slot), vec3::Zero());
         // as second particle p: the entry crosses when its first lies before p's tile
         auto tile_begin = [tile](std::size_t p) { return p - p % tile; };
-        earliest_.clear();
         for (std::size_t p = 0; p < n; ++p) {
             const std::size_t p_begin = tile_begin(p);
             index_t c = 0;
-            std::size_t first = p;
-            for (index_t s = trow[p]; s < trow[p + 1]; ++s) {
-                const auto i = std::size_t(fi[std::size_t(tent[s])]);
-                c += i < p_begin;
-                first = std::min(first, i);
-            }
+            for (index_t s = trow[p]; s < trow[p + 1]; ++s) c += std::size_t(fi[std::size_t(tent[s])]) < p_begin;
             row_[p + 1] = row_[p] + c;
-            if (c > 0) {
-                particles_.push_back(index_t(p));
-                earliest_.push_back(index_t(first / tile));
-            }
+            if (c > 0) particles_.push_back(index_t(p));
         }
         tile_particles_[tiles] = index_t(particles_.size());
         for (std::size_t t = 0; t < tiles; ++t)
@@ -177,25 +166,16 @@ public:
         const std::size_t c0 = std::size_t(tile_particles_[t]), c1 = std::size_t(tile_particles_[t + 1]);
         for (std::size_t c = c0; c < c1; ++c) add_to(std::size_t(particles_[c]), f, torque);
     }
-    /// The particles of tile t that receive crossing loads, in particle
-    /// order: positions [first, second) of receiver() and earliest_source().
-    [[nodiscard]] std::pair<std::size_t, std::size_t> tile_receivers(std::size_t t) const {
-        return {std::size_t(tile_particles_[t]), std::size_t(tile_particles_[t + 1])};
-    }
-    [[nodiscard]] std::size_t receiver(std::size_t c) const { return std::size_t(particles_[c]); }
-    /// The earliest tile with an entry that brings receiver c a load.
-    [[nodiscard]] std::size_t earliest_source(std::size_t c) const { return std::size_t(earliest_[c]); }
     [[nodiscard]] std::size_t bytes() const {
         return (force_.size() + torque_.size()) * sizeof(vec3) +
                (slot_of_entry_.size() + tile_start_.size() + entry_.size() + row_.size() + dest_.size() +
-                particles_.size() + earliest_.size()) *
+                particles_.size()) *
                    sizeof(index_t) +
                tile_particles_.capacity() * sizeof(index_t);
     }
 
 private:
     std::vector<index_t> row_, dest_, particles_, slot_of_entry_, tile_start_, entry_, tile_particles_;
-    std::vector<index_t> earliest_;     // per receiver (particles_), its earliest source tile
     std::vector<vec3> force_, torque_;  // loads of the crossing entries, in row_ order
 };
 

@@ -55,20 +55,15 @@ TEST_CASE("for_chunks covers [0, n) once with two threads, also when one thread 
 TEST_CASE("chunk_queue with given shares: each thread starts at its own bounds; bad bounds give equal shares") {
     parallel::chunk_queue q;
     q.reset(10, 2, std::vector<std::size_t>{0, 7, 10});
-    CHECK(q.share_begin(0) == 0);
-    CHECK(q.share_begin(1) == 7);
     CHECK(q.next(1) == 7);  // share 1 is [7, 10)
     CHECK(q.next(0) == 0);
-    CHECK(q.share_begin(1) == 7);  // where the share began, however much of it is taken
     std::vector<int> seen(10, 0);
     seen[7] = seen[0] = 1;
     for (std::int64_t c; (c = q.next(1)) >= 0;) ++seen[std::size_t(c)];
     for (auto s : seen) CHECK(s == 1);
     // bounds that do not end at the chunk count, or are for another thread count
-    for (const auto& bad :
-         {std::vector<std::size_t>{0, 7, 9}, std::vector<std::size_t>{0, 3, 6, 10}, std::vector<std::size_t>{}}) {
+    for (const auto& bad : {std::vector<std::size_t>{0, 7, 9}, std::vector<std::size_t>{0, 3, 6, 10}, std::vector<std::size_t>{}}) {
         q.reset(10, 2, bad);
-        CHECK(q.share_begin(1) == 5);
         CHECK(q.next(1) == 5);
     }
 }

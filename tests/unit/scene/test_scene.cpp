@@ -171,9 +171,7 @@ TEST_CASE("a buried plate carries the bed's weight on its top face") {
 
 TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to separate passes") {
     // run(n) integrates each step's particles tile by tile in the pair
-    // pass: on one thread right after each tile; on several each thread
-    // right after the tiles of its own share that it does in order, but for
-    // the particles with loads from an earlier share, which wait for the
+    // pass: on one thread right after each tile, on several after the
     // barrier (four tiles here: shares of 2 + 2 and 1 + 1 + 2); step()
     // keeps the separate pass
     const auto ahead = run_with_threads<bed_only>(1, 600);

@@ -1,12 +1,10 @@
-// scene/tiles.hpp: the tile size and the crossing entries (slots, receivers,
-// their earliest source tile) against a count over the whole list.
+// scene/tiles.hpp: the tile size and the crossing entries (their slots and
+// the loads they bring their second particles) against a count over the list.
 #include <doctest/doctest.h>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/scene/tiles.hpp>
 
 #include <algorithm>
-#include <limits>
-#include <map>
 
 #include "../neighbor/clouds.hpp"
 
@@ -21,7 +19,7 @@ TEST_CASE("pair_pass_tile_size: a multiple of 4 tiles, at least 16 above 32k par
     }
 }
 
-TEST_CASE("crossing_loads: every entry into a later tile, its receiver and the earliest tile it hears from") {
+TEST_CASE("crossing_loads: every entry into a later tile, in list order, its load added to its second particle") {
     const auto c = test::random_cloud(3000, 14e-3, 11);
     neighbor::verlet_list list;
     list.skin = 0.1e-3;
@@ -31,46 +29,32 @@ TEST_CASE("crossing_loads: every entry into a later tile, its receiver and the e
     crossing.build(list, n, tile);
 
     // by brute force over the list: the entries whose second particle lies in
-    // a later tile than their first, and per second particle the earliest
-    // such first particle's tile
+    // a later tile than their first
     std::size_t expected = 0;
-    std::map<std::size_t, std::size_t> earliest;  // receiver -> tile
     for (std::size_t k = 0; k < list.size(); ++k) {
         const auto i = std::size_t(list.first()[k]), j = std::size_t(list.second()[k]);
         if (i / tile == j / tile) continue;
         REQUIRE(i / tile < j / tile);  // second > first always
         ++expected;
-        auto [it, fresh] = earliest.try_emplace(j, i / tile);
-        if (!fresh) it->second = std::min(it->second, i / tile);
     }
     CHECK(crossing.size() == expected);
     CHECK(expected > 0);
 
     const std::size_t tiles = (n + tile - 1) / tile;
-    std::size_t receivers = 0;
+    std::size_t slots = 0;
     for (std::size_t t = 0; t < tiles; ++t) {
-        const auto [c0, c1] = crossing.tile_receivers(t);
-        std::size_t previous = 0;
-        for (std::size_t r = c0; r < c1; ++r) {
-            const std::size_t p = crossing.receiver(r);
-            CHECK(p / tile == t);             // in its tile
-            if (r > c0) CHECK(p > previous);  // in particle order
-            previous = p;
-            REQUIRE(earliest.count(p) == 1);
-            CHECK(crossing.earliest_source(r) == earliest[p]);
-            CHECK(crossing.earliest_source(r) < t);
-            ++receivers;
-        }
         // the slots of tile t are its entries that cross, in list order
         const auto [s0, s1] = crossing.tile_slots(t);
+        CHECK(s0 == slots);
         for (std::size_t s = s0; s < s1; ++s) {
             const std::size_t k = crossing.entry(s);
             CHECK(std::size_t(list.first()[k]) / tile == t);
             CHECK(std::size_t(list.second()[k]) / tile > t);
             if (s > s0) CHECK(k > crossing.entry(s - 1));
         }
+        slots = s1;
     }
-    CHECK(receivers == earliest.size());  // no particle without crossing loads is a receiver
+    CHECK(slots == expected);
 
     // the loads left in the slots arrive at their receivers, summed in list order
     std::vector<vec3> f(n, vec3::Zero()), expected_f(n, vec3::Zero());
