@@ -95,18 +95,14 @@ TEST_CASE("results are bit-identical for 1 and 2 threads") {
     const auto one = run_with_threads<base>(1, 600);
     const auto two = run_with_threads<base>(2, 600);
     REQUIRE(one.size() == two.size());
-    bool same = true;
-    for (std::size_t i = 0; i < one.size(); ++i) same = same && one[i] == two[i];
-    CHECK(same);
+    CHECK(one == two);
 }
 
 TEST_CASE("run(n) (fused kick passes) is bit-identical to n calls of step()") {
     const auto fused = run_with_threads<base>(2, 600);
     const auto stepped = run_with_threads<base>(2, 600, true);
     REQUIRE(fused.size() == stepped.size());
-    bool same = true;
-    for (std::size_t i = 0; i < fused.size(); ++i) same = same && fused[i] == stepped[i];
-    CHECK(same);
+    CHECK(fused == stepped);
 }
 
 TEST_CASE("the scene refuses an unsafe time step, naming dt and the limit") {
@@ -177,15 +173,11 @@ TEST_CASE("integrating ahead in the pair pass (no bodies) is bit-identical to se
     const auto ahead = run_with_threads<bed_only>(1, 600);
     const auto stepped = run_with_threads<bed_only>(1, 600, true);
     REQUIRE(ahead.size() == stepped.size());
-    bool same_as_stepped = true;
-    for (std::size_t i = 0; i < ahead.size(); ++i) same_as_stepped = same_as_stepped && ahead[i] == stepped[i];
-    CHECK(same_as_stepped);
+    CHECK(ahead == stepped);
     for (int threads : {2, 3}) {
         const auto several = run_with_threads<bed_only>(threads, 600);
         REQUIRE(ahead.size() == several.size());
-        bool same = true;
-        for (std::size_t i = 0; i < ahead.size(); ++i) same = same && ahead[i] == several[i];
-        CHECK_MESSAGE(same, threads << " threads");
+        CHECK_MESSAGE(ahead == several, threads << " threads");
     }
 }
 

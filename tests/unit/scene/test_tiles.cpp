@@ -4,7 +4,7 @@
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/scene/tiles.hpp>
 
-#include <algorithm>
+#include <vector>
 
 #include "../neighbor/clouds.hpp"
 
@@ -40,6 +40,10 @@ TEST_CASE("crossing_loads: every entry into a later tile, in list order, its loa
     CHECK(crossing.size() == expected);
     CHECK(expected > 0);
 
+    // each slot gets a load that names its entry and slot
+    auto load_of = [](std::size_t k, std::size_t s) { return vec3(real(k), 1, -real(s)); };
+    constexpr std::size_t no_slot = std::size_t(-1);
+    std::vector<std::size_t> slot_of(list.size(), no_slot);
     const std::size_t tiles = (n + tile - 1) / tile;
     std::size_t slots = 0;
     for (std::size_t t = 0; t < tiles; ++t) {
@@ -51,6 +55,8 @@ TEST_CASE("crossing_loads: every entry into a later tile, in list order, its loa
             CHECK(std::size_t(list.first()[k]) / tile == t);
             CHECK(std::size_t(list.second()[k]) / tile > t);
             if (s > s0) CHECK(k > crossing.entry(s - 1));
+            slot_of[k] = s;
+            crossing.put(s, load_of(k, s), vec3::Zero());
         }
         slots = s1;
     }
@@ -58,25 +64,13 @@ TEST_CASE("crossing_loads: every entry into a later tile, in list order, its loa
 
     // the loads left in the slots arrive at their receivers, summed in list order
     std::vector<vec3> f(n, vec3::Zero()), expected_f(n, vec3::Zero());
-    for (std::size_t t = 0; t < tiles; ++t) {
-        const auto [s0, s1] = crossing.tile_slots(t);
-        for (std::size_t s = s0; s < s1; ++s) {
-            const std::size_t k = crossing.entry(s);
-            const vec3 load(real(k), 1, -real(s));
-            crossing.put(s, load, vec3::Zero());
-        }
-    }
     for (std::size_t j = 0; j < n; ++j)
         for (auto q = list.transpose_row()[j]; q < list.transpose_row()[j + 1]; ++q) {
             const auto k = std::size_t(list.transpose_entries()[q]);
             if (std::size_t(list.first()[k]) / tile == j / tile) continue;
-            // the slot of entry k: its position among the crossing entries
-            std::size_t s = 0;
-            while (crossing.entry(s) != k) ++s;
-            expected_f[j] -= vec3(real(k), 1, -real(s));
+            REQUIRE(slot_of[k] != no_slot);
+            expected_f[j] -= load_of(k, slot_of[k]);
         }
     for (std::size_t t = 0; t < tiles; ++t) crossing.add_tile(t, f.data(), nullptr);
-    bool same = true;
-    for (std::size_t j = 0; j < n; ++j) same = same && f[j] == expected_f[j];
-    CHECK(same);
+    CHECK(f == expected_f);
 }
