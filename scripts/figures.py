@@ -490,7 +490,7 @@ def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     # the base cases first: every other case's record counts N_c at their F_c
     names = sorted(cases, key=lambda n: n not in BASE_OF_MEDIUM.values())
-    started, runs, failed = time.time(), {}, []
+    started, runs, failed, busy = time.time(), {}, [], []
     # The ETA weighs the cases still to run by the stroke time they simulate,
     # at the wall time per simulated second of the cases computed so far.
     sim = {n: simulated_time(ctx.preset, cases[n]) for n in names}
@@ -525,6 +525,10 @@ def run_cases(ctx, cases):
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
         t0 = time.time()
         rc, summary, last = SWEEP.run_case(cmd, out)
+        if rc == SWEEP.BUSY:  # a second job on the same --root has it: share the study's cases
+            busy.append(name)
+            print(f"[figures] {name}: {last}; skipped here", flush=True)
+            continue
         if rc in (130, 143):
             print(f"[figures] stopped by a signal during {name}; rerun the same command to continue", flush=True)
             sys.exit(rc)
@@ -543,8 +547,9 @@ def run_cases(ctx, cases):
         if wall > 5 and session_sim > 0:  # it computed (a finished case reports itself in a moment)
             computed_wall += wall
             computed_sim += session_sim
-    print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s", flush=True)
-    return runs, failed
+    print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s"
+          + (f"; run by another process: {busy}" if busy else ""), flush=True)
+    return runs, failed + busy
 
 
 def write_values(path, rows, figures_made):

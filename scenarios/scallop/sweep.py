@@ -35,6 +35,7 @@ The default list (issue "Scallop swimmer scenes"):
 Prepared beds are shared through --beds (one per geometry, friction, preset).
 """
 import argparse
+import fcntl
 import os
 import re
 import shlex
@@ -71,15 +72,29 @@ def complete_summary(path):
     return m if m.get("complete") is True and "identity_digest" in m else None
 
 
+# run_case's exit code for a case that another process (a second worker of the
+# same study, on this node or another sharing the folder) is running now
+BUSY = "busy"
+
+
 def run_case(cmd, out):
     """Run one tellin-swimmer case into `out`, its output appended to out/log.txt.
     Returns (exit code, summary or None, last line printed): the summary only when
     it is complete and carries the identity digest this process printed, the one
-    rule by which the sweep and scripts/figures.py count a case as done."""
+    rule by which the sweep and scripts/figures.py count a case as done.
+
+    The case holds an exclusive lock on out/case.lock while it runs, so several
+    sweeps or figure jobs started on the same root share its cases: a case that
+    another process holds is not started twice, and (BUSY, None, why) comes back."""
     os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "log.txt"), "a") as log:
-        start = log.tell()
-        rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+    with open(os.path.join(out, "case.lock"), "a") as lock:
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            return BUSY, None, f"{out} is being run by another process"
+        with open(os.path.join(out, "log.txt"), "a") as log:
+            start = log.tell()
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
     with open(os.path.join(out, "log.txt"), "rb") as log:
         log.seek(start)
         printed = log.read().decode(errors="replace")
@@ -185,7 +200,7 @@ def main():
             sweep_cmd += ["--"] + a.extra
         write_slurm(a.slurm, cases, commands, sweep_cmd, a.cpus_per_task, a.time, a.partition, a.ranks_per_task)
         return 0
-    failed = []
+    failed, busy = [], []
     done = {}
     for name, args in cases:
         out = os.path.join(root, name)
@@ -194,6 +209,10 @@ def main():
             cmd += ["--run.fresh", "true"]
         print("[sweep] " + " ".join(cmd), flush=True)
         rc, m, last = run_case(cmd, out)
+        if rc == BUSY:
+            busy.append(name)
+            print(f"[sweep] {name}: {last}; skipped here", flush=True)
+            continue
         if rc != 0:
             failed.append(name)
             print(f"[sweep] {name}: exit {rc}, see {out}/log.txt", file=sys.stderr)
@@ -219,8 +238,9 @@ def main():
         f.flush()
         os.fsync(f.fileno())
     os.replace(table + ".tmp", table)
-    print(f"[sweep] {len(rows)} cases in {table}; failed: {failed or 'none'}")
-    return 1 if failed else 0
+    print(f"[sweep] {len(rows)} cases in {table}; failed: {failed or 'none'}"
+          + (f"; run by another process: {busy}" if busy else ""))
+    return 1 if failed or busy else 0
 
 
 if __name__ == "__main__":

@@ -310,6 +310,15 @@ if [ -n "$sweep" ]; then
     else bad "sweep with another mu: rc $rc $(tail -3 sw2.log)"; fi
     /usr/bin/python3 "$sweep" --preset ci --exe "$exe" --root sw --beds beds --only '^geom_S11$' > sw3.log 2>&1 \
         && grep -q "done, dy/L" sw3.log && ok "sweep rerun: the finished case reported done by the run" || bad "sweep rerun: $(tail -3 sw3.log)"
+    # two jobs on one root share its cases: one that another process holds is not started twice
+    lines=$(wc -l < sw/geom_S11/log.txt)
+    flock -n sw/geom_S11/case.lock sleep 30 & holder=$!
+    sleep 0.5
+    /usr/bin/python3 "$sweep" --preset ci --exe "$exe" --root sw --beds beds --only '^geom_S11$' > sw4.log 2>&1; rc=$?
+    kill $holder 2>/dev/null; wait $holder 2>/dev/null
+    if [ $rc -ne 0 ] && grep -q "run by another process: \['geom_S11'\]" sw4.log && [ "$(wc -l < sw/geom_S11/log.txt)" -eq "$lines" ]; then
+        ok "a second sweep on the same root: the case another process holds skipped, not started"
+    else bad "a second sweep on a held case: rc $rc $(tail -2 sw4.log)"; fi
 fi
 
 echo "$tried faults tried, $failures failure(s) (FAULT_SEED=$seed)"
