@@ -8,7 +8,7 @@
 # new machine the cases already recorded are not run again. Its log: RUNDIR/figures_PRESET.log.
 # Rerun the same command to resume; stop it with SIGTERM (the case being run checkpoints).
 # Run the same command again while a job runs (after its build) to add a worker: the jobs share
-# the cases, each case locked by the one that runs it (case.lock), and append to the same log.
+# the cases, each case locked by the one that runs it (.<case>.lock), and append to the same log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 run=${1:?RUNDIR}; preset=${2:?PRESET}; shift 2

@@ -83,11 +83,14 @@ def run_case(cmd, out):
     it is complete and carries the identity digest this process printed, the one
     rule by which the sweep and scripts/figures.py count a case as done.
 
-    The case holds an exclusive lock on out/case.lock while it runs, so several
-    sweeps or figure jobs started on the same root share its cases: a case that
-    another process holds is not started twice, and (BUSY, None, why) comes back."""
+    The case holds an exclusive lock on .<case>.lock beside its folder while it
+    runs (not in it: tellin-swimmer refuses a new run folder that holds other
+    files), so several sweeps or figure jobs started on the same root share its
+    cases: a case that another process holds is not started twice, and
+    (BUSY, None, why) comes back."""
     os.makedirs(out, exist_ok=True)
-    with open(os.path.join(out, "case.lock"), "a") as lock:
+    out = os.path.normpath(out)
+    with open(os.path.join(os.path.dirname(out), "." + os.path.basename(out) + ".lock"), "a") as lock:
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -312,7 +312,7 @@ if [ -n "$sweep" ]; then
         && grep -q "done, dy/L" sw3.log && ok "sweep rerun: the finished case reported done by the run" || bad "sweep rerun: $(tail -3 sw3.log)"
     # two jobs on one root share its cases: one that another process holds is not started twice
     lines=$(wc -l < sw/geom_S11/log.txt)
-    flock -n sw/geom_S11/case.lock sleep 30 & holder=$!
+    flock -n sw/.geom_S11.lock sleep 30 & holder=$!
     sleep 0.5
     /usr/bin/python3 "$sweep" --preset ci --exe "$exe" --root sw --beds beds --only '^geom_S11$' > sw4.log 2>&1; rc=$?
     kill $holder 2>/dev/null; wait $holder 2>/dev/null
