@@ -5,7 +5,10 @@
 // that lists them. The bed's packing fraction and coordination number are
 // measured once, when it is prepared, and kept in it. A bed is prepared under
 // an flock on <name>.lock: a second case asking for it waits and then reads
-// it. Beds are checkpoints, so their checksum is verified on load.
+// it. Beds are checkpoints, so their checksum is verified on load. A bed
+// being prepared checkpoints as <name>.preparing.h5 (every
+// --run.checkpoint_interval and on SIGTERM/SIGINT): a preparation stopped
+// at any moment goes on from there, to the same bed bit for bit.
 #include <tellin/app/directory_lock.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/io/checkpoint.hpp>
@@ -54,24 +57,42 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
         std::fflush(stdout);
     });
     bed_record bed;
+    const std::string preparing = c.beds + "/" + name + ".preparing.h5", preparing_tag = "preparing/" + c.variant;
     if (fs::exists(path)) {
         tellin::io::read_checkpoint(s, path, tag, bed);
         if (bed.parameters != id.bed_text)
             throw tellin::io_error(fmt::format("prepared bed '{}' was made with other parameters than its name says; "
                                                "delete it to prepare it again",
                                                path));
+        fs::remove(preparing);  // left by a process stopped between the bed's rename and this removal
         fmt::print("reusing prepared bed {}\n", path);
         return bed;
     }
-    const tellin::app::progress wall("prepare", 1, 1e30);
-    prepare(s, c, p, g);
+    // A preparation stopped earlier goes on from its checkpoint (same bits as in one go).
+    preparation_state st{.parameters = id.bed_text};
+    if (fs::exists(preparing)) {
+        tellin::io::read_checkpoint(s, preparing, preparing_tag, st);
+        if (st.parameters != id.bed_text)
+            throw tellin::io_error(fmt::format("the checkpoint '{}' of a bed preparation holds other parameters than "
+                                               "its name says; delete it to prepare the bed from the start",
+                                               preparing));
+    }
+    const preparation_checkpoints ck{
+        .checkpoint = [&](const preparation_state& now) {
+            preparation_state part = now;  // the archive's serialize() is not const
+            tellin::io::write_checkpoint(s, preparing, preparing_tag, part);
+        },
+        .interval_s = c.checkpoint_interval,
+        .where = preparing};
+    preparation_wall = prepare(s, c, p, g, st, ck);
     const auto stats = measure_bed(s, g, p.diameter);
     bed = {id.bed_text, stats.phi, stats.coordination};
     tellin::io::write_checkpoint(s, path, tag, bed);
     tellin::io::write_text_atomic(c.beds + "/" + name + ".toml",
                                   fmt::format("# prepared bed {}.h5\nphi0 = {}\ncoordination = {}\nparameters = '''\n{}'''\n",
                                               name, bed.phi0, bed.coordination, bed.parameters));
-    preparation_wall = wall.elapsed();
+    fs::remove(preparing);
+    fs::remove(preparing + ".tmp");  // a checkpoint being written when a process was killed
     fmt::print("prepared bed written to {} ({:.1f} s)\n", path, preparation_wall);
     return bed;
 }

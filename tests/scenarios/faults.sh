@@ -61,6 +61,24 @@ complete ref1 && complete ref2 && ok "references: 1 and 2 cycles complete"
 grep -q "reusing prepared bed" ref2.log && ok "bed reused by a case that differs in the number of cycles" \
     || bad "ref2 did not reuse the bed: $(grep bed ref2.log)"
 
+# --- a bed preparation killed at any moment goes on to the same bed ---------
+# (ref1 ran on the bed of beds/; a case on a bed prepared in pieces must give its digests;
+# SIGTERM during a preparation: below, with the other signals)
+mkdir -p pbkill
+"$exe" --preset ci --beds pbkill --prepare-only --run.checkpoint_interval 0 > pbkill.log 2>&1 &
+pid=$!
+for _ in $(seq 400); do grep -q "inserted" pbkill.log 2>/dev/null && break; sleep 0.025; done
+d="0.$((RANDOM % 60 + 5))"; sleep "$d"; kill -KILL $pid 2>/dev/null; wait $pid; rc=$?
+echo "      (KILL ${d}s into the preparation: exit $rc)"
+if [ $rc -eq 137 ]; then
+    "$exe" --preset ci --beds pbkill --prepare-only > pbkill.resume.log 2>&1 || bad "  resume after SIGKILL: $(tail -2 pbkill.resume.log)"
+    grep -q "goes on from its checkpoint" pbkill.resume.log && ok "SIGKILL during the bed preparation: the rerun went on from its checkpoint" \
+        || bad "SIGKILL during the bed preparation: the rerun started again: $(head -2 pbkill.resume.log)"
+    "$exe" --preset ci --beds pbkill --out pbkill_run > pbkill_run.log 2>&1 || bad "  run on the bed: $(tail -2 pbkill_run.log)"
+    same_as "  a case on the bed prepared in two pieces" pbkill_run ref1
+    ls pbkill/*.preparing.h5* > /dev/null 2>&1 && bad "  the preparation's checkpoint (or its .tmp) was left beside the bed"
+else echo "(the preparation finished before SIGKILL: exit $rc)"; fi
+
 # --- run identity ---------------------------------------------------------
 cp -r ref1 changed
 cp changed/summary.toml changed.before
@@ -189,17 +207,21 @@ done
 rm -rf int1; signal_run int1 int1/run.h5 INT --run.checkpoint_interval 1000 --stroke.cycles 4
 [ $rc -eq 130 ] && ok "SIGINT (Ctrl-C): checkpoint, exit 130" || bad "SIGINT: exit $rc"
 run --out int1 --stroke.cycles 4 > int1.resume.log 2>&1; same_as "  SIGINT resumed" int1 ref4
-for trial in 1 2; do  # during the bed preparation: abandoned, nothing half-written kept
+for trial in 1 2; do  # during the bed preparation: its checkpoint kept, no bed; the rerun goes on from it
     rm -rf prep$trial beds_prep$trial; mkdir -p beds_prep$trial
     "$exe" --preset ci --beds beds_prep$trial --out prep$trial > prep$trial.log 2>&1 &
     pid=$!
     for _ in $(seq 200); do grep -q "inserted" prep$trial.log 2>/dev/null && break; sleep 0.02; done
     sleep "0.$((RANDOM % 50 + 5))"; kill -TERM $pid; wait $pid; rc=$?
-    if [ $rc -eq 143 ] && ! ls beds_prep$trial/*.h5 >/dev/null 2>&1 && grep -q "bed preparation" prep$trial.log; then
-        ok "SIGTERM during bed preparation $trial: exit 143, no bed kept"
+    beds=$(ls beds_prep$trial/*.h5 2>/dev/null | grep -vc '\.preparing\.h5$')
+    if [ $rc -eq 143 ] && [ "$beds" -eq 0 ] && grep -q "its checkpoint .*\.preparing\.h5 was written" prep$trial.log; then
+        ok "SIGTERM during bed preparation $trial: exit 143, no bed kept, the preparation checkpointed: $(grep -o '([a-z ]*, t = [0-9.]* s)' prep$trial.log)"
     else bad "SIGTERM during preparation $trial: exit $rc $(tail -2 prep$trial.log)"; fi
     "$exe" --preset ci --beds beds_prep$trial --out prep$trial > prep$trial.resume.log 2>&1
+    grep -q "goes on from its checkpoint" prep$trial.resume.log && ok "  the rerun went on from the preparation's checkpoint" \
+        || bad "  the rerun did not go on from the checkpoint: $(grep -m2 'bed' prep$trial.resume.log)"
     same_as "  rerun after the interrupted preparation $trial" prep$trial ref1
+    ls beds_prep$trial/*.preparing.h5* > /dev/null 2>&1 && bad "  the preparation's checkpoint was left beside the bed"
 done
 for trial in 1 2 3; do  # SIGKILL at a random moment
     rm -rf kill$trial
