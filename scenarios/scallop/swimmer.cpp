@@ -9,7 +9,8 @@
 // H, equilibrate (mean kinetic energy per particle below run.ke_threshold x
 // m g d), checkpoint the prepared bed, then run the cycles. A prepared bed
 // is reused by every case whose bed-shaping parameters are the same (its
-// file name carries their digest).
+// file name carries their digest); a preparation stopped part-way goes on
+// from its own checkpoint (prepared_bed.hpp).
 //
 // The run directory never reports what it did not compute
 // (scenarios/scallop/run_directory.hpp): a rerun continues only a run of the
