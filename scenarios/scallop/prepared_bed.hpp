@@ -58,12 +58,16 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
     });
     bed_record bed;
     const std::string preparing = c.beds + "/" + name + ".preparing.h5", preparing_tag = "preparing/" + c.variant;
+    // A file of this name made with other parameters (a digest collision, a hand-made copy) is refused.
+    auto require_parameters = [&](const std::string& found, const std::string& file, const char* what) {
+        if (found != id.bed_text)
+            throw tellin::io_error(fmt::format("{} '{}' holds other parameters than its name says; delete it to "
+                                               "prepare the bed from the start",
+                                               what, file));
+    };
     if (fs::exists(path)) {
         tellin::io::read_checkpoint(s, path, tag, bed);
-        if (bed.parameters != id.bed_text)
-            throw tellin::io_error(fmt::format("prepared bed '{}' was made with other parameters than its name says; "
-                                               "delete it to prepare it again",
-                                               path));
+        require_parameters(bed.parameters, path, "prepared bed");
         fs::remove(preparing);  // left by a process stopped between the bed's rename and this removal
         fmt::print("reusing prepared bed {}\n", path);
         return bed;
@@ -72,10 +76,7 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
     preparation_state st{.parameters = id.bed_text};
     if (fs::exists(preparing)) {
         tellin::io::read_checkpoint(s, preparing, preparing_tag, st);
-        if (st.parameters != id.bed_text)
-            throw tellin::io_error(fmt::format("the checkpoint '{}' of a bed preparation holds other parameters than "
-                                               "its name says; delete it to prepare the bed from the start",
-                                               preparing));
+        require_parameters(st.parameters, preparing, "the checkpoint of a bed preparation");
     }
     const preparation_checkpoints ck{
         .checkpoint = [&](const preparation_state& now) {
