@@ -240,11 +240,11 @@ double mean_ke_ratio(const Scene& s, double d) {
 struct preparation_state {
     enum phase_t : int { insert = 0, settle = 1, lower = 2, equilibrate = 3, done = 4 };
     int phase = insert;
-    std::uint64_t steps = 0;   // steps done in the settle or equilibrate phase
-    double plane_height = 0;   // the deletion plane's height (lower)
+    std::uint64_t steps = 0;    // steps done in the settle or equilibrate phase
+    double plane_height = 0;    // the deletion plane's height (lower)
     std::uint64_t deleted = 0;  // particles it has removed so far
-    double wall_s = 0;         // wall time of the preparation's earlier processes
-    std::string parameters;    // the bed's parameters, checked when it goes on
+    double wall_s = 0;          // wall time of the preparation's earlier processes
+    std::string parameters;     // the bed's parameters, checked when it goes on
     static constexpr const char* phase_names[] = {"insertion", "settling", "deletion plane", "equilibration", "done"};
     [[nodiscard]] const char* phase_name() const { return phase_names[std::clamp(phase, 0, int(done))]; }
     template <class Archive>
@@ -279,9 +279,10 @@ public:
             if (!ck_.checkpoint) tellin::app::throw_if_interrupted("the bed preparation");
             save();
             throw tellin::app::interrupted(
-                sig, fmt::format("{} received during the bed preparation; its checkpoint {} was written ({}, t = {:.4f} s); "
-                                 "rerun the same command to continue",
-                                 tellin::app::signal_name(sig), ck_.where, st_.phase_name(), sim_time));
+                sig,
+                fmt::format("{} received during the bed preparation; its checkpoint {} was written ({}, t = {:.4f} s); "
+                            "rerun the same command to continue",
+                            tellin::app::signal_name(sig), ck_.where, st_.phase_name(), sim_time));
         }
         if (ck_.checkpoint && wall_.elapsed() - last_ > ck_.interval_s) {
             save();

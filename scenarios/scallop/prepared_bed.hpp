@@ -61,9 +61,10 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
     // A file of this name made with other parameters (a digest collision, a hand-made copy) is refused.
     auto require_parameters = [&](const std::string& found, const std::string& file, const char* what) {
         if (found != id.bed_text)
-            throw tellin::io_error(fmt::format("{} '{}' holds other parameters than its name says; delete it to "
-                                               "prepare the bed from the start",
-                                               what, file));
+            throw tellin::io_error(
+                fmt::format("{} '{}' holds other parameters than its name says; delete it to "
+                            "prepare the bed from the start",
+                            what, file));
     };
     if (fs::exists(path)) {
         tellin::io::read_checkpoint(s, path, tag, bed);
@@ -78,20 +79,21 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
         tellin::io::read_checkpoint(s, preparing, preparing_tag, st);
         require_parameters(st.parameters, preparing, "the checkpoint of a bed preparation");
     }
-    const preparation_checkpoints ck{
-        .checkpoint = [&](const preparation_state& now) {
-            preparation_state part = now;  // the archive's serialize() is not const
-            tellin::io::write_checkpoint(s, preparing, preparing_tag, part);
-        },
-        .interval_s = c.checkpoint_interval,
-        .where = preparing};
+    const preparation_checkpoints ck{.checkpoint =
+                                         [&](const preparation_state& now) {
+                                             preparation_state part = now;  // the archive's serialize() is not const
+                                             tellin::io::write_checkpoint(s, preparing, preparing_tag, part);
+                                         },
+                                     .interval_s = c.checkpoint_interval,
+                                     .where = preparing};
     preparation_wall = prepare(s, c, p, g, st, ck);
     const auto stats = measure_bed(s, g, p.diameter);
     bed = {id.bed_text, stats.phi, stats.coordination};
     tellin::io::write_checkpoint(s, path, tag, bed);
-    tellin::io::write_text_atomic(c.beds + "/" + name + ".toml",
-                                  fmt::format("# prepared bed {}.h5\nphi0 = {}\ncoordination = {}\nparameters = '''\n{}'''\n",
-                                              name, bed.phi0, bed.coordination, bed.parameters));
+    tellin::io::write_text_atomic(
+        c.beds + "/" + name + ".toml",
+        fmt::format("# prepared bed {}.h5\nphi0 = {}\ncoordination = {}\nparameters = '''\n{}'''\n", name, bed.phi0,
+                    bed.coordination, bed.parameters));
     fs::remove(preparing);
     fs::remove(preparing + ".tmp");  // a checkpoint being written when a process was killed
     fmt::print("prepared bed written to {} ({:.1f} s)\n", path, preparation_wall);
