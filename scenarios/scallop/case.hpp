@@ -364,8 +364,11 @@ double prepare(Scene& s, const run_config& c, const preset& p, const geometry& g
         s.particles_changed();
         st = {.phase = preparation_state::settle, .parameters = st.parameters};
     } else if (!quiet) {
-        fmt::print("bed preparation goes on from its checkpoint: {}, step {}, t = {:.4f} s, {} particles\n",
-                   st.phase_name(), st.steps, s.time, s.particles.size());
+        const std::string where = st.phase == preparation_state::lower
+                                      ? fmt::format("plane at {:.2f} mm, {} removed", st.plane_height * 1e3, st.deleted)
+                                      : fmt::format("step {} of the phase", st.steps);
+        fmt::print("bed preparation goes on from its checkpoint: {} ({}), t = {:.4f} s, {} particles\n",
+                   st.phase_name(), where, s.time, s.particles.size());
     }
     if (st.phase == preparation_state::settle) {
         settle(s, p.diameter, 10 * c.ke_threshold, p.settle_max, "settle", quiet, st.steps, clock);
