@@ -383,10 +383,14 @@ double prepare(Scene& s, const run_config& c, const preset& p, const geometry& g
         plane.deleted = st.deleted;
         plane.stop_height = g.height;
         plane.speed = 0.1;
-        while (!plane.done()) {
+        // the steps until the plane reaches H, from here (a preparation that goes on counts the rest)
+        const auto left = std::uint64_t(std::ceil((plane.height - plane.stop_height) / (plane.speed * s.config.dt)));
+        tellin::app::progress bar("deletion plane", left, quiet ? 1e30 : 5.0);
+        for (std::uint64_t k = 0; !plane.done(); ++k) {
             if (s.step_count % 500 == 0) {
                 st.plane_height = plane.height, st.deleted = plane.deleted;
                 clock.safe_point(s.time);
+                bar.update(k, s.time, s.particles.size());
             }
             s.step();
             plane.advance(s, s.config.dt);
