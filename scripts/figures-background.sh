@@ -22,11 +22,11 @@ if [ ! -x "$run/bin/scenarios/tellin-swimmer" ]; then
   cmake -S . -B "$run/bin" -DCMAKE_BUILD_TYPE=Release -DTELLIN_BUILD_TESTS=OFF > "$run/build.log"
   cmake --build "$run/bin" -j"$(nproc)" --target tellin-swimmer fig06_reversal fig03_coarse_grain >> "$run/build.log"
 fi
-groups=()
+groups=  # the figure groups, space-separated; empty: one run with the arguments as they are
 args=()
 while [ $# -gt 0 ]; do
   case $1 in
-    --groups) read -ra groups <<< "${2:?--groups needs a list such as \"2,6 5,12\"}"; shift 2 ;;
+    --groups) groups=${2:?--groups needs a list such as \"2,6 5,12\"}; shift 2 ;;
     *) args+=("$1"); shift ;;
   esac
 done
@@ -37,17 +37,14 @@ figures=(/usr/bin/python3 scripts/figures.py --preset "$preset" --root "$run/swe
 # still starts; 130 or 143 (a signal, the case being run checkpointed) ends the job.
 # shellcheck disable=SC2016
 setsid nohup bash -c '
-  n=$1; shift
+  groups=$1 n=$2; shift 2
   cmd=("${@:1:$n}"); shift "$n"
-  if [ "$1" = --groups ]; then shift; groups=(); while [ "$1" != -- ]; do groups+=("$1"); shift; done; shift
-  else shift; groups=(""); fi
-  for g in "${groups[@]}"; do
-    if [ -n "$g" ]; then echo "[figures-background] group --only $g"; "${cmd[@]}" --only "$g" "$@"
-    else "${cmd[@]}" "$@"; fi
+  for g in ${groups:--}; do
+    if [ "$g" = - ]; then "${cmd[@]}" "$@"
+    else echo "[figures-background] group --only $g"; "${cmd[@]}" --only "$g" "$@"; fi
     rc=$?
     if [ $rc -eq 130 ] || [ $rc -eq 143 ]; then exit $rc; fi
-  done' figures-background "${#figures[@]}" "${figures[@]}" \
-  $([ ${#groups[@]} -gt 0 ] && echo --groups) "${groups[@]}" -- "${args[@]}" \
+  done' figures-background "$groups" "${#figures[@]}" "${figures[@]}" "${args[@]}" \
   >> "$run/figures_$preset.log" 2>&1 < /dev/null &
 pid=$!
 sleep 1

@@ -19,6 +19,7 @@
 #include <memory>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "scallop/presets.hpp"
@@ -263,7 +264,7 @@ struct preparation_state {
 /// wall time, and when a signal came (then prepare() stops with
 /// app::interrupted, saying where it stood).
 struct preparation_checkpoints {
-    std::function<void(const preparation_state&)> checkpoint;
+    std::function<void(preparation_state)> checkpoint;  // by value: the archive writes through a non-const part
     double interval_s = 120;
     std::string where;  // the checkpoint's path, for the messages
 };
@@ -295,7 +296,7 @@ private:
     void save() {
         preparation_state now = st_;
         now.wall_s = wall_s();
-        ck_.checkpoint(now);
+        ck_.checkpoint(std::move(now));
     }
     preparation_state& st_;
     const preparation_checkpoints& ck_;

@@ -79,13 +79,10 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
         tellin::io::read_checkpoint(s, preparing, preparing_tag, st);
         require_parameters(st.parameters, preparing, "the checkpoint of a bed preparation");
     }
-    const preparation_checkpoints ck{.checkpoint =
-                                         [&](const preparation_state& now) {
-                                             preparation_state part = now;  // the archive's serialize() is not const
-                                             tellin::io::write_checkpoint(s, preparing, preparing_tag, part);
-                                         },
-                                     .interval_s = c.checkpoint_interval,
-                                     .where = preparing};
+    const preparation_checkpoints ck{
+        .checkpoint = [&](preparation_state now) { tellin::io::write_checkpoint(s, preparing, preparing_tag, now); },
+        .interval_s = c.checkpoint_interval,
+        .where = preparing};
     preparation_wall = prepare(s, c, p, g, st, ck);
     const auto stats = measure_bed(s, g, p.diameter);
     bed = {id.bed_text, stats.phi, stats.coordination};
