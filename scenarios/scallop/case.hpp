@@ -313,6 +313,7 @@ void settle(Scene& s, double d, double threshold, double t_max, const char* labe
             detail::preparation_clock& clock) {
     const std::uint64_t chunk = 500, total = std::uint64_t(t_max / s.config.dt);
     tellin::app::progress bar(label, total, quiet ? 1e30 : 5.0);
+    bar.resumed_from(done);
     while (done < total) {
         clock.safe_point(s.time);
         s.run(chunk);

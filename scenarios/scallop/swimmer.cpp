@@ -448,6 +448,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
 
     s.timers = {};
     tellin::app::progress bar(c.variant + "/" + p.name, steps);
+    bar.resumed_from(done0);
     const double stroke_wall_before = rec.stroke_wall_s;
     double last_ckpt = bar.elapsed();
     // The checkpoint first, then series.h5 from the same rows: a process

@@ -1,6 +1,8 @@
 #pragma once
 // A progress line for long runs: steps done, simulated time, rate and ETA,
-// printed at most every `interval` seconds of wall time.
+// printed at most every `interval` seconds of wall time. A run that goes on
+// from a checkpoint says so (resumed_from): its rate and ETA count only the
+// steps this process ran, not those before the checkpoint.
 #include <fmt/core.h>
 
 #include <chrono>
@@ -21,18 +23,25 @@ public:
           start_(clock::now()),
           last_(start_) {}
 
+    /// The run goes on from step `first` (a checkpoint's): the rate is that of
+    /// the steps after it.
+    progress& resumed_from(std::uint64_t first) {
+        first_ = first;
+        return *this;
+    }
+
     void update(std::uint64_t done, double sim_time, std::size_t particles = 0, bool force = false) {
         const auto now = clock::now();
         if (!force && seconds(now - last_) < interval_) return;
         last_ = now;
         const double el = seconds(now - start_);
-        const double rate = el > 0 ? done / el : 0;
-        const double eta = rate > 0 ? (total_ - done) / rate : 0;
+        const double rate = el > 0 && done > first_ ? (done - first_) / el : 0;
+        const std::string eta = done >= total_ ? hms(0) : rate > 0 ? hms((total_ - done) / rate) : "unknown";
         fmt::print(
             out_,
             "[{}] step {}/{} ({:.1f}%)  t = {:.4f} s  {:.0f} steps/s  {:.3g} particle-steps/s  elapsed {}  ETA {}\n",
             label_, done, total_, total_ ? 100.0 * done / total_ : 100.0, sim_time, rate, rate * particles, hms(el),
-            hms(eta));
+            eta);
         std::fflush(out_);
     }
     [[nodiscard]] double elapsed() const { return seconds(clock::now() - start_); }
@@ -46,7 +55,7 @@ private:
     using clock = std::chrono::steady_clock;
     static double seconds(clock::duration d) { return std::chrono::duration<double>(d).count(); }
     std::string label_;
-    std::uint64_t total_;
+    std::uint64_t total_, first_ = 0;
     double interval_;
     std::FILE* out_;
     clock::time_point start_, last_;
