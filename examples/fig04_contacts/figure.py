@@ -8,7 +8,13 @@ first; (e) the y-force on each kind of wing face (inner, outer, hub end, tip
 end; both wings summed) from the time series, binned every 2.5 deg.
 Panel a (fig04_a.png): the top 0.1 % of the contact forces (segments between
 particle centres) and the particles faster than 0.33 omega L, in 3D around
-the swimmer, at five theta per stroke of the last cycle (snapshots)."""
+the swimmer, at five theta per stroke of the last cycle (snapshots); its CSV
+counts where the strong contacts sit (strong_placement): how many lie in the
+swimmer's box (|x| < S/2 + L + 2d, |y| < L + 2d, |z| < L/2 + 2d from the hub
+centre), how many of those between the hubs (|x| < S/2) and how many outside
+them behind a wing (on the outer side of its plane), so that "at the wings'
+back during opening, between the hubs at the end of closing" can be checked
+by number rather than by eye."""
 import math
 
 import matplotlib
@@ -88,12 +94,33 @@ def make(ctx, runs):
     return values + panel_a(ctx, run)
 
 
+def strong_placement(snap, gap, wing_length, d, theta, top=1e-3):
+    """The strong contacts (top fraction `top` of |F|, contact point at the
+    middle of the two centres) in the swimmer's box; those of them between
+    the hubs (hubs at x = +/- S/2 of the frame origin); and those outside the
+    hubs on the outer (back) side of their wing's plane. A wing runs from its
+    hub at angle theta to +y, towards (+/- sin theta, cos theta) (scenes.hpp)."""
+    from figures import top_fraction_threshold
+    strong = snap["f"] > top_fraction_threshold(snap["f"], top)
+    c = 0.5 * (snap["x"][snap["i"][strong]] + snap["x"][snap["j"][strong]]) - snap["origin"]
+    half = np.array([gap / 2 + wing_length + 2 * d, wing_length + 2 * d, wing_length / 2 + 2 * d])
+    near = np.all(np.abs(c) < half, axis=1)
+    between = near & (np.abs(c[:, 0]) < gap / 2)
+    # outer normal of the right wing (cos theta, -sin theta); the left wing is its mirror in x
+    t = math.radians(theta)
+    outer = near & ~between & ((np.abs(c[:, 0]) - gap / 2) * math.cos(t) - c[:, 1] * math.sin(t) > 0)
+    return int(near.sum()), int(between.sum()), int(outer.sum())
+
+
 def panel_a(ctx, run):
     import os
     from figures import draw_network, read_snapshot
     cycles = int(run.summary["cycles"])
     T = float(run.summary["period"])
     omega_l = 2 * math.radians(float(run.summary.get("theta_o", 80)) - float(run.summary.get("theta_c", 20))) / T * 15e-3
+    sw = run.summary["config"]["swimmer"]
+    gap, wing = float(sw["gap"]), float(sw["wing_length"])
+    d = wing / float(run.summary["L_over_d"])
     fig = plt.figure(figsize=(17, 7))
     values, rows = [], []
     for r, stroke in enumerate(("opening", "closing")):
@@ -107,14 +134,26 @@ def panel_a(ctx, run):
             if not os.path.exists(path):
                 ax.set_title(f"{stroke} {a} deg: no snapshot", fontsize=7)
                 continue
-            f_top, n_strong, n_fast = draw_network(ax, read_snapshot(path), omega_l)
-            ax.set_title(f"{stroke} {a} deg: {n_strong} > {f_top * 1e3:.2f} mN, {n_fast} fast", fontsize=7)
+            snap = read_snapshot(path)
+            f_top, n_strong, n_fast = draw_network(ax, snap, omega_l)
+            near, between, outer = strong_placement(snap, gap, wing, d, a)
+            ax.set_title(f"{stroke} {a} deg: {n_strong} > {f_top * 1e3:.2f} mN ({near} at the swimmer: {between} "
+                         f"between the hubs, {outer} behind the wings), {n_fast} fast", fontsize=7)
             ax.view_init(elev=25, azim=-70)
-            rows.append((stroke, a, f_top, n_strong, n_fast))
+            rows.append((stroke, a, f_top, n_strong, near, between, outer, n_fast))
+            values.append((NUMBER, f"strong_between_hubs_fraction_{stroke}_{a}deg", ctx.preset,
+                           between / near if near else float("nan"), float("nan"), "", "1",
+                           "top 0.1 % contacts in the swimmer's box that lie between the hubs (paper: at the wings' "
+                           "back in opening, between the hubs at the end of closing)"))
+            values.append((NUMBER, f"strong_behind_wings_fraction_{stroke}_{a}deg", ctx.preset,
+                           outer / near if near else float("nan"), float("nan"), "", "1",
+                           "top 0.1 % contacts in the swimmer's box outside the hubs on the outer (back) side of "
+                           "their wing's plane"))
     fig.suptitle(f"figure 4a, base case, preset {ctx.preset}, last cycle: top 0.1 % contact forces (red) and particles "
                  f"faster than 0.33 omega L (blue), mm from the hub centre", fontsize=9)
     fig.tight_layout()
     ctx.save(fig, NUMBER, "_a")
     plt.close(fig)
-    ctx.write_csv(NUMBER, ["stroke", "theta_deg", "top_0.1pct_force_N", "strong_contacts", "fast_particles"], rows, [run], "_a")
+    ctx.write_csv(NUMBER, ["stroke", "theta_deg", "top_0.1pct_force_N", "strong_contacts", "strong_at_swimmer",
+                                "strong_between_hubs", "strong_behind_wings", "fast_particles"], rows, [run], "_a")
     return values
