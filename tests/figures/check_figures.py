@@ -20,7 +20,11 @@ another route than the pipeline's, so a wrong pipeline fails here.
 - figure 7's dN_c recounted from the probe files with F_c recomputed as the
   (floor(qN)+1)-th largest force of the medium's base-case static bed, the
   closed and open states picked by the probes' own attributes;
-- figure 11's <F> of each static bed recomputed from its probe.
+- figure 11's <F> of each static bed recomputed from its probe;
+- figure 4a's strong contacts between the hubs recounted from each snapshot
+  with the contact points the engine wrote (not the centres' midpoints) and
+  the gap from the snapshot's own parameters: within 5 % of the swimmer-box
+  count (or 2 contacts), and no part larger than its whole.
 Exits 1 with the failed checks listed.
 """
 import csv
@@ -137,6 +141,38 @@ def recount_delta(case_dir, f_c):
     return [v["closed"] - v["open"] for k, v in sorted(counts.items()) if len(v) == 2]
 
 
+def check_strong_placement(root, figdir):
+    path = os.path.join(figdir, "fig04_a.csv")
+    if not os.path.exists(path):
+        return
+    with open(path) as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    d = case_dir(root, figdir, "geom_S11")
+    cycles = summary(d)["cycles"]
+    for r in rows:
+        n, near, between, behind = (int(r[k]) for k in ("strong_contacts", "strong_at_swimmer", "strong_between_hubs",
+                                                          "strong_behind_wings"))
+        what = f"fig04_a {r['stroke']} {r['theta_deg']} deg"
+        check(between + behind <= near <= n, f"{what}: between {between} + behind {behind} > at swimmer {near} > {n}")
+        # the snapshot the figure drew (its panel-a pairing of reversal instants)
+        stroke, a = r["stroke"], int(r["theta_deg"])
+        k = cycles - 1
+        if stroke == "opening" and a == 20:
+            stroke, k = "closing", cycles - 2
+        elif stroke == "closing" and a == 80:
+            stroke = "opening"
+        with h5py.File(os.path.join(d, f"snap_c{k}_{stroke}_{a}deg.h5"), "r") as h:
+            gap = float(h["parameters/swimmer.gap"][()])
+            wing = float(h["parameters/swimmer.wing_length"][()])
+            f_ = np.linalg.norm(np.asarray(h["contacts/pair/normal_force"]) + np.asarray(h["contacts/pair/tangential_force"]), axis=1)
+            point = np.asarray(h["contacts/pair/point"]) - np.asarray(h["bodies/frame_origin"])[0]
+        strong = np.argsort(f_)[len(f_) - n:]  # the n largest
+        x, y, z = point[strong].T
+        box = (np.abs(y) < 1.2 * wing) & (np.abs(z) < 0.7 * wing) & (np.abs(x) < gap / 2 + 1.2 * wing)
+        recount = int((box & (np.abs(x) < gap / 2)).sum())
+        check(abs(recount - between) <= max(2, 0.05 * near), f"{what}: {between} between the hubs, {recount} recounted")
+
+
 def main(root, figdir):
     for name in sorted(os.listdir(root)):
         d = os.path.join(root, name)
@@ -225,6 +261,7 @@ def main(root, figdir):
                     if r["figure"] == "11" and r["quantity"] == f"mean_force_{medium}_static_bed" and medium + "_mean" in fc:
                         check(abs(float(r["ours"]) - 1e3 * fc[medium + "_mean"]) <= 1e-6 * float(r["ours"]),
                               f"values.csv {r['quantity']} {r['ours']} vs {1e3 * fc[medium + '_mean']:.6g} mN from the probe")
+    check_strong_placement(root, figdir)
     for f_ in fails:
         print("FAIL:", f_)
     print(f"{checks} checks, {len(fails)} failed")
