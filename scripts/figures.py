@@ -519,9 +519,15 @@ def run_cases(ctx, cases):
             continue
         eta = ""
         if computed_sim > 0:
-            left = sum(sim[n] for n in names[i:] if not complete_summary(os.path.join(ctx.root, n, "summary.toml")))
-            eta = (f", ETA {time.strftime('%H:%M:%S', time.gmtime(computed_wall / computed_sim * left))} for the set "
-                   f"({left:.3g} s of stroke left at {computed_wall / computed_sim:.0f} s of wall time per simulated s)")
+            # the cases another job runs now are not this job's to wait for; the
+            # rest are shared with those jobs (one case each), so the set's ETA
+            # divides by the jobs at work on it
+            todo = [n for n in names[i:] if not complete_summary(os.path.join(ctx.root, n, "summary.toml"))]
+            others = sum(SWEEP.held_elsewhere(os.path.join(ctx.root, n)) for n in todo)
+            left = sum(sim[n] for n in todo if not SWEEP.held_elsewhere(os.path.join(ctx.root, n)))
+            eta = (f", ETA {time.strftime('%H:%M:%S', time.gmtime(computed_wall / computed_sim * left / (1 + others)))} "
+                   f"for the set ({left:.3g} s of stroke left at {computed_wall / computed_sim:.0f} s of wall time per "
+                   f"simulated s" + (f", shared with {others} other job(s) at work on it)" if others else ")"))
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
         t0 = time.time()
         rc, summary, last = SWEEP.run_case(cmd, out)

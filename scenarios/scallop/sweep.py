@@ -77,6 +77,26 @@ def complete_summary(path):
 BUSY = "busy"
 
 
+def lock_path(out):
+    """The lock a running case holds (see run_case)."""
+    out = os.path.normpath(out)
+    return os.path.join(os.path.dirname(out), "." + os.path.basename(out) + ".lock")
+
+
+def held_elsewhere(out):
+    """True while another process runs the case `out` (holds its lock)."""
+    try:
+        with open(lock_path(out)) as lock:
+            try:
+                fcntl.flock(lock, fcntl.LOCK_SH | fcntl.LOCK_NB)
+            except BlockingIOError:
+                return True
+            fcntl.flock(lock, fcntl.LOCK_UN)
+    except FileNotFoundError:
+        pass
+    return False
+
+
 def run_case(cmd, out):
     """Run one tellin-swimmer case into `out`, its output appended to out/log.txt.
     Returns (exit code, summary or None, last line printed): the summary only when
@@ -90,7 +110,7 @@ def run_case(cmd, out):
     (BUSY, None, why) comes back."""
     os.makedirs(out, exist_ok=True)
     out = os.path.normpath(out)
-    with open(os.path.join(os.path.dirname(out), "." + os.path.basename(out) + ".lock"), "a") as lock:
+    with open(lock_path(out), "a") as lock:
         try:
             fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:

@@ -337,7 +337,11 @@ if [ -n "$sweep" ]; then
     flock -n sw/.geom_S11.lock sleep 30 & holder=$!
     sleep 0.5
     /usr/bin/python3 "$sweep" --preset ci --exe "$exe" --root sw --beds beds --only '^geom_S11$' > sw4.log 2>&1; rc=$?
+    held() { /usr/bin/python3 -c "import sys; sys.path.insert(0, '$(dirname "$sweep")'); import sweep; print(sweep.held_elsewhere('sw/geom_S11'))"; }
+    during=$(held)
     kill $holder 2>/dev/null; wait $holder 2>/dev/null
+    [ "$during" = True ] && [ "$(held)" = False ] && ok "held_elsewhere (the figure jobs' ETA): True while another process holds the case, False after" \
+        || bad "held_elsewhere: $during while held, $(held) after"
     if [ $rc -ne 0 ] && grep -q "run by another process: \['geom_S11'\]" sw4.log && [ "$(wc -l < sw/geom_S11/log.txt)" -eq "$lines" ]; then
         ok "a second sweep on the same root: the case another process holds skipped, not started"
     else bad "a second sweep on a held case: rc $rc $(tail -2 sw4.log)"; fi
