@@ -337,9 +337,12 @@ if [ -n "$sweep" ]; then
     flock -n sw/.geom_S11.lock sleep 30 & holder=$!
     sleep 0.5
     /usr/bin/python3 "$sweep" --preset ci --exe "$exe" --root sw --beds beds --only '^geom_S11$' > sw4.log 2>&1; rc=$?
+    pkill -P $holder 2>/dev/null; kill $holder 2>/dev/null; wait $holder 2>/dev/null  # flock and its sleep, which holds the lock too
     held() { /usr/bin/python3 -c "import sys; sys.path.insert(0, '$(dirname "$sweep")'); import sweep; print(sweep.held_elsewhere('sw/geom_S11'))"; }
+    flock -n sw/.geom_S11.lock sleep 2 & holder=$!
+    sleep 0.5
     during=$(held)
-    kill $holder 2>/dev/null; wait $holder 2>/dev/null
+    wait $holder
     [ "$during" = True ] && [ "$(held)" = False ] && ok "held_elsewhere (the figure jobs' ETA): True while another process holds the case, False after" \
         || bad "held_elsewhere: $during while held, $(held) after"
     if [ $rc -ne 0 ] && grep -q "run by another process: \['geom_S11'\]" sw4.log && [ "$(wc -l < sw/geom_S11/log.txt)" -eq "$lines" ]; then
