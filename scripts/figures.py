@@ -522,9 +522,11 @@ def run_cases(ctx, cases):
             # the cases another job runs now are not this job's to wait for; the
             # rest are shared with those jobs (one case each), so the set's ETA
             # divides by the jobs at work on it
-            todo = [n for n in names[i:] if not complete_summary(os.path.join(ctx.root, n, "summary.toml"))]
-            others = sum(SWEEP.held_elsewhere(os.path.join(ctx.root, n)) for n in todo)
-            left = sum(sim[n] for n in todo if not SWEEP.held_elsewhere(os.path.join(ctx.root, n)))
+            # (the other jobs' cases may lie before this one in the list: they skipped here)
+            held = {n for n in names if SWEEP.held_elsewhere(os.path.join(ctx.root, n))}
+            others = len(held)
+            left = sum(sim[n] for n in names[i:]
+                       if n not in held and not complete_summary(os.path.join(ctx.root, n, "summary.toml")))
             eta = (f", ETA {time.strftime('%H:%M:%S', time.gmtime(computed_wall / computed_sim * left / (1 + others)))} "
                    f"for the set ({left:.3g} s of stroke left at {computed_wall / computed_sim:.0f} s of wall time per "
                    f"simulated s" + (f", shared with {others} other job(s) at work on it)" if others else ")"))
