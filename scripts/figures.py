@@ -486,15 +486,66 @@ def keep_record(ctx, runs, name):
     CASE_RECORDS.write_record(ctx.records, run, f_c)
 
 
+def bed_file(ctx, args):
+    """The prepared bed's file that tellin-swimmer gives these arguments (None if it refuses them)."""
+    out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
+                         capture_output=True, text=True)
+    m = re.search(r"^bed = '([^']+)'", out.stdout, re.M)
+    return m.group(1) if out.returncode == 0 and m else None
+
+
+def hms(seconds):
+    """hh:mm:ss, with hours past 24 (a full study's ETA is days)."""
+    h, rest = divmod(int(round(seconds)), 3600)
+    return f"{h:02d}:{rest // 60:02d}:{rest % 60:02d}"
+
+
+def set_costs(summaries):
+    """From finished cases' summaries: the stroke's wall time per simulated
+    second, and the mean wall time of a bed preparation (over the cases that
+    prepared theirs); None where no case says."""
+    wall = sim = 0.0
+    preparations = []
+    for s in summaries:
+        simulated = float(s.get("steps", 0)) * float(s.get("dt", 0))
+        if "stroke_wall_time_s" in s and simulated > 0:
+            wall += float(s["stroke_wall_time_s"])
+            sim += simulated
+        if float(s.get("preparation_wall_time_s", 0)) > 0:
+            preparations.append(float(s["preparation_wall_time_s"]))
+    return (wall / sim if sim > 0 else None), (sum(preparations) / len(preparations) if preparations else None)
+
+
+def set_eta(stroke_left, beds_left, per_simulated_s, per_bed, jobs):
+    """(seconds, words) for the rest of a set: `stroke_left` simulated seconds
+    at `per_simulated_s` of wall time each, `beds_left` beds to prepare at
+    `per_bed` each (None: no preparation measured yet, left out and said so),
+    shared among `jobs` jobs. None when there is no stroke rate yet."""
+    if per_simulated_s is None:
+        return None
+    seconds = stroke_left * per_simulated_s + beds_left * (per_bed or 0.0)
+    words = f"{stroke_left:.3g} s of stroke left at {per_simulated_s:.0f} s of wall time per simulated s"
+    if beds_left:
+        words += (f", {beds_left} bed(s) to prepare at {per_bed:.0f} s each" if per_bed is not None
+                  else f", {beds_left} bed(s) to prepare, not counted (none prepared in this set yet)")
+    return seconds / jobs, words
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     # the base cases first: every other case's record counts N_c at their F_c
     names = sorted(cases, key=lambda n: n not in BASE_OF_MEDIUM.values())
     started, runs, failed, busy = time.time(), {}, [], []
     # The ETA weighs the cases still to run by the stroke time they simulate,
-    # at the wall time per simulated second of the cases computed so far.
+    # at the wall time per simulated second of the set's finished cases, and
+    # adds the beds they still need at the mean time a bed took (the
+    # preparation is a third of a medium case, and cases share beds).
     sim = {n: simulated_time(ctx.preset, cases[n]) for n in names}
-    computed_wall = computed_sim = 0.0
+    beds = {} if ctx.draw_only else {n: bed_file(ctx, cases[n]) for n in names}
+
+    def finished_summary(n):
+        return runs[n].summary if n in runs else complete_summary(os.path.join(ctx.root, n, "summary.toml"))
+
     for i, name in enumerate(names):
         out = os.path.join(ctx.root, name)
         args = list(cases[name])
@@ -518,20 +569,19 @@ def run_cases(ctx, cases):
                 failed.append(name)
             continue
         eta = ""
-        if computed_sim > 0:
-            # the cases another job runs now are not this job's to wait for; the
-            # rest are shared with those jobs (one case each), so the set's ETA
-            # divides by the jobs at work on it
-            # (the other jobs' cases may lie before this one in the list: they skipped here)
+        if not done:
+            # the cases another job runs now are not this job's to wait for (they
+            # may lie before this one in the list: they were skipped here); the
+            # rest are shared with those jobs, one case each
             held = {n for n in names if SWEEP.held_elsewhere(os.path.join(ctx.root, n))}
-            others = len(held)
-            left = sum(sim[n] for n in names[i:]
-                       if n not in held and not complete_summary(os.path.join(ctx.root, n, "summary.toml")))
-            eta = (f", ETA {time.strftime('%H:%M:%S', time.gmtime(computed_wall / computed_sim * left / (1 + others)))} "
-                   f"for the set ({left:.3g} s of stroke left at {computed_wall / computed_sim:.0f} s of wall time per "
-                   f"simulated s" + (f", shared with {others} other job(s) at work on it)" if others else ")"))
+            todo = [n for n in names[i:] if n not in held and not finished_summary(n)]
+            beds_left = {beds[n] for n in todo if beds[n] and not os.path.exists(beds[n])}
+            per_s, per_bed = set_costs(s for s in map(finished_summary, names) if s)
+            estimate = set_eta(sum(sim[n] for n in todo), len(beds_left), per_s, per_bed, 1 + len(held))
+            if estimate:
+                eta = (f", ETA {hms(estimate[0])} for the set ({estimate[1]}"
+                       + (f"; shared with {len(held)} other job(s) at work on it)" if held else ")"))
         print(f"[figures] case {i + 1}/{len(names)} {name}{eta}", flush=True)
-        t0 = time.time()
         rc, summary, last = SWEEP.run_case(cmd, out)
         if rc == SWEEP.BUSY:  # a second job on the same --root has it: share the study's cases
             busy.append(name)
@@ -550,11 +600,6 @@ def run_cases(ctx, cases):
         if name in BASE_OF_MEDIUM.values():  # the cases finished before their base: now they can be counted
             for other in list(runs):
                 keep_record(ctx, runs, other)
-        wall = time.time() - t0
-        session_sim = float(summary.get("session_steps", 0)) * float(summary.get("dt", 0))  # this process's part
-        if wall > 5 and session_sim > 0:  # it computed (a finished case reports itself in a moment)
-            computed_wall += wall
-            computed_sim += session_sim
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s"
           + (f"; run by another process: {busy}" if busy else ""), flush=True)
     return runs, failed + busy

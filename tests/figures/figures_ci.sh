@@ -17,6 +17,25 @@ for f in fig01.png fig01.csv fig02.png fig02.pdf fig02.csv fig02_be.png fig02_be
     [ -s "$work/figures/$f" ] || fail "figures/ci/$f missing or empty"
 done
 grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "fig02.csv does not name its runs"
+# The set's ETA counts the beds still to prepare (a third of a case's time at medium), and
+# a study's ETA of more than a day prints its hours whole.
+grep -q "ETA [0-9:]* for the set (.* bed(s) to prepare at [0-9]* s each" "$work/first.log" \
+    && echo "ok:   the ETA counts the beds to prepare: $(grep -m1 -o 'ETA [0-9:]* for the set (.* bed(s) to prepare at [0-9]* s each' "$work/first.log")" \
+    || fail "no ETA counted the beds to prepare: $(grep -m2 'ETA' "$work/first.log")"
+/usr/bin/python3 - "$src/scripts" <<'PY' || fail "set_eta / hms"
+import sys
+sys.path.insert(0, sys.argv[1])
+import figures
+per_s, per_bed = figures.set_costs([{"steps": 1000, "dt": 1e-3, "stroke_wall_time_s": 50.0, "preparation_wall_time_s": 30.0},
+                                    {"steps": 3000, "dt": 1e-3, "stroke_wall_time_s": 150.0, "preparation_wall_time_s": 0.0}])
+assert (per_s, per_bed) == (50.0, 30.0), (per_s, per_bed)
+seconds, words = figures.set_eta(100.0, 2, per_s, per_bed, 2)  # (100 x 50 + 2 x 30) / 2 jobs
+assert seconds == 2530.0 and "2 bed(s) to prepare at 30 s each" in words, (seconds, words)
+assert "not counted" in figures.set_eta(1.0, 1, per_s, None, 1)[1]
+assert figures.set_eta(1.0, 0, None, None, 1) is None
+assert figures.hms(2 * 86400 + 3661) == "49:01:01", figures.hms(2 * 86400 + 3661)
+print("ok:   set_costs, set_eta and hms (a two-day ETA reads 49:01:01)")
+PY
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/figures" || fail "independent checks"
 # A second invocation computes nothing: every case reports itself finished.
 figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/second.log")"
