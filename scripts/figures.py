@@ -531,6 +531,19 @@ def set_eta(stroke_left, beds_left, per_simulated_s, per_bed, jobs):
     return seconds / jobs, words
 
 
+def stroke_done(out):
+    """The stroke time a case's checkpoint (run.h5) has simulated, 0 without one."""
+    path = os.path.join(out, "run.h5")
+    if not os.path.exists(path):
+        return 0.0
+    try:
+        import h5py
+        with h5py.File(path, "r") as f:
+            return max(0.0, float(f["time"][()]) - float(f["run/t_start"][()]))
+    except (OSError, KeyError, ImportError):  # a checkpoint of another kind: counted whole
+        return 0.0
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     # the base cases first: every other case's record counts N_c at their F_c
@@ -577,7 +590,8 @@ def run_cases(ctx, cases):
             todo = [n for n in names[i:] if n not in held and not finished_summary(n)]
             beds_left = {beds[n] for n in todo if beds[n] and not os.path.exists(beds[n])}
             per_s, per_bed = set_costs(s for s in map(finished_summary, names) if s)
-            estimate = set_eta(sum(sim[n] for n in todo), len(beds_left), per_s, per_bed, 1 + len(held))
+            left = sum(max(0.0, sim[n] - stroke_done(os.path.join(ctx.root, n))) for n in todo)  # less what checkpoints hold
+            estimate = set_eta(left, len(beds_left), per_s, per_bed, 1 + len(held))
             if estimate:
                 eta = (f", ETA {hms(estimate[0])} for the set ({estimate[1]}"
                        + (f"; shared with {len(held)} other job(s) at work on it)" if held else ")"))

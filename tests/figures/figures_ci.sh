@@ -22,10 +22,15 @@ grep -q "^# run geom_S11: identity xxh3-64:" "$work/figures/fig02.csv" || fail "
 grep -q "ETA [0-9:]* for the set (.* bed(s) to prepare at [0-9]* s each" "$work/first.log" \
     && echo "ok:   the ETA counts the beds to prepare: $(grep -m1 -o 'ETA [0-9:]* for the set (.* bed(s) to prepare at [0-9]* s each' "$work/first.log")" \
     || fail "no ETA counted the beds to prepare: $(grep -m2 'ETA' "$work/first.log")"
-/usr/bin/python3 - "$src/scripts" <<'PY' || fail "set_eta / hms"
-import sys
+/usr/bin/python3 - "$src/scripts" "$work/runs/geom_S11" <<'PY' || fail "set_eta / hms / stroke_done"
+import os, sys
 sys.path.insert(0, sys.argv[1])
 import figures
+# a case's checkpoint says how much of its stroke is done: all of it, once finished
+s = figures.complete_summary(os.path.join(sys.argv[2], "summary.toml"))
+done, whole = figures.stroke_done(sys.argv[2]), float(s["steps"]) * float(s["dt"])
+assert abs(done - whole) < 1e-6 * whole, (done, whole)
+assert figures.stroke_done(os.path.join(sys.argv[2], "no such case")) == 0.0
 per_s, per_bed = figures.set_costs([{"steps": 1000, "dt": 1e-3, "stroke_wall_time_s": 50.0, "preparation_wall_time_s": 30.0},
                                     {"steps": 3000, "dt": 1e-3, "stroke_wall_time_s": 150.0, "preparation_wall_time_s": 0.0}])
 assert (per_s, per_bed) == (50.0, 30.0), (per_s, per_bed)
@@ -34,7 +39,7 @@ assert seconds == 2530.0 and "2 bed(s) to prepare at 30 s each" in words, (secon
 assert "not counted" in figures.set_eta(1.0, 1, per_s, None, 1)[1]
 assert figures.set_eta(1.0, 0, None, None, 1) is None
 assert figures.hms(2 * 86400 + 3661) == "49:01:01", figures.hms(2 * 86400 + 3661)
-print("ok:   set_costs, set_eta and hms (a two-day ETA reads 49:01:01)")
+print(f"ok:   stroke_done ({done:.4g} s of {whole:.4g}), set_costs, set_eta and hms (a two-day ETA reads 49:01:01)")
 PY
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/figures" || fail "independent checks"
 # A second invocation computes nothing: every case reports itself finished.
