@@ -544,6 +544,80 @@ def stroke_done(out):
         return 0.0
 
 
+def bed_state(bed):
+    """Where a case's prepared bed stands: ready, being prepared (its lock is
+    held), part prepared (a preparation checkpoint, no process on it) or to
+    prepare."""
+    if os.path.exists(bed):
+        return "bed ready"
+    stem = bed[:-len(".h5")] if bed.endswith(".h5") else bed
+    if SWEEP.lock_held(stem + ".lock"):
+        return "bed being prepared"
+    return "bed part prepared" if os.path.exists(stem + ".preparing.h5") else "bed to prepare"
+
+
+def dy_summary(summary):
+    """'dy/L = mean over cycles 2..n' of a finished case (its first cycle starts from the static bed)."""
+    dy = [float(v) for v in summary.get("dy_over_L_per_cycle", [])][1:]
+    return f"dy/L {sum(dy) / len(dy):+.4f} (cycles 2-{len(dy) + 1})" if dy else "no cycle after the first"
+
+
+def case_status(ctx, name, args):
+    """Where one case stands, without running it: (kind, words, stroke
+    seconds left, the bed it still needs prepared or None, its summary if a
+    run finished). kind: finished, running (another process holds it), to
+    run (a finished run with fewer cycles than asked goes on from its
+    checkpoint) or refused (tellin-swimmer refuses its arguments)."""
+    out = os.path.join(ctx.root, name)
+    wanted = int(args[args.index("--stroke.cycles") + 1]) if "--stroke.cycles" in args else 1
+    done = complete_summary(os.path.join(out, "summary.toml")) or None
+    record = None if done else usable_record(ctx, name, args)
+    summary = done or (record.summary if record else None)
+    if summary and int(summary["cycles"]) >= wanted:
+        return "finished", ("" if done else "(from its record) ") + dy_summary(summary), 0.0, None, summary
+    total, part = simulated_time(ctx.preset, args), stroke_done(out)
+    progress = [f"{summary['cycles']} of {wanted} cycles done"] if summary else []
+    if part > 0:
+        progress.append(f"{100 * part / total:.0f} % of its {total:g} s of stroke at its last checkpoint")
+        bed, bed_now = None, ""
+    else:
+        bed = bed_file(ctx, args)
+        if bed is None:  # the geometry check or a value's range
+            return "refused", f"tellin-swimmer refuses its arguments (see {out}/log.txt)", 0.0, None, None
+        bed_now = bed_state(bed)
+    left = max(0.0, total - part)
+    if SWEEP.held_elsewhere(out):
+        return "running", "preparing its bed" if bed_now == "bed being prepared" else ", ".join(progress), left, None, \
+            summary
+    needs = bed if bed_now in ("bed to prepare", "bed part prepared") else None
+    return "to run", ", ".join(progress + ([bed_now] if bed_now else [])), left, needs, summary
+
+
+def print_status(ctx, cases, alias):
+    """--status: each case of the chosen figures and where it stands
+    (case_status), then the set's ETA shared among the jobs running its
+    cases; runs nothing. `alias`: the cases that are another's run
+    (share_identical)."""
+    counts, summaries, running, left, beds_left = {}, [], 0, 0.0, set()
+    for name in sorted(cases):
+        kind, words, stroke_left, bed, summary = case_status(ctx, name, cases[name])
+        counts[kind] = counts.get(kind, 0) + 1
+        running += kind == "running"
+        left += stroke_left
+        beds_left |= {bed} if bed else set()
+        summaries += [summary] if summary else []
+        print(f"{name:34s} {kind}{': ' + words if words else ''}")
+    for name, runner in sorted(alias.items()):
+        print(f"{name:34s} the same run as {runner}")
+    print(f"[figures] {len(cases)} runs: " + ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+          + (f" (and {len(alias)} case(s) that are one of them)" if alias else ""))
+    if left > 0:
+        per_s, per_bed = set_costs(summaries)
+        estimate = set_eta(left, len(beds_left), per_s, per_bed, max(1, running))
+        print(f"[figures] ETA {hms(estimate[0])} ({estimate[1]}; {max(1, running)} job(s) at work on the set)"
+              if estimate else "[figures] no ETA yet: no case of the set has finished")
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
     # the base cases first: every other case's record counts N_c at their F_c
@@ -676,6 +750,9 @@ def main():
                          "fresh machine; a case whose run directory is gone is drawn from its record (figures 5 and 9; "
                          "the others need the run: 'none' neither reads nor writes records)")
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
+    ap.add_argument("--status", action="store_true",
+                    help="say which cases are finished, running (how far) or still to run (and their beds), with "
+                         "the set's ETA, and exit without running anything")
     ap.add_argument("--runs-only", action="store_true", help="run (or resume) the cases and exit without drawing")
     ap.add_argument("--draw-only", action="store_true",
                     help="run nothing: draw from the cases that are finished with these parameters (e.g. while a "
@@ -712,6 +789,9 @@ def main():
     if not_built:
         print(f"[figures] not built yet: figures {not_built}", flush=True)
     alias = share_identical(ctx, cases)
+    if a.status:
+        print_status(ctx, cases, alias)
+        return 0
     runs, failed = run_cases(ctx, cases)
     for name, runner in alias.items():  # the same run under the other case's name
         if runner in runs:

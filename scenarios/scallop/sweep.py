@@ -83,10 +83,11 @@ def lock_path(out):
     return os.path.join(os.path.dirname(out), "." + os.path.basename(out) + ".lock")
 
 
-def held_elsewhere(out):
-    """True while another process runs the case `out` (holds its lock)."""
+def lock_held(path):
+    """True while another process holds an flock on `path` (a case's lock, or
+    a prepared bed's <name>.lock while it is made)."""
     try:
-        with open(lock_path(out)) as lock:
+        with open(path) as lock:
             try:
                 fcntl.flock(lock, fcntl.LOCK_SH | fcntl.LOCK_NB)
             except BlockingIOError:
@@ -95,6 +96,11 @@ def held_elsewhere(out):
     except FileNotFoundError:
         pass
     return False
+
+
+def held_elsewhere(out):
+    """True while another process runs the case `out` (holds its lock)."""
+    return lock_held(lock_path(out))
 
 
 def run_case(cmd, out):

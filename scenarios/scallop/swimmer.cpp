@@ -158,8 +158,7 @@ void with_whole(Scene& s, const processes& procs, F&& f) {
 template <class Scene>
 int run_case(const run_config& c, const preset& p, const case_identity& id, bool prepare_only, const processes& procs) {
     const geometry g = make_geometry(c, p);
-    auto st = make_stroke(c, p);
-    validate_case(c, p, g, *st);
+    auto st = make_stroke(c, p);  // validate_case checked both (main)
     const int cycles = c.cycles;
     const auto snapshot_angles = parse_angles(c.snapshot_angles);
     snapshot_manifest want;
@@ -611,7 +610,8 @@ int main(int argc, char** argv) {
     add_options(opt, c);
     bool print_identity = false, prepare_only = false;
     opt.cli().add_flag("--print-identity", print_identity,
-                       "print the run's identity (digest and keys) and its prepared bed's file, and exit");
+                       "print the run's identity (digest and keys) and its prepared bed's file, and exit (a case the "
+                       "checks refuse has neither: exit 2)");
     opt.cli().add_flag("--prepare-only", prepare_only,
                        "make (or find) the case's prepared bed in --beds and exit, without a run directory");
     processes procs;
@@ -642,6 +642,8 @@ int main(int argc, char** argv) {
             c.sum_order = "ids";
         }
         if (procs.split()) tellin::check_grid_count(procs.size, tellin::parse_grid_shape(c.domains));  // before the bed
+        // before the identity: a case the container cannot hold has none (and no bed)
+        validate_case(c, p, make_geometry(c, p), *make_stroke(c, p));
         const case_identity id = identify(opt);
         if (print_identity) {
             fmt::print("identity_digest = '{}'\nbed = '{}'\n{}", id.digest, bed_path(c, p, id), id.text);

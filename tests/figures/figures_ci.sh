@@ -10,7 +10,7 @@ trap 'rm -rf "$work"' EXIT
 failures=0
 fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
 figs() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 1,2,3,4,5,6,7,8,9,10,11,12 --root "$work/runs" --out "$work/figures" \
-             --exe "$exe" --build "$build"; }
+             --exe "$exe" --build "$build" "$@"; }
 figs > "$work/first.log" 2>&1 || fail "figures.py: $(tail -5 "$work/first.log")"
 tail -4 "$work/first.log"
 for f in fig01.png fig01.csv fig02.png fig02.pdf fig02.csv fig02_be.png fig02_be.csv fig03.png fig03.csv fig04_a.png fig04.png fig04.csv fig05.png fig05.csv fig06.png fig06.pdf fig06.csv fig06_retardation.csv fig07.png fig07.csv fig08.png fig08.csv fig08_a.png fig09.png fig09.csv fig10.png fig10.csv fig11.png fig11.pdf fig11.csv fig12.png fig12.csv values.csv; do
@@ -48,6 +48,13 @@ figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/seco
 # base cases of their medium at the ci period, which run once under the base case's name)
 n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*/summary.toml | wc -l)
 [ "$n" -eq "$m" ] && [ "$m" -ge 30 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
+# --status runs nothing and says so: every run finished, the gaps the container cannot hold refused
+figs --status > "$work/status.log" 2>&1 || fail "figures.py --status: $(tail -3 "$work/status.log")"
+f=$(grep -c " finished: dy/L" "$work/status.log")
+if [ "$f" -eq "$m" ] && grep -q "^geom_S22 *refused" "$work/status.log" && ! grep -q " to run\| running" "$work/status.log" \
+        && [ "$(wc -l < "$work/second.log")" -gt 0 ] && [ "$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l)" -eq "$n" ]; then
+    echo "ok:   --status: $(tail -1 "$work/status.log")"
+else fail "--status: $f of $m finished; $(grep -v finished "$work/status.log" | head -4)"; fi
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
     || fail "fig05.csv does not list the skipped gap"
 # A fresh machine: without the run directories, figures 5 and 9 are drawn from
