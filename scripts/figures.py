@@ -368,12 +368,22 @@ MERGED = {"--stroke.cycles": "max", "--output.snapshot_cycles": "max",
           "--analysis.probe_angles": "union", "--output.snapshot_angles": "union"}
 
 
-def identity_of(ctx, args):
-    """The run identity tellin-swimmer gives these arguments (None if it refuses them)."""
+def printed_identity(ctx, args):
+    """What `tellin-swimmer --print-identity` says of these arguments: its
+    `key = 'value'` lines (identity_digest, bed), or None if it refuses them."""
     out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
                          capture_output=True, text=True)
-    m = re.search(r"^identity_digest = '([^']+)'", out.stdout, re.M)
-    return m.group(1) if out.returncode == 0 and m else None
+    return dict(re.findall(r"^(\w+) = '([^']*)'", out.stdout, re.M)) if out.returncode == 0 else None
+
+
+def identity_of(ctx, args):
+    """The run identity tellin-swimmer gives these arguments (None if it refuses them)."""
+    return (printed_identity(ctx, args) or {}).get("identity_digest")
+
+
+def bed_file(ctx, args):
+    """The prepared bed's file that tellin-swimmer gives these arguments (None if it refuses them)."""
+    return (printed_identity(ctx, args) or {}).get("bed")
 
 
 def share_identical(ctx, cases):
@@ -484,14 +494,6 @@ def keep_record(ctx, runs, name):
     if old and old.identity == run.identity and old.f_c == f_c and old.summary["cycles"] == run.summary["cycles"]:
         return
     CASE_RECORDS.write_record(ctx.records, run, f_c)
-
-
-def bed_file(ctx, args):
-    """The prepared bed's file that tellin-swimmer gives these arguments (None if it refuses them)."""
-    out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
-                         capture_output=True, text=True)
-    m = re.search(r"^bed = '([^']+)'", out.stdout, re.M)
-    return m.group(1) if out.returncode == 0 and m else None
 
 
 def hms(seconds):
