@@ -107,7 +107,8 @@ def check_probes(root):
     n = 0
     for name in sorted(os.listdir(root)):
         pdir = os.path.join(root, name, "probes")
-        if not os.path.isdir(pdir):
+        # a run still going has probes its series (written at checkpoints) does not reach yet
+        if not os.path.isdir(pdir) or not os.path.exists(os.path.join(root, name, "summary.toml")):
             continue
         with h5py.File(os.path.join(root, name, "series.h5"), "r") as h:
             t, th, op = (np.asarray(h[k]) for k in ("t", "theta_deg", "opening"))
