@@ -368,12 +368,21 @@ MERGED = {"--stroke.cycles": "max", "--output.snapshot_cycles": "max",
           "--analysis.probe_angles": "union", "--output.snapshot_angles": "union"}
 
 
+_PRINTED_IDENTITY = {}
+
+
 def printed_identity(ctx, args):
     """What `tellin-swimmer --print-identity` says of these arguments: its
-    `key = 'value'` lines (identity_digest, bed), or None if it refuses them."""
-    out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
-                         capture_output=True, text=True)
-    return dict(re.findall(r"^(\w+) = '([^']*)'", out.stdout, re.M)) if out.returncode == 0 else None
+    `key = 'value'` lines (identity_digest, bed), or None if it refuses them.
+    Asked once per executable, preset, beds folder and arguments: share_identical,
+    the records, the ETA's beds and --status all ask it of every case."""
+    key = (ctx.exe, ctx.preset, ctx.beds, tuple(args))
+    if key not in _PRINTED_IDENTITY:
+        out = subprocess.run([ctx.exe, "--preset", ctx.preset, "--beds", ctx.beds, "--print-identity"] + list(args),
+                             capture_output=True, text=True)
+        _PRINTED_IDENTITY[key] = dict(re.findall(r"^(\w+) = '([^']*)'", out.stdout, re.M)) \
+            if out.returncode == 0 else None
+    return _PRINTED_IDENTITY[key]
 
 
 def identity_of(ctx, args):

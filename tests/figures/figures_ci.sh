@@ -49,10 +49,11 @@ figs > "$work/second.log" 2>&1 || fail "second figures.py: $(tail -3 "$work/seco
 n=$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l); m=$(ls "$work"/runs/*/summary.toml | wc -l)
 [ "$n" -eq "$m" ] && [ "$m" -ge 30 ] && echo "ok:   rerun: all $m finished cases reported finished" || fail "rerun: $n of $m cases reported finished"
 # --status runs nothing and says so: every run finished, the gaps the container cannot hold refused
+logged=$(cat "$work"/runs/*/log.txt | wc -l)
 figs --status > "$work/status.log" 2>&1 || fail "figures.py --status: $(tail -3 "$work/status.log")"
 f=$(grep -c " finished: dy/L" "$work/status.log")
 if [ "$f" -eq "$m" ] && grep -q "^geom_S22 *refused" "$work/status.log" && ! grep -q " to run\| running" "$work/status.log" \
-        && [ "$(wc -l < "$work/second.log")" -gt 0 ] && [ "$(grep -l "is finished" "$work"/runs/*/log.txt | wc -l)" -eq "$n" ]; then
+        && [ "$(cat "$work"/runs/*/log.txt | wc -l)" -eq "$logged" ]; then  # no case ran (its log would grow)
     echo "ok:   --status: $(tail -1 "$work/status.log")"
 else fail "--status: $f of $m finished; $(grep -v finished "$work/status.log" | head -4)"; fi
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
