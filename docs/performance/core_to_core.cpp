@@ -4,7 +4,8 @@
 // 64-byte lines that the reading core wrote itself, against one that the
 // other core wrote just before (as a partner row written by the other
 // thread's integration and read by this thread's tile).
-// Build and run: docs/performance/core_to_core.sh (pins threads to CPUs 0, 1).
+// Build and run: docs/performance/core_to_core.sh (pins threads to CPUs 0, 1);
+// with -DPING_PONG_ONLY it prints one short ping-pong latency (vcpu_modes.sh).
 #include <pthread.h>
 
 #include <algorithm>
@@ -79,6 +80,10 @@ double walk_ns(const std::vector<line>& buf) {
 }  // namespace
 
 int main() {
+#ifdef PING_PONG_ONLY  // one short measurement, in ns (vcpu_modes.sh)
+    std::printf("%.0f", ping_pong_ns(300000));
+    return 0;
+#endif
     for (int r = 0; r < 3; ++r) std::printf("ping-pong one-way latency: %.1f ns\n", ping_pong_ns(1000000));
     std::mt19937_64 rng(7);
     for (std::size_t kib : {256, 2048, 8192, 32768, 262144}) {
