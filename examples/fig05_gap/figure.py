@@ -61,14 +61,23 @@ def medium_of(name):
     return "mu0" if name == "geom_mu0" else "mu0.4"
 
 
+def panel_a_cases(ctx):
+    """Every case of panel a, each run once: the gaps in mm, the others, and
+    the fixed-S/d gaps that are runs of their own (at a preset whose d makes
+    S = k d one of the mm gaps, that case is the same run)."""
+    fixed = [name for _, name, args in fixed_ratio_cases(ctx) if args is not None]
+    return GAPS + OTHERS + tuple(fixed)
+
+
 def alpha_fit(ctx, runs):
-    """alpha of dy/L = alpha dN_c through the origin over the geometry cases
-    (means over cycles 2..n), its standard error, and the points
+    """alpha of dy/L = alpha dN_c through the origin over every case of panel a
+    (the paper fits "all cases with varied swimmer geometry and friction"; means
+    over cycles 2..n), its standard error, and the points
     [(case, dN_c, its stderr, dy/L, its stderr)]."""
     from figures import fit_through_origin, medium_thresholds, pooled_stats, seed_runs
     f_c = medium_thresholds(runs)
     pts = []
-    for name in GAPS + OTHERS:
+    for name in panel_a_cases(ctx):
         if name in runs and medium_of(name) in f_c:
             seeds = seed_runs(runs, name)
             dn, dn_se, _, _ = pooled_stats([r.delta_strong(f_c[medium_of(name)])[0] for r in seeds])
@@ -109,6 +118,9 @@ def make(ctx, runs):
         rows.append((name + " (fixed S/d)", m["variant"], m["S_over_d"], mean, se, spread, n))
     if fx:
         ax.errorbar(fx, fy, yerr=fe, fmt="x--", color="C4", capsize=3, label="the paper's S/d (S = k d)")
+        peak = max(range(len(fy)), key=lambda i: fy[i])
+        values.append((5, "S_over_d_of_peak_fixed_S_over_d", ctx.preset, fx[peak], float("nan"), 6, "",
+                       f"largest mean dy/L among the paper's S/d = {', '.join(f'{x:.3g}' for x in fx)} (S = k d)"))
     skipped += [s for s in fixed_skipped if s not in skipped]
     styles = {"geom_one_wing": ("one wing (S = inf)", "C1"), "geom_mid_body": ("inert mid-body", "C2"),
               "geom_mu0": ("mu = 0", "C3")}
@@ -153,14 +165,15 @@ def panel_b(ctx, runs, bx, values):
     from figures import mean_stderr, medium_thresholds, threshold_rows
     alpha, se, pts = alpha_fit(ctx, runs)
     for name, dn, dn_se, dy, dy_se in pts:
-        bx.errorbar([dn], [dy], xerr=[dn_se], yerr=[dy_se], fmt="s" if name == "geom_mu0" else "o", capsize=2,
-                    color="C3" if name == "geom_mu0" else "C0")
+        fixed = name.startswith("geom_Sd")
+        bx.errorbar([dn], [dy], xerr=[dn_se], yerr=[dy_se], fmt="s" if name == "geom_mu0" else "x" if fixed else "o",
+                    capsize=2, color="C3" if name == "geom_mu0" else "C4" if fixed else "C0")
         bx.annotate(name.replace("geom_", ""), (dn, dy), fontsize=6, xytext=(3, 3), textcoords="offset points")
     if pts and alpha == alpha:
         xx = np.linspace(min(0, min(p[1] for p in pts)), max(p[1] for p in pts), 20)
         bx.plot(xx, alpha * xx, "--", color="0.4", label=f"dy/L = alpha dN_c, alpha = {alpha:.3g} +/- {se:.2g}")
     l_over_d = float(runs["geom_S11"].summary["L_over_d"]) if "geom_S11" in runs else float("nan")
-    values.append((5, "alpha", ctx.preset, alpha, se, 8.63e-6, "", f"fit through the origin over {len(pts)} geometry cases"))
+    values.append((5, "alpha", ctx.preset, alpha, se, 8.63e-6, "", f"fit through the origin over {len(pts)} cases of panel a"))
     values.append((5, "alpha_times_L_over_d_cubed", ctx.preset, alpha * l_over_d ** 3, se * l_over_d ** 3, 0.029, "",
                    f"alpha (L/d)^3 with L/d = {l_over_d:.3g} (paper: 8.63e-6 x 15^3 = 0.029 at L/d = 15)"))
     for name, dn, dn_se, dy, dy_se in pts:
