@@ -129,6 +129,13 @@ def delta_strong(run, f_c, threshold=None):
     return dn, dfrac
 
 
+# The gaps of figures 5 and 12: the sweep's cases in mm, and the paper's S/d
+# with the preset's grain diameter.
+GAPS_MM = {"geom_S0": 0.0, "geom_S2.75": 2.75, "geom_S5.5": 5.5, "geom_S11": 11.0, "geom_S22": 22.0}
+PAPER_S_OVER_D = (0.0, 2.75, 5.5, 11.0, 22.0)
+DIAMETER_MM = {"ci": 4.0, "tiny": 3.0, "small": 2.0, "medium": 1.5, "full": 1.0}
+
+
 class Context:
     def __init__(self, a):
         self.preset = a.preset
@@ -159,6 +166,23 @@ class Context:
         if snapshots:
             extra += ["--output.snapshot_angles", angle_list(snapshots), "--output.snapshot_cycles", str(snapshot_cycles)]
         return name, extra
+
+    def fixed_gap_cases(self):
+        """The gap sweep at the paper's S/d (S = k d, d = 1 mm there): at a coarse
+        preset the same S in mm is a smaller S/d. [(S/d, case name, tellin-swimmer
+        arguments, or None where the gap equals one of the sweep's mm gaps and that
+        case is reused)]. A gap the container cannot hold fails in tellin-swimmer's
+        geometry check (figures 5 and 12 list it as skipped)."""
+        d = DIAMETER_MM.get(self.preset, 1.0)
+        out = []
+        for k in PAPER_S_OVER_D:
+            s_mm = k * d
+            same = [n for n, g in GAPS_MM.items() if abs(g - s_mm) < 1e-9]
+            if same:
+                out.append((k, same[0], None))
+            else:
+                out.append((k, f"geom_Sd{k:g}", ["--variant", "base", "--swimmer.gap", f"{s_mm * 1e-3:.6g}"]))
+        return out
 
     def cycles_at_least(self, n):
         """--stroke.cycles for a case that needs n cycles (or --cycles, if more), and

@@ -26,35 +26,12 @@ GAPS = ("geom_S0", "geom_S2.75", "geom_S5.5", "geom_S11", "geom_S22")
 OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")
 
 
-# The gap sweep at fixed S/d as well (S = k d with the paper's S/d, d = 1 mm
-# there): at a coarse preset the same S in mm is a smaller S/d. A gap equal to
-# one of GAPS in mm reuses that case; one the container cannot hold fails in
-# tellin-swimmer's geometry check and is listed as skipped.
-PAPER_S_OVER_D = (0.0, 2.75, 5.5, 11.0, 22.0)
-DIAMETER_MM = {"ci": 4.0, "tiny": 3.0, "small": 2.0, "medium": 1.5, "full": 1.0}
-GAPS_MM = {"geom_S0": 0.0, "geom_S2.75": 2.75, "geom_S5.5": 5.5, "geom_S11": 11.0, "geom_S22": 22.0}
-
-
-def fixed_ratio_cases(ctx):
-    """[(S/d, case name, arguments or None when an existing gap case is reused)]."""
-    d = DIAMETER_MM.get(ctx.preset, 1.0)
-    out = []
-    for k in PAPER_S_OVER_D:
-        s_mm = k * d
-        same = [n for n, g in GAPS_MM.items() if abs(g - s_mm) < 1e-9]
-        if same:
-            out.append((k, same[0], None))
-        else:
-            out.append((k, f"geom_Sd{k:g}", ["--variant", "base", "--swimmer.gap", f"{s_mm * 1e-3:.6g}"]))
-    return out
-
-
 def cases(ctx):
     from figures import PROBES_DENSE
     # the base case probes every 5 deg for the inset (as figure 4 asks)
     out = [ctx.sweep_case(name, 5, PROBES_DENSE) if name == "geom_S11" else ctx.sweep_case(name, 5)
            for name in GAPS + OTHERS]
-    return out + [ctx.case(name, args, 5) for _, name, args in fixed_ratio_cases(ctx) if args is not None]
+    return out + [ctx.case(name, args, 5) for _, name, args in ctx.fixed_gap_cases() if args is not None]
 
 
 def medium_of(name):
@@ -65,7 +42,7 @@ def panel_a_cases(ctx):
     """Every case of panel a, each run once: the gaps in mm, the others, and
     the fixed-S/d gaps that are runs of their own (at a preset whose d makes
     S = k d one of the mm gaps, that case is the same run)."""
-    fixed = [name for _, name, args in fixed_ratio_cases(ctx) if args is not None]
+    fixed = [name for _, name, args in ctx.fixed_gap_cases() if args is not None]
     return GAPS + OTHERS + tuple(fixed)
 
 
@@ -108,7 +85,7 @@ def make(ctx, runs):
             rows.append((name, m["variant"], m["S_over_d"], mean, se, spread, n))
     ax.errorbar(xs, ys, yerr=es, fmt="o-", capsize=3, label="two wings, mu = 0.4, the paper's S in mm")
     fx, fy, fe, fixed_skipped = [], [], [], []
-    for k, name, _ in fixed_ratio_cases(ctx):
+    for k, name, _ in ctx.fixed_gap_cases():
         if name not in runs:
             fixed_skipped.append(f"S/d = {k:g} ({name})")
             continue

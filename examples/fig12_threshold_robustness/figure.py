@@ -1,6 +1,7 @@
 """Figure 12: is dy/L linear in the strong-contact asymmetry whatever the
 threshold? (paper appendix). For the frictional geometry cases (the gap
-sweep, one wing, mid-body), dN_c (eq. 3.1) and d(N_c/N_ROI) with per-probe
+sweep in mm and, where they are runs of their own, at the paper's S/d; one
+wing; mid-body), dN_c (eq. 3.1) and d(N_c/N_ROI) with per-probe
 thresholds F_c = k <F> (k = 1, 2, 5) and F_c = S^-1(q) (q = 5e-4, 1e-3,
 2e-3) of that instant's system-wide distribution, against dy/L; each with a
 straight-line fit dy/L = a x + b. A relation is called linear here when
@@ -22,8 +23,13 @@ RULES = (("k=1", "mean", 1.0), ("k=2", "mean", 2.0), ("k=5", "mean", 5.0),
          ("q=5e-4", "quantile", 5e-4), ("q=1e-3", "quantile", 1e-3), ("q=2e-3", "quantile", 2e-3))
 
 
+def own_fixed_gaps(ctx):
+    """The fixed-S/d gaps (figure 5) that are runs of their own at this preset."""
+    return [(name, args) for _, name, args in ctx.fixed_gap_cases() if args is not None]
+
+
 def cases(ctx):
-    return [ctx.sweep_case(name, 5) for name in NAMES]
+    return [ctx.sweep_case(name, 5) for name in NAMES] + [ctx.case(n, args, 5) for n, args in own_fixed_gaps(ctx)]
 
 
 def rule_threshold(kind, value):
@@ -47,7 +53,7 @@ def line_fit(x, y):
 
 def make(ctx, runs):
     from figures import mean_stderr
-    names = [n for n in NAMES if n in runs]
+    names = [n for n in list(NAMES) + [n for n, _ in own_fixed_gaps(ctx)] if n in runs]
     fig, ax = plt.subplots(2, 6, figsize=(18, 6))
     rows, values = [], []
     dy = {n: mean_stderr(runs[n].summary["dy_over_L_per_cycle"]) for n in names}
