@@ -168,7 +168,7 @@ def panel_b(ctx, runs, bx, values):
         run = runs["geom_S11"]
         probes = run.probes()
         cycles = int(run.summary["cycles"])
-        ins = bx.inset_axes([0.08, 0.58, 0.35, 0.37])
+        ins = bx.inset_axes([0.07, 0.62, 0.26, 0.34])  # clear of the points (S/d = 5.5 sat under a wider one)
         angles = sorted({k[2] for k in probes if k != "static"})
         for stroke, style in (("opening", "o-"), ("closing", "s--")):
             th, nc = [], []
