@@ -184,6 +184,10 @@ class Context:
                 out.append((k, f"geom_Sd{k:g}", ["--variant", "base", "--swimmer.gap", f"{s_mm * 1e-3:.6g}"]))
         return out
 
+    def own_fixed_gap_cases(self):
+        """[(case name, arguments)] of the fixed-S/d gaps that are runs of their own."""
+        return [(name, args) for _, name, args in self.fixed_gap_cases() if args is not None]
+
     def cycles_at_least(self, n):
         """--stroke.cycles for a case that needs n cycles (or --cycles, if more), and
         a tail of 0.25 T after the last one, so that its retardation is measured."""

@@ -31,7 +31,7 @@ def cases(ctx):
     # the base case probes every 5 deg for the inset (as figure 4 asks)
     out = [ctx.sweep_case(name, 5, PROBES_DENSE) if name == "geom_S11" else ctx.sweep_case(name, 5)
            for name in GAPS + OTHERS]
-    return out + [ctx.case(name, args, 5) for _, name, args in ctx.fixed_gap_cases() if args is not None]
+    return out + [ctx.case(name, args, 5) for name, args in ctx.own_fixed_gap_cases()]
 
 
 def medium_of(name):
@@ -42,8 +42,7 @@ def panel_a_cases(ctx):
     """Every case of panel a, each run once: the gaps in mm, the others, and
     the fixed-S/d gaps that are runs of their own (at a preset whose d makes
     S = k d one of the mm gaps, that case is the same run)."""
-    fixed = [name for _, name, args in ctx.fixed_gap_cases() if args is not None]
-    return GAPS + OTHERS + tuple(fixed)
+    return GAPS + OTHERS + tuple(name for name, _ in ctx.own_fixed_gap_cases())
 
 
 def alpha_fit(ctx, runs):
@@ -145,7 +144,7 @@ def panel_b(ctx, runs, bx, values):
     from figures import mean_stderr, medium_thresholds, threshold_rows
     alpha, se, pts = alpha_fit(ctx, runs)
     for name, dn, dn_se, dy, dy_se in pts:
-        fixed = name.startswith("geom_Sd")
+        fixed = name not in GAPS + OTHERS
         bx.errorbar([dn], [dy], xerr=[dn_se], yerr=[dy_se], fmt="s" if name == "geom_mu0" else "x" if fixed else "o",
                     capsize=2, color="C3" if name == "geom_mu0" else "C4" if fixed else "C0")
         bx.annotate(name.replace("geom_", ""), (dn, dy), fontsize=6, xytext=(3, 3), textcoords="offset points")

@@ -23,13 +23,8 @@ RULES = (("k=1", "mean", 1.0), ("k=2", "mean", 2.0), ("k=5", "mean", 5.0),
          ("q=5e-4", "quantile", 5e-4), ("q=1e-3", "quantile", 1e-3), ("q=2e-3", "quantile", 2e-3))
 
 
-def own_fixed_gaps(ctx):
-    """The fixed-S/d gaps (figure 5) that are runs of their own at this preset."""
-    return [(name, args) for _, name, args in ctx.fixed_gap_cases() if args is not None]
-
-
 def cases(ctx):
-    return [ctx.sweep_case(name, 5) for name in NAMES] + [ctx.case(n, args, 5) for n, args in own_fixed_gaps(ctx)]
+    return [ctx.sweep_case(name, 5) for name in NAMES] + [ctx.case(n, args, 5) for n, args in ctx.own_fixed_gap_cases()]
 
 
 def rule_threshold(kind, value):
@@ -53,7 +48,7 @@ def line_fit(x, y):
 
 def make(ctx, runs):
     from figures import mean_stderr
-    names = [n for n in list(NAMES) + [n for n, _ in own_fixed_gaps(ctx)] if n in runs]
+    names = [n for n in list(NAMES) + [n for n, _ in ctx.own_fixed_gap_cases()] if n in runs]
     fig, ax = plt.subplots(2, 6, figsize=(18, 6))
     rows, values = [], []
     dy = {n: mean_stderr(runs[n].summary["dy_over_L_per_cycle"]) for n in names}
