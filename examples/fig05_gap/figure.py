@@ -141,7 +141,7 @@ def make(ctx, runs):
 
 
 def panel_b(ctx, runs, bx, values):
-    from figures import mean_stderr, medium_thresholds, threshold_rows
+    from figures import medium_thresholds, threshold_rows
     alpha, se, pts = alpha_fit(ctx, runs)
     for name, dn, dn_se, dy, dy_se in pts:
         fixed = name not in GAPS + OTHERS
