@@ -1,7 +1,7 @@
 """Figure 9: net displacement against the coasting ratio T_c/T for the inertia
 sweep (fig07_retardation's cases) in both media (paper section 3.5). (a) dy/L
 vs T_c/T; (b) dy/L - alpha dN_c vs T_c/T with alpha the fit of this preset's
-figure 5b (dy/L = alpha dN_c over the frictional geometry cases) and dN_c
+figure 5b (dy/L = alpha dN_c over every case of its panel a) and dN_c
 counted with each medium's fixed F_c, and eq. (3.3),
 dy/L - alpha dN_c = -beta (T_c/T)^n, fitted to every point and to those past
 the plateau (T_c/T >= 4e-3). T_c/T uses the paper's P_s L = 2.91 N/m; the CSV
@@ -26,8 +26,11 @@ RHO, G, L = 1050.0, 9.81, 15e-3
 
 
 def cases(ctx):
-    names = ctx.modules[7].case_names() + list(ctx.modules[5].GAPS) + ["geom_one_wing", "geom_mid_body", "geom_mu0"]
-    return [ctx.sweep_case(n, 5) for n in names]
+    # and every case of figure 5b's fit, so that alpha is the same whichever
+    # figures are drawn with this one (the fixed-S/d gaps that are runs of their own too)
+    fig5 = ctx.modules[5]
+    names = ctx.modules[7].case_names() + list(fig5.GAPS + fig5.OTHERS)
+    return [ctx.sweep_case(n, 5) for n in names] + [ctx.case(name, args, 5) for name, args in ctx.own_fixed_gap_cases()]
 
 
 def eq33(x, beta, n):
