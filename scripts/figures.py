@@ -657,16 +657,26 @@ def print_status(ctx, cases, alias):
               if estimate else "[figures] no ETA yet: no case of the set has finished")
 
 
+def run_order(names, base, left):
+    """The order a job takes its cases in: the base cases first (every other
+    case's record counts N_c at their F_c), then the most stroke time `left`
+    first, ties in the order given. Longest first, the jobs that share a set
+    end together: in the figures' own order the medium inertia sweep's two
+    1370 g cases at T = 2 s (10.5 s of stroke each, against 0.26-2.6 s for
+    the others) came last, and one of them ran alone for hours."""
+    return sorted(names, key=lambda n: (n not in base, -left[n]))
+
+
 def run_cases(ctx, cases):
     os.makedirs(ctx.root, exist_ok=True)
-    # the base cases first: every other case's record counts N_c at their F_c
-    names = sorted(cases, key=lambda n: n not in BASE_OF_MEDIUM.values())
-    started, runs, failed, busy = time.time(), {}, [], []
     # The ETA weighs the cases still to run by the stroke time they simulate,
     # at the wall time per simulated second of the set's finished cases, and
     # adds the beds they still need at the mean time a bed took (the
     # preparation is a third of a medium case, and cases share beds).
-    sim = {n: simulated_time(ctx.preset, cases[n]) for n in names}
+    sim = {n: simulated_time(ctx.preset, cases[n]) for n in cases}
+    names = run_order(list(cases), set(BASE_OF_MEDIUM.values()),
+                      {n: max(0.0, sim[n] - stroke_done(os.path.join(ctx.root, n))) for n in cases})
+    started, runs, failed, busy = time.time(), {}, [], []
     beds = {} if ctx.draw_only else {n: bed_file(ctx, cases[n]) for n in names}
 
     def finished_summary(n):

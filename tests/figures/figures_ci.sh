@@ -38,8 +38,12 @@ seconds, words = figures.set_eta(100.0, 2, per_s, per_bed, 2)  # (100 x 50 + 2 x
 assert seconds == 2530.0 and "2 bed(s) to prepare at 30 s each" in words, (seconds, words)
 assert "not counted" in figures.set_eta(1.0, 1, per_s, None, 1)[1]
 assert figures.set_eta(1.0, 0, None, None, 1) is None
+# a job runs the base cases first, then the longest stroke left first (ties in the given order)
+left = {"short": 0.26, "base_mu0": 5.25, "long": 10.5, "half_done": 1.0, "base": 5.25, "tie": 1.0, "done": 0.0}
+order = figures.run_order(list(left), {"base", "base_mu0"}, left)
+assert order == ["base_mu0", "base", "long", "half_done", "tie", "short", "done"], order
 assert figures.hms(2 * 86400 + 3661) == "49:01:01", figures.hms(2 * 86400 + 3661)
-print(f"ok:   stroke_done ({done:.4g} s of {whole:.4g}), set_costs, set_eta and hms (a two-day ETA reads 49:01:01)")
+print(f"ok:   stroke_done ({done:.4g} s of {whole:.4g}), set_costs, set_eta, hms (a two-day ETA reads 49:01:01) and run_order (base cases, then the longest first)")
 PY
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/figures" || fail "independent checks"
 # A second invocation computes nothing: every case reports itself finished.
