@@ -71,12 +71,15 @@ def reversals_from_series(path):
 
 
 _dirs = {}
+unchecked = set()  # cases the figures name that have no run directory here
 
 
 def case_dir(root, figdir, name):
     """A case's run directory: its own, or, for a case that is the same run as
     another (figures.py runs such cases once), the directory whose summary has
-    the identity the figures' CSV comment lines name for it."""
+    the identity the figures' CSV comment lines name for it; None (and the
+    case listed as not checked) when neither is here: a figure drawn from the
+    case's record (scripts/case_records.py) after its directory was removed."""
     if os.path.isdir(os.path.join(root, name)):
         return os.path.join(root, name)
     if not _dirs:
@@ -94,7 +97,9 @@ def case_dir(root, figdir, name):
             if os.path.exists(os.path.join(root, d, "summary.toml")):
                 by_identity[summary(os.path.join(root, d)).get("identity_digest")] = os.path.join(root, d)
         _dirs.update({n: by_identity[i] for n, i in named.items() if i in by_identity})
-    return _dirs[name]
+    if name not in _dirs:
+        unchecked.add(name)
+    return _dirs.get(name)
 
 
 def probe_attrs(path):
@@ -149,6 +154,8 @@ def check_strong_placement(root, figdir):
     with open(path) as f:
         rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     d = case_dir(root, figdir, "geom_S11")
+    if d is None:
+        return
     cycles = summary(d)["cycles"]
     for r in rows:
         n, near, between, behind = (int(r[k]) for k in ("strong_contacts", "strong_at_swimmer", "strong_between_hubs",
@@ -189,8 +196,11 @@ def main(root, figdir):
         with open(ret_csv) as f:
             rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
         for case in sorted({r["case"] for r in rows}):
-            T = summary(case_dir(root, figdir, case))["period"]
-            indep = reversals_from_series(os.path.join(case_dir(root, figdir, case), "series.h5"))
+            d = case_dir(root, figdir, case)
+            if d is None:
+                continue
+            T = summary(d)["period"]
+            indep = reversals_from_series(os.path.join(d, "series.h5"))
             for r in (r for r in rows if r["case"] == case and r["found"] == "1"):
                 tr = float(r["t_reversal_over_T"]) * T
                 near = min(indep, key=lambda q: abs(q[0] - tr), default=None)
@@ -209,12 +219,15 @@ def main(root, figdir):
         with open(asym_csv) as f:
             rows = [r for r in csv.DictReader(line for line in f if not line.startswith("#")) if r["medium"] != "not run"]
         for r in rows:
-            m = summary(case_dir(root, figdir, r["case"]))
+            d = case_dir(root, figdir, r["case"])
+            if d is None:
+                continue
+            m = summary(d)
             if m["Tc_over_T"] >= 1:  # a retardation longer than a stroke: the two estimates need not pair the same reversals
                 continue
             T = m["period"]
             by = {}
-            for t_rev, ended, dt, dy in reversals_from_series(os.path.join(case_dir(root, figdir, r["case"]), "series.h5")):
+            for t_rev, ended, dt, dy in reversals_from_series(os.path.join(d, "series.h5")):
                 by.setdefault(int(round(t_rev / T - (0.5 if ended == "opening" else 1.0))), {})[ended] = (dt / T, dy / L)
             dys = [abs(v["closing"][1]) - abs(v["opening"][1]) for k, v in sorted(by.items()) if len(v) == 2]
             dts = [v["closing"][0] - v["opening"][0] for k, v in sorted(by.items()) if len(v) == 2]
@@ -228,10 +241,10 @@ def main(root, figdir):
     check(probes_checked > 0 or not os.path.exists(os.path.join(figdir, "fig11.csv")), "no probe files to check")
     fc = {}
     for medium, base in (("mu0.4", "geom_S11"), ("mu0", "geom_mu0")):
-        try:
-            f = os.path.join(case_dir(root, figdir, base), "probes", "static.h5")
-        except KeyError:  # the base case did not run
+        d = case_dir(root, figdir, base)
+        if d is None:  # the base case did not run, or its directory is gone
             continue
+        f = os.path.join(d, "probes", "static.h5")
         if os.path.exists(f):
             with h5py.File(f, "r") as h:
                 forces = np.sort(np.asarray(h["contacts/force"]))[::-1]
@@ -243,7 +256,8 @@ def main(root, figdir):
         for r in rows:
             if r["medium"] not in fc or r["dN_c"] == "":
                 continue
-            dn = recount_delta(case_dir(root, figdir, r["case"]), fc[r["medium"]])
+            d = case_dir(root, figdir, r["case"])
+            dn = recount_delta(d, fc[r["medium"]]) if d else None
             if dn:
                 rest = dn[1:] if len(dn) > 1 else dn
                 check(abs(sum(rest) / len(rest) - float(r["dN_c"])) <= 1e-6 * max(1, abs(float(r["dN_c"]))),
@@ -255,7 +269,10 @@ def main(root, figdir):
                 if r["figure"] == "2" and r["quantity"].startswith("dy_over_L_"):
                     variant = r["quantity"][len("dy_over_L_"):]
                     case = {"base": "geom_S11", "rods": "geom_rods", "frictionless": "geom_mu0"}[variant]
-                    dy = summary(case_dir(root, figdir, case))["dy_over_L_per_cycle"]
+                    d = case_dir(root, figdir, case)
+                    if d is None:
+                        continue
+                    dy = summary(d)["dy_over_L_per_cycle"]
                     rest = dy[1:] if len(dy) > 1 else dy
                     check(abs(float(r["ours"]) - sum(rest) / len(rest)) <= 1e-6, f"values.csv {r['quantity']}")
                 for medium in ("mu0.4", "mu0"):
@@ -263,6 +280,9 @@ def main(root, figdir):
                         check(abs(float(r["ours"]) - 1e3 * fc[medium + "_mean"]) <= 1e-6 * float(r["ours"]),
                               f"values.csv {r['quantity']} {r['ours']} vs {1e3 * fc[medium + '_mean']:.6g} mN from the probe")
     check_strong_placement(root, figdir)
+    if unchecked:
+        print(f"not checked: {len(unchecked)} case(s) with no run directory under {root} (drawn from their records): "
+              + ", ".join(sorted(unchecked)))
     for f_ in fails:
         print("FAIL:", f_)
     print(f"{checks} checks, {len(fails)} failed")
