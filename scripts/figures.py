@@ -663,7 +663,7 @@ def run_order(names, base, left):
     first, ties in the order given. Longest first, the jobs that share a set
     end together: in the figures' own order the medium inertia sweep's two
     1370 g cases at T = 2 s (10.5 s of stroke each, against 0.26-2.6 s for
-    the others) came last, and one of them ran alone for hours."""
+    the others) came last, and one of them would have run alone for hours."""
     return sorted(names, key=lambda n: (n not in base, -left[n]))
 
 

@@ -26,7 +26,7 @@ RHO, G, L = 1050.0, 9.81, 15e-3
 
 
 def cases(ctx):
-    # and every case of figure 5b's fit, so that alpha is the same whichever
+    # the inertia sweep and every case of figure 5b's fit, so that alpha is the same whichever
     # figures are drawn with this one (the fixed-S/d gaps that are runs of their own too)
     fig5 = ctx.modules[5]
     names = ctx.modules[7].case_names() + list(fig5.GAPS + fig5.OTHERS)
