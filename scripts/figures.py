@@ -188,6 +188,10 @@ class Context:
         """[(case name, arguments)] of the fixed-S/d gaps that are runs of their own."""
         return [(name, args) for _, name, args in self.fixed_gap_cases() if args is not None]
 
+    def own_fixed_gap_runs(self, cycles):
+        """The same as cases of at least `cycles` cycles (figures 5, 9 and 12 ask for them)."""
+        return [self.case(name, args, cycles) for name, args in self.own_fixed_gap_cases()]
+
     def cycles_at_least(self, n):
         """--stroke.cycles for a case that needs n cycles (or --cycles, if more), and
         a tail of 0.25 T after the last one, so that its retardation is measured."""

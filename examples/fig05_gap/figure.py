@@ -31,7 +31,7 @@ def cases(ctx):
     # the base case probes every 5 deg for the inset (as figure 4 asks)
     out = [ctx.sweep_case(name, 5, PROBES_DENSE) if name == "geom_S11" else ctx.sweep_case(name, 5)
            for name in GAPS + OTHERS]
-    return out + [ctx.case(name, args, 5) for name, args in ctx.own_fixed_gap_cases()]
+    return out + ctx.own_fixed_gap_runs(5)
 
 
 def medium_of(name):

@@ -30,7 +30,7 @@ def cases(ctx):
     # figures are drawn with this one (the fixed-S/d gaps that are runs of their own too)
     fig5 = ctx.modules[5]
     names = ctx.modules[7].case_names() + list(fig5.GAPS + fig5.OTHERS)
-    return [ctx.sweep_case(n, 5) for n in names] + [ctx.case(name, args, 5) for name, args in ctx.own_fixed_gap_cases()]
+    return [ctx.sweep_case(n, 5) for n in names] + ctx.own_fixed_gap_runs(5)
 
 
 def eq33(x, beta, n):

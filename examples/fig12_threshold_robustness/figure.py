@@ -24,7 +24,7 @@ RULES = (("k=1", "mean", 1.0), ("k=2", "mean", 2.0), ("k=5", "mean", 5.0),
 
 
 def cases(ctx):
-    return [ctx.sweep_case(name, 5) for name in NAMES] + [ctx.case(n, args, 5) for n, args in ctx.own_fixed_gap_cases()]
+    return [ctx.sweep_case(name, 5) for name in NAMES] + ctx.own_fixed_gap_runs(5)
 
 
 def rule_threshold(kind, value):
