@@ -2,16 +2,22 @@
 enough to commit, so that a study spanning sessions survives a fresh machine.
 
 A tellin-swimmer run directory holds its series and every contact force of
-every probe (tens of MB a case); figures 5 and 9 use of it only the summary
-and, per probe, the count N_c of strong contacts in the region of interest at
-the medium's fixed F_c, the number of contacts in it and the top-0.1 % force
-of all contacts (F_c itself at the base cases). A record keeps exactly that,
-as JSON (a few kB):
+every probe (tens of MB a case); figures 5, 7 and 9 use of it only the
+summary, per probe the count N_c of strong contacts in the region of interest
+at the medium's fixed F_c, the number of contacts in it and the top-0.1 % force
+of all contacts (F_c itself at the base cases), and (figure 7) the retardation
+dt_R, dy_R after each wing reversal, which examples/fig06_dynamics/fig06_reversal
+finds in the series. A record keeps exactly that, as JSON (a few kB):
 
-  {"format": "tellin-case-record", "version": 1, "case": ..., "f_c": F_c the
+  {"format": "tellin-case-record", "version": 2, "case": ..., "f_c": F_c the
    counts were made at, "summary": {...summary.toml...},
    "probe_columns": ["static", "cycle", "opening", "theta", "n_roi",
-                     "strong", "top_0.001"], "probes": [[...], ...]}
+                     "strong", "top_0.001"], "probes": [[...], ...],
+   "retardation_columns": [...fig06_reversal's CSV header...],
+   "retardations": [[...its rows, as printed...], ...]}
+
+Version 1 records (no retardations) are read too; a figure that needs the
+retardations (RECORD_NEEDS in its module) reruns a case whose record lacks them.
 
 A record stands in for its run only where it was counted at the same F_c and
 carries the identity the case's arguments give now (scripts/figures.py checks
@@ -22,7 +28,8 @@ says that the case must be rerun rather than drawing from less.
 import json
 import os
 
-FORMAT, VERSION = "tellin-case-record", 1
+FORMAT, VERSION = "tellin-case-record", 2
+READ_VERSIONS = (1, 2)  # version 1: no retardations
 TOP_FRACTION = 1e-3  # the top 0.1 % (F_c, paper section 3.2)
 COLUMNS = ["static", "cycle", "opening", "theta", "n_roi", "strong", "top_0.001"]
 
@@ -66,8 +73,8 @@ class RecordRun:
     def __init__(self, name, path):
         with open(path) as f:
             d = json.load(f)
-        if d.get("format") != FORMAT or d.get("version") != VERSION:
-            raise ValueError(f"{path} is not a version-{VERSION} {FORMAT}")
+        if d.get("format") != FORMAT or d.get("version") not in READ_VERSIONS:
+            raise ValueError(f"{path} is not a {FORMAT} of version {' or '.join(map(str, READ_VERSIONS))}")
         self.name, self.dir, self.path = name, None, path
         self.summary, self.f_c = d["summary"], float(d["f_c"])
         self._probes = {}
@@ -76,6 +83,25 @@ class RecordRun:
         for row in d["probes"]:
             rp = RecordProbe(name, dict(zip(COLUMNS, row)), self.f_c)
             self._probes[key_of(rp)] = rp
+        # fig06_reversal's rows as it printed them (strings, as csv.DictReader gives them), or None
+        cols = d.get("retardation_columns")
+        self._retardations = None if cols is None else [dict(zip(cols, row)) for row in d["retardations"]]
+
+    def has(self, need):
+        """Whether the record holds what a figure's RECORD_NEEDS names ('retardations')."""
+        if need == "retardations":
+            return self._retardations is not None
+        raise ValueError(f"unknown record need '{need}'")
+
+    def retardations(self):
+        if self._retardations is None:
+            raise RuntimeError(f"case {self.name}: its record ({self.path}) has no retardations (a version-1 record); "
+                               "rerun the case")
+        return self._retardations
+
+    def probe_angles(self):
+        """The angles (deg) of the record's stroke probes."""
+        return {p.theta for k, p in self._probes.items() if k != "static"}
 
     @property
     def identity(self):
@@ -109,18 +135,46 @@ def record_path(directory, name):
     return os.path.join(directory, name + ".json")
 
 
-def write_record(directory, run, f_c):
+def probe_row(p, f_c):
+    return [p.static, p.cycle, p.opening, p.theta, p.n_roi, p.strong(f_c), p.top_threshold(TOP_FRACTION)]
+
+
+def write_record(directory, run, f_c, retardations=None, old=None):
     """The record of a finished run (scripts/figures.py Run) counted at f_c,
-    written atomically (temporary file, then rename)."""
-    rows = sorted([[p.static, p.cycle, p.opening, p.theta, p.n_roi, p.strong(f_c), p.top_threshold(TOP_FRACTION)]
-                   for p in run.probes().values()], key=lambda r: (not r[0], r[1], r[2], r[3]))
+    with its retardations (fig06_reversal's rows as dicts, or None), written
+    atomically (temporary file, then rename). `old`: the record it replaces;
+    where that is the same run (identity, cycles, F_c), its probes at other
+    angles are kept (a case run for other figures' probes, e.g. geom_S11 for
+    figure 5's every 5 deg and for figure 7's five angles), and a probe both
+    have must agree (the run is deterministic): where one does not, the old
+    record's probes are dropped, and stderr says which."""
+    rows = {key_of(p): probe_row(p, f_c) for p in run.probes().values()}
+    if old is not None and old.identity == run.identity and old.f_c == f_c and \
+            int(old.summary["cycles"]) == int(run.summary["cycles"]):
+        kept = {k: probe_row(p, f_c) for k, p in old.probes().items()}
+        differ = [k for k in kept if k in rows and rows[k] != kept[k]]
+        if differ:
+            import sys
+            print(f"[figures] case {run.name}: probe {differ[0]} is {rows[differ[0]]} in the run and {kept[differ[0]]} "
+                  f"in its record {old.path} for the same identity {run.identity} ({len(differ)} differ): the record's "
+                  "other probes are not kept", file=sys.stderr, flush=True)
+        else:
+            rows = {**kept, **rows}
+            if retardations is None and old.has("retardations"):
+                retardations = old.retardations()
+    rows = sorted(rows.values(), key=lambda r: (not r[0], r[1], r[2], r[3]))
     head = {"format": FORMAT, "version": VERSION, "case": run.name, "f_c": f_c, "summary": run.summary,
             "probe_columns": COLUMNS}
+    lines = [",\n".join(json.dumps(r) for r in rows)]
+    if retardations is not None:
+        cols = list(retardations[0]) if retardations else []
+        lines.append(f'"retardation_columns": {json.dumps(cols)},\n"retardations": [\n'
+                     + ",\n".join(json.dumps([q[c] for c in cols]) for q in retardations))
     os.makedirs(directory, exist_ok=True)
     path = record_path(directory, run.name)
-    with open(path + ".tmp", "w") as f:  # one probe a line, so that a record's diff reads
+    with open(path + ".tmp", "w") as f:  # one probe (retardation) a line, so that a record's diff reads
         f.write(json.dumps(head, sort_keys=True, default=str)[:-1] + ',\n"probes": [\n')
-        f.write(",\n".join(json.dumps(r) for r in rows) + "\n]}\n")
+        f.write("\n],\n".join(lines) + "\n]}\n")
     os.replace(path + ".tmp", path)
     return path
 

@@ -146,6 +146,9 @@ class Context:
         self.beds = a.beds or os.path.join(self.root, "beds")
         self.build = a.build
         self.records = None if a.records == "none" else a.records or os.path.join(self.out, "records")
+        self.alias = {}  # {case: the case whose run it is} (share_identical)
+        self.record_needs = {}  # {case: what its record must hold besides summary and probes} (RECORD_NEEDS)
+        self.order = getattr(a, "order", "longest")
 
     def sweep_case(self, name, cycles, probes=PROBES, snapshots=(), snapshot_cycles=1):
         """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
@@ -202,9 +205,12 @@ class Context:
 
     def retardations(self, run):
         """dt_R, dy_R after every wing reversal of a run (examples/fig06_dynamics/fig06_reversal):
-        dicts with cycle, stroke (the one that ended), t_reversal_over_T, dt_R_over_T, dy_R_over_L, found."""
+        dicts with cycle, stroke (the one that ended), t_reversal_over_T, dt_R_over_T, dy_R_over_L, found.
+        A case record keeps them (scripts/case_records.py)."""
         import csv
         import io
+        if run.dir is None:
+            return run.retardations()
         out = subprocess.run([self.driver("fig06_dynamics/fig06_reversal"), f"{run.dir}/series.h5", "--period",
                               str(run.summary["period"])], check=True, capture_output=True, text=True).stdout
         return list(csv.DictReader(io.StringIO(out)))
@@ -439,10 +445,14 @@ def share_identical(ctx, cases):
             continue
         if digest in first:
             runner, other = first[digest], name
-            # the one whose directory already holds this run keeps running it
-            held = complete_summary(os.path.join(ctx.root, other, "summary.toml"))
-            if held and held.get("identity_digest") == digest and not complete_summary(
-                    os.path.join(ctx.root, runner, "summary.toml")):
+            # the one whose directory already holds this run keeps running it; else a
+            # base case (its name is the one the other cases' records wait for, F_c)
+            def holds(n):
+                held = complete_summary(os.path.join(ctx.root, n, "summary.toml"))
+                return bool(held) and held.get("identity_digest") == digest
+            base = set(BASE_OF_MEDIUM.values())
+            if (holds(other) and not holds(runner)) or (
+                    holds(other) == holds(runner) and other in base and runner not in base):
                 runner, other = other, runner
                 first[digest] = runner
                 for k, v in alias.items():
@@ -512,14 +522,21 @@ def medium_of_summary(summary):
 
 def usable_record(ctx, name, args):
     """The committed record of a case whose run directory is not here (a fresh
-    machine), if it carries the identity these arguments give and enough cycles."""
-    rec = CASE_RECORDS.read_record(ctx.records, name) if ctx.records else None
-    if rec is None:
+    machine), if it carries the identity these arguments give, enough cycles,
+    a probe at every angle they ask for and what the case's figures need of it
+    (ctx.record_needs): its own record or that of a case that is the same run
+    (ctx.alias), under this case's name."""
+    if not ctx.records:
         return None
     wanted = int(args[args.index("--stroke.cycles") + 1]) if "--stroke.cycles" in args else 1
-    if int(rec.summary["cycles"]) < wanted or rec.identity != identity_of(ctx, args):
-        return None
-    return rec
+    angles = set(float(a) for a in split_merged(args)[1].get("--analysis.probe_angles", "").split(",") if a)
+    for other in [name] + sorted(a for a, runner in ctx.alias.items() if runner == name):
+        rec = CASE_RECORDS.read_record(ctx.records, other)
+        if rec is None or int(rec.summary["cycles"]) < wanted or rec.identity != identity_of(ctx, args) \
+                or not angles <= rec.probe_angles() or not all(rec.has(n) for n in ctx.record_needs.get(name, ())):
+            continue
+        return rec if other == name else CASE_RECORDS.renamed(rec, name)
+    return None
 
 
 def keep_record(ctx, runs, name):
@@ -532,9 +549,15 @@ def keep_record(ctx, runs, name):
     if f_c is None or math.isnan(f_c):
         return
     old = CASE_RECORDS.read_record(ctx.records, name)
-    if old and old.identity == run.identity and old.f_c == f_c and old.summary["cycles"] == run.summary["cycles"]:
+    if old and old.identity == run.identity and old.f_c == f_c and old.summary["cycles"] == run.summary["cycles"] \
+            and old.has("retardations") and set(old.probes()) >= set(run.probes()):
         return
-    CASE_RECORDS.write_record(ctx.records, run, f_c)
+    # the retardations (figure 7) need the fig06_reversal driver of --build
+    have_driver = os.path.exists(ctx.driver("fig06_dynamics/fig06_reversal"))
+    if not have_driver:
+        print(f"[figures] {name}: its record has no retardations ({ctx.driver('fig06_dynamics/fig06_reversal')} "
+              "is not built)", file=sys.stderr, flush=True)
+    CASE_RECORDS.write_record(ctx.records, run, f_c, ctx.retardations(run) if have_driver else None, old)
 
 
 def hms(seconds):
@@ -661,14 +684,16 @@ def print_status(ctx, cases, alias):
               if estimate else "[figures] no ETA yet: no case of the set has finished")
 
 
-def run_order(names, base, left):
+def run_order(names, base, left, shortest_first=False):
     """The order a job takes its cases in: the base cases first (every other
     case's record counts N_c at their F_c), then the most stroke time `left`
     first, ties in the order given. Longest first, the jobs that share a set
     end together: in the figures' own order the medium inertia sweep's two
     1370 g cases at T = 2 s (10.5 s of stroke each, against 0.26-2.6 s for
-    the others) came last, and one of them would have run alone for hours."""
-    return sorted(names, key=lambda n: (n not in base, -left[n]))
+    the others) came last, and one of them would have run alone for hours.
+    shortest_first (--order shortest): the least stroke time left first, for a
+    second job, so that the short cases' records are in before a session ends."""
+    return sorted(names, key=lambda n: (n not in base, left[n] if shortest_first else -left[n]))
 
 
 def run_cases(ctx, cases):
@@ -679,7 +704,8 @@ def run_cases(ctx, cases):
     # preparation is a third of a medium case, and cases share beds).
     sim = {n: simulated_time(ctx.preset, cases[n]) for n in cases}
     names = run_order(list(cases), set(BASE_OF_MEDIUM.values()),
-                      {n: max(0.0, sim[n] - stroke_done(os.path.join(ctx.root, n))) for n in cases})
+                      {n: max(0.0, sim[n] - stroke_done(os.path.join(ctx.root, n))) for n in cases},
+                      ctx.order == "shortest")
     started, runs, failed, busy = time.time(), {}, [], []
     beds = {} if ctx.draw_only else {n: bed_file(ctx, cases[n]) for n in names}
 
@@ -800,9 +826,13 @@ def main():
     ap.add_argument("--records", default=None,
                     help="case records (default <out>/records): each finished case reduced to its summary and N_c "
                          "counts (scripts/case_records.py), committed so that a study spanning sessions survives a "
-                         "fresh machine; a case whose run directory is gone is drawn from its record (figures 5 and 9; "
+                         "fresh machine; a case whose run directory is gone is drawn from its record (figures 5, 7 and 9; "
                          "the others need the run: 'none' neither reads nor writes records)")
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
+    ap.add_argument("--order", choices=("longest", "shortest"), default="longest",
+                    help="after the base cases, run the case with the most (longest) or least (shortest) stroke time "
+                         "left first: a second job with 'shortest' finishes short cases early, whose records "
+                         "survive a session that ends before the long ones")
     ap.add_argument("--status", action="store_true",
                     help="say which cases are finished, running (how far) or still to run (and their beds), with "
                          "the set's ETA, and exit without running anything")
@@ -841,7 +871,14 @@ def main():
     not_built = sorted(set(range(1, 13)) - set(mods))
     if not_built:
         print(f"[figures] not built yet: figures {not_built}", flush=True)
+    for n in want:  # what each case's record must hold for the figures drawn from it
+        for name, _ in mods[n].cases(ctx):
+            for c in [name] + [c for c in cases if c.startswith(name + SEED_SEP)]:
+                ctx.record_needs.setdefault(c, set()).update(getattr(mods[n], "RECORD_NEEDS", ()))
     alias = share_identical(ctx, cases)
+    for name, runner in alias.items():
+        ctx.record_needs.setdefault(runner, set()).update(ctx.record_needs.get(name, ()))
+    ctx.alias = alias
     if a.status:
         print_status(ctx, cases, alias)
         return 0

@@ -18,6 +18,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 NUMBER = 7
 TITLE = "retardation asymmetry and dN_c against T_c/T (a-c)"
 TOLERATES_MISSING = True
+FROM_RECORDS = True  # summaries, N_c at F_c and the retardations: drawn from case records too (scripts/case_records.py)
+RECORD_NEEDS = ("retardations",)  # a record without them (version 1) does not stand in for the run
 MEDIA = (("mu0.4", "mu = 0.4", "o", "C0"), ("mu0", "mu = 0", "^", "C3"))
 
 
@@ -60,7 +62,7 @@ def asymmetry(ret):
 
 
 def make(ctx, runs):
-    from figures import mean_stderr, medium_thresholds
+    from figures import medium_thresholds
     f_c = medium_thresholds(runs)
     fig, ax = plt.subplots(1, 3, figsize=(15, 3.8))
     rows, values = [], []

@@ -62,20 +62,76 @@ if [ "$f" -eq "$m" ] && grep -q "^geom_S22 *refused" "$work/status.log" && ! gre
 else fail "--status: $f of $m finished; $(grep -v finished "$work/status.log" | head -4)"; fi
 grep -q "geom_S22,skipped" "$work/figures/fig05.csv" && echo "ok:   S = 22 mm, which the ci container cannot hold, is listed as skipped" \
     || fail "fig05.csv does not list the skipped gap"
-# A fresh machine: without the run directories, figures 5 and 9 are drawn from
+# A fresh machine: without the run directories, figures 5, 7 and 9 are drawn from
 # the case records alone (scripts/case_records.py) and come out the same;
 # figure 2, which reads series, refuses records.
-mkdir -p "$work/fresh" && cp "$work/figures/fig05.csv" "$work/figures/fig09.csv" "$work/fresh/"
+mkdir -p "$work/fresh" && cp "$work/figures/fig05.csv" "$work/figures/fig07.csv" "$work/figures/fig09.csv" "$work/fresh/"
 recs=$(ls "$work/figures/records" 2>/dev/null | wc -l)
-/usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,9 --root "$work/no_runs" --beds "$work/runs/beds" \
+/usr/bin/python3 "$src/scripts/figures.py" --preset ci --only 2,5,7,9 --root "$work/no_runs" --beds "$work/runs/beds" \
     --out "$work/figures" --exe "$exe" --build "$build" --draw-only > "$work/fresh.log" 2>&1
-if [ "$recs" -ge 25 ] && cmp -s "$work/fresh/fig05.csv" "$work/figures/fig05.csv" && cmp -s "$work/fresh/fig09.csv" "$work/figures/fig09.csv"; then
-    echo "ok:   figures 5 and 9 drawn again from $recs case records alone, the same CSV"
+if [ "$recs" -ge 25 ] && cmp -s "$work/fresh/fig05.csv" "$work/figures/fig05.csv" && cmp -s "$work/fresh/fig07.csv" "$work/figures/fig07.csv" \
+        && cmp -s "$work/fresh/fig09.csv" "$work/figures/fig09.csv"; then
+    echo "ok:   figures 5, 7 and 9 drawn again from $recs case records alone, the same CSV"
 else
-    fail "figures 5 and 9 from $recs records: $(diff "$work/fresh/fig05.csv" "$work/figures/fig05.csv" | head -3) $(tail -2 "$work/fresh.log")"
+    fail "figures 5, 7 and 9 from $recs records: $(diff "$work/fresh/fig05.csv" "$work/figures/fig05.csv" | head -3) $(diff "$work/fresh/fig07.csv" "$work/figures/fig07.csv" | head -3) $(tail -2 "$work/fresh.log")"
 fi
 grep -q "figure 2: skipped, cases .* are only records" "$work/fresh.log" && echo "ok:   figure 2 refuses records (it reads series)" \
     || fail "figure 2 drawn from records: $(grep 'figure 2' "$work/fresh.log")"
+# Records of version 1 (no retardations) stand in for figure 9's runs, not figure 7's; a record
+# kept under the name of a case that is the same run (inertia_mu0.4_m0.60_T0.2 is geom_S11 at the
+# ci period) is found; the base case runs such a pair (the other cases' records wait for its F_c).
+mkdir -p "$work/v1" "$work/alias"
+/usr/bin/python3 - "$work/figures/records" "$work/v1" "$work/alias" <<'PY'
+import json, os, shutil, sys
+src, v1, alias = sys.argv[1:]
+for f in os.listdir(src):
+    d = json.load(open(os.path.join(src, f)))
+    assert d["version"] == 2 and "retardations" in d, f
+    d["version"] = 1
+    del d["retardations"], d["retardation_columns"]
+    json.dump(d, open(os.path.join(v1, f), "w"))
+    shutil.copy(os.path.join(src, f), os.path.join(alias, "inertia_mu0.4_m0.60_T0.2.json" if f == "geom_S11.json" else f))
+PY
+status() { /usr/bin/python3 "$src/scripts/figures.py" --preset ci --root "$work/no_runs" --beds "$work/runs/beds" --exe "$exe" \
+               --build "$build" --status "$@" 2>&1; }
+s7=$(status --only 7 --records "$work/v1") s9=$(status --only 9 --records "$work/v1") sa=$(status --only 7 --records "$work/alias")
+if echo "$s7" | grep -q "^inertia_mu0_m2.38_T0.05 *to run" && echo "$s9" | grep -q "^inertia_mu0_m2.38_T0.05 *finished: (from its record)" \
+        && echo "$sa" | grep -q "^geom_S11 *finished: (from its record)" && echo "$sa" | grep -q "it runs once, as geom_S11"; then
+    echo "ok:   version-1 records serve figure 9, not figure 7; a record under the other name of the same run is found"
+else
+    fail "records' needs or aliases: $(echo "$s7" | grep m2.38_T0.05) / $(echo "$s9" | grep m2.38_T0.05) / $(echo "$sa" | grep geom_S11)"
+fi
+# Rewriting a record keeps the old one's probes at other angles when they agree where both have one.
+/usr/bin/python3 - "$src/scripts" "$work/figures/records" <<'PY' || fail "write_record's merge of probes"
+import copy, sys, tempfile
+sys.path.insert(0, sys.argv[1])
+import case_records as CR
+run = CR.read_record(sys.argv[2], "geom_S11")
+
+
+def with_probes(rec, rows):  # the record with its probes replaced by these rows (COLUMNS)
+    other = copy.copy(rec)
+    other._probes = {}
+    for row in rows:
+        p = CR.RecordProbe(rec.name, dict(zip(CR.COLUMNS, row)), rec.f_c)
+        other._probes[CR.key_of(p)] = p
+    return other
+
+
+rows = [CR.probe_row(p, run.f_c) for p in run.probes().values()]
+moved = next(r for r in rows if not r[0])
+old = with_probes(run, rows + [moved[:3] + [33.0] + moved[4:]])
+out = tempfile.mkdtemp()
+CR.write_record(out, run, run.f_c, run.retardations(), old)
+merged = CR.read_record(out, "geom_S11")
+assert 33.0 in merged.probe_angles() and len(merged.probes()) == len(run.probes()) + 1, merged.probe_angles()
+assert merged.retardations() == run.retardations()
+bad = [list(r) for r in rows + [moved[:3] + [33.0] + moved[4:]]]
+next(r for r in bad if not r[0])[5] += 1  # the same run cannot count another N_c
+CR.write_record(out, run, run.f_c, run.retardations(), with_probes(run, bad))
+assert 33.0 not in CR.read_record(out, "geom_S11").probe_angles()
+print(f"ok:   a rewritten record keeps the old probes at other angles ({len(merged.probes())} probes) and drops them when one disagrees")
+PY
 # The checks must bite: swap opening and closing in the dynamic case's series.
 cp -r "$work/runs" "$work/bad"
 /usr/bin/python3 - "$work/bad/inertia_mu0.4_m2.38_T0.05/series.h5" <<'PY'
