@@ -190,3 +190,37 @@ def read_record(directory, name):
         import sys
         print(f"[figures] record {path} ignored: {e}", file=sys.stderr, flush=True)
         return None
+
+
+def differences(a, b):
+    """What differs between two records of one case (RecordRun): the identity,
+    the final state's digests, dy/L per cycle, the probes both have, the
+    retardations where both keep them; [] when they are the same run. Build,
+    wall times and paths may differ (a rerun on another machine)."""
+    out = []
+    for key in ("identity_digest", "state_digest", "state_digest_by_id", "series_digest", "cycles"):
+        if str(a.summary.get(key)) != str(b.summary.get(key)):
+            out.append(f"{key}: {a.summary.get(key)} vs {b.summary.get(key)}")
+    if [float(v) for v in a.summary.get("dy_over_L_per_cycle", [])] != \
+            [float(v) for v in b.summary.get("dy_over_L_per_cycle", [])]:
+        out.append("dy/L per cycle")
+    if a.f_c == b.f_c:
+        pa, pb = a.probes(), b.probes()
+        differ = [k for k in set(pa) & set(pb) if probe_row(pa[k], a.f_c) != probe_row(pb[k], b.f_c)]
+        out += [f"probe {k}: {probe_row(pa[k], a.f_c)} vs {probe_row(pb[k], b.f_c)}" for k in sorted(differ, key=str)]
+    if a.has("retardations") and b.has("retardations") and a.retardations() != b.retardations():
+        out.append("retardations")
+    return out
+
+
+if __name__ == "__main__":
+    # python3 scripts/case_records.py OLD.json NEW.json: is a rerun the run its record says (exit 0) or not (1)
+    import sys
+    if len(sys.argv) != 3:
+        sys.exit("usage: case_records.py OLD.json NEW.json")
+    recs = [RecordRun(os.path.basename(p)[:-5], p) for p in sys.argv[1:]]
+    diff = differences(*recs)
+    shared = len(set(recs[0].probes()) & set(recs[1].probes()))
+    print(f"{recs[0].name}: " + ("the same run" if not diff else "differs: " + "; ".join(diff[:5]))
+          + f" ({recs[0].summary.get('build')} vs {recs[1].summary.get('build')}; {shared} probes in both)")
+    sys.exit(1 if diff else 0)

@@ -130,7 +130,10 @@ bad = [list(r) for r in rows + [moved[:3] + [33.0] + moved[4:]]]
 next(r for r in bad if not r[0])[5] += 1  # the same run cannot count another N_c
 CR.write_record(out, run, run.f_c, run.retardations(), with_probes(run, bad))
 assert 33.0 not in CR.read_record(out, "geom_S11").probe_angles()
-print(f"ok:   a rewritten record keeps the old probes at other angles ({len(merged.probes())} probes) and drops them when one disagrees")
+# and a rerun is compared with its record (case_records.py OLD NEW): the same run, or what differs
+assert CR.differences(run, merged) == [] and CR.differences(run, with_probes(run, bad))[0].startswith("probe ")
+print(f"ok:   a rewritten record keeps the old probes at other angles ({len(merged.probes())} probes) and drops them "
+      "when one disagrees; differences() finds the changed N_c")
 PY
 # The checks must bite: swap opening and closing in the dynamic case's series.
 cp -r "$work/runs" "$work/bad"
