@@ -708,9 +708,16 @@ def run_cases(ctx, cases):
                       ctx.order == "shortest")
     started, runs, failed, busy = time.time(), {}, [], []
     beds = {} if ctx.draw_only else {n: bed_file(ctx, cases[n]) for n in names}
+    # the cases a record stands in for, found before the loop: the ETA counts
+    # neither their stroke nor their beds (a fresh machine holds only records)
+    recorded = {n: usable_record(ctx, n, cases[n]) for n in names
+                if not complete_summary(os.path.join(ctx.root, n, "summary.toml"))}
 
     def finished_summary(n):
-        return runs[n].summary if n in runs else complete_summary(os.path.join(ctx.root, n, "summary.toml"))
+        if n in runs:
+            return runs[n].summary
+        done = complete_summary(os.path.join(ctx.root, n, "summary.toml"))
+        return done or (recorded[n].summary if recorded.get(n) else None)
 
     for i, name in enumerate(names):
         out = os.path.join(ctx.root, name)
@@ -721,7 +728,7 @@ def run_cases(ctx, cases):
             k = args.index("--stroke.cycles") + 1
             args[k] = str(max(int(args[k]), int(done["cycles"])))
         cmd = [ctx.exe, "--preset", ctx.preset, "--out", out, "--beds", ctx.beds] + args
-        record = None if done else usable_record(ctx, name, args)
+        record = None if done else recorded.get(name)
         if record is not None:  # finished in an earlier session, on another machine
             runs[name] = record
             print(f"[figures] case {i + 1}/{len(names)} {name}: from its record {record.path}", flush=True)
