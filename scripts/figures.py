@@ -539,13 +539,29 @@ def usable_record(ctx, name, args):
     return None
 
 
+def with_base_cases(ctx, runs):
+    """runs, with each medium's base case added where another job ran it (its
+    finished directory under the same --root) or only its record is here: two
+    jobs share a set, and the one that did not run the base case still counts
+    its own cases' N_c at the base case's F_c."""
+    out = dict(runs)
+    for base in BASE_OF_MEDIUM.values():
+        if base in out:
+            continue
+        if complete_summary(os.path.join(ctx.root, base, "summary.toml")):
+            out[base] = Run(base, os.path.join(ctx.root, base))
+        elif ctx.records and CASE_RECORDS.read_record(ctx.records, base):
+            out[base] = CASE_RECORDS.read_record(ctx.records, base)
+    return out
+
+
 def keep_record(ctx, runs, name):
     """Write (or refresh) the record of a finished run directory, counted at its
     medium's F_c, once that medium's base case has finished."""
     run = runs.get(name)
     if ctx.records is None or not isinstance(run, Run):
         return
-    f_c = medium_thresholds(runs).get(medium_of_summary(run.summary))
+    f_c = medium_thresholds(with_base_cases(ctx, runs)).get(medium_of_summary(run.summary))
     if f_c is None or math.isnan(f_c):
         return
     old = CASE_RECORDS.read_record(ctx.records, name)
@@ -770,10 +786,10 @@ def run_cases(ctx, cases):
             continue
         run = Run(name, out)
         runs[name] = run
-        keep_record(ctx, runs, name)
-        if name in BASE_OF_MEDIUM.values():  # the cases finished before their base: now they can be counted
-            for other in list(runs):
-                keep_record(ctx, runs, other)
+        # this case's record, and those of the cases that finished before their base
+        # case did (here or in another job on the set): now they can be counted
+        for other in list(runs):
+            keep_record(ctx, runs, other)
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s"
           + (f"; run by another process: {busy}" if busy else ""), flush=True)
     return runs, failed + busy

@@ -101,6 +101,21 @@ if echo "$s7" | grep -q "^inertia_mu0_m2.38_T0.05 *to run" && echo "$s9" | grep 
 else
     fail "records' needs or aliases: $(echo "$s7" | grep m2.38_T0.05) / $(echo "$s9" | grep m2.38_T0.05) / $(echo "$sa" | grep geom_S11)"
 fi
+# A job that did not run a base case (another job on the set did) takes its F_c from the
+# base case's directory under the same --root, or else from its record.
+/usr/bin/python3 - "$src/scripts" "$work/runs" "$work/figures/records" <<'PY' || fail "with_base_cases"
+import sys, types
+sys.path.insert(0, sys.argv[1])
+import figures
+ctx = types.SimpleNamespace(root=sys.argv[2], records=None)
+dirs = figures.with_base_cases(ctx, {})
+assert sorted(dirs) == ["geom_S11", "geom_mu0"] and all(r.dir for r in dirs.values()), dirs
+ctx = types.SimpleNamespace(root=sys.argv[2] + "/no such root", records=sys.argv[3])
+recs = figures.with_base_cases(ctx, {})
+assert sorted(recs) == ["geom_S11", "geom_mu0"] and not any(r.dir for r in recs.values()), recs
+assert figures.medium_thresholds(dirs) == figures.medium_thresholds(recs)
+print(f"ok:   F_c of a base case run by another job: {figures.medium_thresholds(dirs)} from its directory or its record")
+PY
 # Rewriting a record keeps the old one's probes at other angles when they agree where both have one.
 /usr/bin/python3 - "$src/scripts" "$work/figures/records" <<'PY' || fail "write_record's merge of probes"
 import copy, sys, tempfile
