@@ -148,7 +148,7 @@ class Context:
         self.records = None if a.records == "none" else a.records or os.path.join(self.out, "records")
         self.alias = {}  # {case: the case whose run it is} (share_identical)
         self.record_needs = {}  # {case: what its record must hold besides summary and probes} (RECORD_NEEDS)
-        self.order = getattr(a, "order", "longest")
+        self.order = a.order
 
     def sweep_case(self, name, cycles, probes=PROBES, snapshots=(), snapshot_cycles=1):
         """A case of the sweep runner's list (scenarios/scallop/sweep.py), by its
@@ -439,6 +439,12 @@ def share_identical(ctx, cases):
     first one's directory, which takes the others' outputs (cycles, probes,
     snapshots). Returns {alias: the case that runs}; the aliases leave `cases`."""
     first, alias = {}, {}
+    base = set(BASE_OF_MEDIUM.values())
+
+    def holds(n, digest):
+        held = complete_summary(os.path.join(ctx.root, n, "summary.toml"))
+        return bool(held) and held.get("identity_digest") == digest
+
     for name in list(cases):
         digest = identity_of(ctx, cases[name])
         if digest is None:  # refused arguments: its own directory says why
@@ -447,12 +453,9 @@ def share_identical(ctx, cases):
             runner, other = first[digest], name
             # the one whose directory already holds this run keeps running it; else a
             # base case (its name is the one the other cases' records wait for, F_c)
-            def holds(n):
-                held = complete_summary(os.path.join(ctx.root, n, "summary.toml"))
-                return bool(held) and held.get("identity_digest") == digest
-            base = set(BASE_OF_MEDIUM.values())
-            if (holds(other) and not holds(runner)) or (
-                    holds(other) == holds(runner) and other in base and runner not in base):
+            held_other, held_runner = holds(other, digest), holds(runner, digest)
+            if (held_other and not held_runner) or (
+                    held_other == held_runner and other in base and runner not in base):
                 runner, other = other, runner
                 first[digest] = runner
                 for k, v in alias.items():
@@ -550,18 +553,24 @@ def with_base_cases(ctx, runs):
             continue
         if complete_summary(os.path.join(ctx.root, base, "summary.toml")):
             out[base] = Run(base, os.path.join(ctx.root, base))
-        elif ctx.records and CASE_RECORDS.read_record(ctx.records, base):
-            out[base] = CASE_RECORDS.read_record(ctx.records, base)
+        elif ctx.records:
+            rec = CASE_RECORDS.read_record(ctx.records, base)
+            if rec is not None:
+                out[base] = rec
     return out
 
 
-def keep_record(ctx, runs, name):
+def keep_record(ctx, runs, name, thresholds=None):
     """Write (or refresh) the record of a finished run directory, counted at its
-    medium's F_c, once that medium's base case has finished."""
+    medium's F_c, once that medium's base case has finished. `thresholds`:
+    medium_thresholds(with_base_cases(ctx, runs)), if the caller has them (a
+    base case another job ran is a new Run whose probes each call reads again)."""
     run = runs.get(name)
     if ctx.records is None or not isinstance(run, Run):
         return
-    f_c = medium_thresholds(with_base_cases(ctx, runs)).get(medium_of_summary(run.summary))
+    if thresholds is None:
+        thresholds = medium_thresholds(with_base_cases(ctx, runs))
+    f_c = thresholds.get(medium_of_summary(run.summary))
     if f_c is None or math.isnan(f_c):
         return
     old = CASE_RECORDS.read_record(ctx.records, name)
@@ -788,8 +797,9 @@ def run_cases(ctx, cases):
         runs[name] = run
         # this case's record, and those of the cases that finished before their base
         # case did (here or in another job on the set): now they can be counted
+        thresholds = medium_thresholds(with_base_cases(ctx, runs)) if ctx.records else {}
         for other in list(runs):
-            keep_record(ctx, runs, other)
+            keep_record(ctx, runs, other, thresholds)
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s"
           + (f"; run by another process: {busy}" if busy else ""), flush=True)
     return runs, failed + busy
@@ -880,11 +890,14 @@ def main():
             if name in cases:  # shared: the most cycles any figure needs
                 args = merge_cycles(name, cases[name], args)
             cases[name] = args
+            # what the case's record must hold for the figures drawn from it
+            ctx.record_needs.setdefault(name, set()).update(getattr(mods[n], "RECORD_NEEDS", ()))
     for n in want:  # the other seeds of the figures that pool them: the same case on another bed
         if getattr(mods[n], "SEEDED", False):
             for name, _ in mods[n].cases(ctx):
                 for k in range(2, a.seeds + 1):
                     cases[f"{name}{SEED_SEP}{k}"] = cases[name] + ["--particles.seed", str(k)]
+                    ctx.record_needs[f"{name}{SEED_SEP}{k}"] = set(ctx.record_needs[name])  # drawn with its first seed
     if a.list:
         for n in want:
             print(f"figure {n}: {mods[n].TITLE}")
@@ -894,10 +907,6 @@ def main():
     not_built = sorted(set(range(1, 13)) - set(mods))
     if not_built:
         print(f"[figures] not built yet: figures {not_built}", flush=True)
-    for n in want:  # what each case's record must hold for the figures drawn from it
-        for name, _ in mods[n].cases(ctx):
-            for c in [name] + [c for c in cases if c.startswith(name + SEED_SEP)]:
-                ctx.record_needs.setdefault(c, set()).update(getattr(mods[n], "RECORD_NEEDS", ()))
     alias = share_identical(ctx, cases)
     for name, runner in alias.items():
         ctx.record_needs.setdefault(runner, set()).update(ctx.record_needs.get(name, ()))
