@@ -156,12 +156,18 @@ def check_strong_placement(root, figdir):
     d = case_dir(root, figdir, "geom_S11")
     if d is None:
         return
-    cycles = summary(d)["cycles"]
+    run = summary(d)
+    cycles = run["cycles"]
+    snapshots = bool(run["config"]["output"]["snapshot_angles"])  # a rerun for figure 7's records asks for none
+    if not snapshots:
+        unchecked.add("geom_S11's snapshots (its run here wrote none)")
     for r in rows:
         n, near, between, behind = (int(r[k]) for k in ("strong_contacts", "strong_at_swimmer", "strong_between_hubs",
                                                           "strong_behind_wings"))
         what = f"fig04_a {r['stroke']} {r['theta_deg']} deg"
         check(between + behind <= near <= n, f"{what}: between {between} + behind {behind} > at swimmer {near} > {n}")
+        if not snapshots:
+            continue
         # the snapshot the figure drew (its panel-a pairing of reversal instants)
         stroke, a = r["stroke"], int(r["theta_deg"])
         k = cycles - 1
@@ -169,7 +175,11 @@ def check_strong_placement(root, figdir):
             stroke, k = "closing", cycles - 2
         elif stroke == "closing" and a == 80:
             stroke = "opening"
-        with h5py.File(os.path.join(d, f"snap_c{k}_{stroke}_{a}deg.h5"), "r") as h:
+        snap = os.path.join(d, f"snap_c{k}_{stroke}_{a}deg.h5")
+        check(os.path.exists(snap), f"{what}: {snap} missing from a run that asked for snapshots")
+        if not os.path.exists(snap):
+            continue
+        with h5py.File(snap, "r") as h:
             gap = float(h["parameters/swimmer.gap"][()])
             wing = float(h["parameters/swimmer.wing_length"][()])
             f_ = np.linalg.norm(np.asarray(h["contacts/pair/normal_force"]) + np.asarray(h["contacts/pair/tangential_force"]), axis=1)
@@ -281,7 +291,7 @@ def main(root, figdir):
                               f"values.csv {r['quantity']} {r['ours']} vs {1e3 * fc[medium + '_mean']:.6g} mN from the probe")
     check_strong_placement(root, figdir)
     if unchecked:
-        print(f"not checked: {len(unchecked)} case(s) with no run directory under {root} (drawn from their records): "
+        print(f"not checked: {len(unchecked)} case(s) or snapshot(s) not under {root} (cases drawn from their records): "
               + ", ".join(sorted(unchecked)))
     for f_ in fails:
         print("FAIL:", f_)
