@@ -45,6 +45,7 @@ def check(ok, what):
     checks += 1
     if not ok:
         fails.append(what)
+    return ok
 
 
 def summary(d):
@@ -71,7 +72,7 @@ def reversals_from_series(path):
 
 
 _dirs = {}
-unchecked = set()  # cases the figures name that have no run directory here
+unchecked = set()  # cases the figures name that have no run directory here, and snapshots a run did not write
 
 
 def case_dir(root, figdir, name):
@@ -176,8 +177,7 @@ def check_strong_placement(root, figdir):
         elif stroke == "closing" and a == 80:
             stroke = "opening"
         snap = os.path.join(d, f"snap_c{k}_{stroke}_{a}deg.h5")
-        check(os.path.exists(snap), f"{what}: {snap} missing from a run that asked for snapshots")
-        if not os.path.exists(snap):
+        if not check(os.path.exists(snap), f"{what}: {snap} missing from a run that asked for snapshots"):
             continue
         with h5py.File(snap, "r") as h:
             gap = float(h["parameters/swimmer.gap"][()])
