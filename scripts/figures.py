@@ -97,8 +97,8 @@ class Run:
     def probe(self, cycle, stroke, theta):
         return self.probes().get((cycle, stroke, float(theta)))
 
-    def delta_strong(self, f_c, threshold=None):
-        return delta_strong(self, f_c, threshold)
+    def delta_strong(self, f_c, threshold=None, rule=None):
+        return delta_strong(self, f_c, threshold, rule)
 
     def series(self):
         if self._series is None:
@@ -109,21 +109,25 @@ class Run:
         return self._series
 
 
-def delta_strong(run, f_c, threshold=None):
+def delta_strong(run, f_c, threshold=None, rule=None):
     """Per cycle k: N_c(theta_c, end of closing of k) - N_c(theta_o, end of opening
-    of k) (eq. 3.1) and the same of N_c/N_ROI, for the fixed threshold f_c, or
-    for threshold(probe) evaluated on each probe (figure 12's k<F>, S^-1(q)).
-    Lists over the cycles that have both probes; `run` a run directory or a
-    case record (scripts/case_records.py)."""
+    of k) (eq. 3.1) and the same of N_c/N_ROI, for the fixed threshold f_c, for
+    threshold(probe) evaluated on each raw probe, or for a rule (kind, value)
+    of case_records.rule_key (figure 12's k <F> and S^-1(q) of each instant),
+    which a version-3 record answers too. Lists over the cycles that have both
+    probes; `run` a run directory or a case record (scripts/case_records.py)."""
     dn, dfrac = [], []
     th_c, th_o = float(run.summary.get("theta_c", 20)), float(run.summary.get("theta_o", 80))
     for k in range(int(run.summary["cycles"])):
         closed, opened = run.probe(k, "closing", th_c), run.probe(k, "opening", th_o)
         if closed is None or opened is None:
             continue
-        fc_c = f_c if threshold is None else threshold(closed)
-        fc_o = f_c if threshold is None else threshold(opened)
-        nc, no = closed.strong(fc_c), opened.strong(fc_o)
+        if rule is not None:
+            nc, no = closed.strong_by(*rule), opened.strong_by(*rule)
+        else:
+            fc_c = f_c if threshold is None else threshold(closed)
+            fc_o = f_c if threshold is None else threshold(opened)
+            nc, no = closed.strong(fc_c), opened.strong(fc_o)
         dn.append(nc - no)
         dfrac.append(nc / max(1, closed.n_roi) - no / max(1, opened.n_roi))
     return dn, dfrac
@@ -134,6 +138,32 @@ def delta_strong(run, f_c, threshold=None):
 GAPS_MM = {"geom_S0": 0.0, "geom_S2.75": 2.75, "geom_S5.5": 5.5, "geom_S11": 11.0, "geom_S22": 22.0}
 PAPER_S_OVER_D = (0.0, 2.75, 5.5, 11.0, 22.0)
 DIAMETER_MM = {"ci": 4.0, "tiny": 3.0, "small": 2.0, "medium": 1.5, "full": 1.0}
+DEPTH_MM = {"ci": 18.0, "tiny": 22.5, "small": 26.0, "medium": 32.5, "full": 32.5}  # H0 (scenarios/scallop/presets.hpp)
+SCALED = "_scaled_to_paper"  # the suffix of a force row of values.csv scaled to the paper's d and H0
+
+
+def force_scale(preset):
+    """The factor that takes a contact force of a preset to the paper's bed
+    (d = 1 mm, H0 = 32.5 mm): forces go as d^2 times the hydrostatic pressure,
+    so (d_paper / d)^2 (H0_paper / H0)."""
+    return (DIAMETER_MM["full"] / DIAMETER_MM[preset]) ** 2 * (DEPTH_MM["full"] / DEPTH_MM[preset])
+
+
+def with_scaled_forces(rows):
+    """values.csv rows (lists of strings) with a row beside each force (unit mN)
+    giving it scaled to the paper's d and H0 (force_scale), stderr too; rows
+    already scaled are dropped and made again, so the step is idempotent."""
+    out = []
+    for r in rows:
+        if r[1].endswith(SCALED):
+            continue
+        out.append(r)
+        if r[6] == "mN" and r[2] in DIAMETER_MM:
+            k = force_scale(r[2])
+            num = [fmt(float(v) * k) if v not in ("", "nan") else "" for v in (r[3], r[4])]
+            out.append([r[0], r[1] + SCALED, r[2], num[0], num[1], r[5], r[6],
+                        f"{r[1]} times (d_paper/d)^2 (H0_paper/H0) = {k:.4g}, to compare with the paper's d = 1 mm bed"])
+    return out
 
 
 class Context:
@@ -278,6 +308,18 @@ class Probe:
         """S^-1(q) of all the probe's contacts (F_c when q = 1e-3 at a base case's theta_c)."""
         return top_fraction_threshold(self.force, q)
 
+    def strong_by(self, kind, value):
+        """N_c above a rule's threshold (case_records.rule_key: fixed F, k <F>, S^-1(q) of this probe)."""
+        return CASE_RECORDS.probe_count(self, kind, value)
+
+    @property
+    def mean_force(self):
+        return float(self.force.mean()) if len(self.force) else 0.0
+
+    def force_histogram(self):
+        """Counts of all contact forces on case_records.histogram_edges() (as a version-3 record keeps them)."""
+        return CASE_RECORDS.histogram_counts(CASE_RECORDS.force_histogram(self.force))
+
 
 def top_fraction_threshold(forces, q=1e-3):
     """S^-1(q): the largest force outside the top fraction q, so that floor(q N)
@@ -308,6 +350,24 @@ def reference_thresholds(run, q=1e-3):
 def medium_thresholds(runs):
     """{medium: F_c} (the static start's, the one used) for the base cases among runs."""
     return {m: reference_thresholds(runs[name])["static"] for m, name in BASE_OF_MEDIUM.items() if name in runs}
+
+
+def medium_q_thresholds(runs):
+    """{medium: {q: S^-1(q) of its base case's static bed}} for q in
+    case_records.QUANTILES (q = 1e-3 is F_c): figure 12's thresholds taken once
+    per medium, as F_c is. None for a q the base case's record does not keep."""
+    out = {}
+    for m, name in BASE_OF_MEDIUM.items():
+        if name in runs and "static" in runs[name].probes():
+            static = runs[name].probes()["static"]
+            qs = {}
+            for q in CASE_RECORDS.QUANTILES:
+                try:
+                    qs[q] = static.top_threshold(q)
+                except (ValueError, AttributeError):
+                    qs[q] = None
+            out[m] = qs
+    return out
 
 
 def threshold_rows(figure, preset, runs):
@@ -542,47 +602,110 @@ def usable_record(ctx, name, args):
     return None
 
 
+class StartedBase:
+    """A base case whose run has begun but not finished: its static probe (the
+    prepared bed at the stroke start, taken at step 0) is all that F_c and the
+    medium's S^-1(q) need, so the other cases' records can be written while the
+    base case still runs (at `full` a base case takes hours, a fast case minutes)."""
+
+    def __init__(self, name, out):
+        self.name, self.dir = name, out
+        self._static = Probe(os.path.join(out, "probes", "static.h5"))
+
+    def probes(self):
+        return {"static": self._static}
+
+
+def started_base(ctx, name):
+    """A StartedBase for a base case whose static probe is there and carries the
+    identity the case's arguments give now (ctx.case_args), else None."""
+    path = os.path.join(ctx.root, name, "probes", "static.h5")
+    args = getattr(ctx, "case_args", {}).get(name)
+    if args is None or not os.path.exists(path):
+        return None
+    import h5py
+    try:
+        with h5py.File(path, "r") as h:
+            identity = h.attrs.get("run_identity")
+        identity = identity.decode() if isinstance(identity, bytes) else identity
+        return StartedBase(name, os.path.join(ctx.root, name)) if identity == identity_of(ctx, args) else None
+    except (OSError, ValueError):
+        return None
+
+
 def with_base_cases(ctx, runs):
     """runs, with each medium's base case added where another job ran it (its
-    finished directory under the same --root) or only its record is here: two
-    jobs share a set, and the one that did not run the base case still counts
-    its own cases' N_c at the base case's F_c."""
+    finished directory under the same --root), only its record is here, or it
+    has begun (StartedBase: its static probe): two jobs share a set, and the one
+    that did not run the base case still counts its own cases' N_c at the base
+    case's F_c."""
     out = dict(runs)
     for base in BASE_OF_MEDIUM.values():
         if base in out:
             continue
         if complete_summary(os.path.join(ctx.root, base, "summary.toml")):
             out[base] = Run(base, os.path.join(ctx.root, base))
-        elif ctx.records:
-            rec = CASE_RECORDS.read_record(ctx.records, base)
-            if rec is not None:
-                out[base] = rec
+            continue
+        rec = CASE_RECORDS.read_record(ctx.records, base) if ctx.records else None
+        if rec is not None:
+            out[base] = rec
+            continue
+        begun = started_base(ctx, base)
+        if begun is not None:
+            out[base] = begun
     return out
 
 
 def keep_record(ctx, runs, name, thresholds=None):
     """Write (or refresh) the record of a finished run directory, counted at its
-    medium's F_c, once that medium's base case has finished. `thresholds`:
-    medium_thresholds(with_base_cases(ctx, runs)), if the caller has them (a
-    base case another job ran is a new Run whose probes each call reads again)."""
+    medium's F_c and S^-1(q) (medium_q_thresholds), once that medium's base case
+    has finished. `thresholds`: medium_q_thresholds(with_base_cases(ctx, runs)),
+    if the caller has them (a base case another job ran is a new Run whose
+    probes each call reads again)."""
     run = runs.get(name)
     if ctx.records is None or not isinstance(run, Run):
         return
     if thresholds is None:
-        thresholds = medium_thresholds(with_base_cases(ctx, runs))
-    f_c = thresholds.get(medium_of_summary(run.summary))
+        thresholds = medium_q_thresholds(with_base_cases(ctx, runs))
+    medium = thresholds.get(medium_of_summary(run.summary), {})
+    f_c = medium.get(CASE_RECORDS.TOP_FRACTION)
     if f_c is None or math.isnan(f_c):
         return
     old = CASE_RECORDS.read_record(ctx.records, name)
     if old and old.identity == run.identity and old.f_c == f_c and old.summary["cycles"] == run.summary["cycles"] \
-            and old.has("retardations") and set(old.probes()) >= set(run.probes()):
+            and old.has("retardations") and old.has("probes_v3") and old.has("reversal_peaks") \
+            and old.medium_thresholds == medium and set(old.probes()) >= set(run.probes()):
         return
     # the retardations (figure 7) need the fig06_reversal driver of --build
     have_driver = os.path.exists(ctx.driver("fig06_dynamics/fig06_reversal"))
     if not have_driver:
         print(f"[figures] {name}: its record has no retardations ({ctx.driver('fig06_dynamics/fig06_reversal')} "
               "is not built)", file=sys.stderr, flush=True)
-    CASE_RECORDS.write_record(ctx.records, run, f_c, ctx.retardations(run) if have_driver else None, old)
+    CASE_RECORDS.write_record(ctx.records, run, f_c, ctx.retardations(run) if have_driver else None, old, medium,
+                              reversal_force_peaks(run))
+
+
+def reversal_force_peaks(run):
+    """Per wing reversal of a run: the largest |F_y| of the swimmer within
+    [t_rev, t_rev + T/4] (figure 8: "peaks following the opening stroke",
+    paper section 3.3), from its series; the reversal at theta_o ends the
+    opening stroke of cycle k at (k + 1/2) T, the one at theta_c its closing
+    stroke at (k + 1) T. Dicts of case_records.REVERSAL_PEAK_COLUMNS, for the
+    reversals whose window the run covers."""
+    import numpy as np
+    if run.dir is None:
+        return run.reversal_peaks()
+    s = run.series()
+    T = float(run.summary["period"])
+    t, fy = np.asarray(s["t"]), np.abs(np.asarray(s["Fy_total"]))
+    out = []
+    for k in range(int(run.summary["cycles"])):
+        for stroke, t_rev in (("opening", (k + 0.5) * T), ("closing", (k + 1.0) * T)):
+            sel = (t >= t_rev - 1e-9 * T) & (t <= t_rev + 0.25 * T + 1e-9 * T)
+            if t[-1] < t_rev + 0.25 * T - 1e-6 * T or not sel.any():
+                continue
+            out.append({"cycle": k, "stroke": stroke, "t_reversal_over_T": t_rev / T, "max_abs_Fy": float(fy[sel].max())})
+    return out
 
 
 def hms(seconds):
@@ -797,7 +920,7 @@ def run_cases(ctx, cases):
         runs[name] = run
         # this case's record, and those of the cases that finished before their base
         # case did (here or in another job on the set): now they can be counted
-        thresholds = medium_thresholds(with_base_cases(ctx, runs)) if ctx.records else {}
+        thresholds = medium_q_thresholds(with_base_cases(ctx, runs)) if ctx.records else {}
         for other in list(runs):
             keep_record(ctx, runs, other, thresholds)
     print(f"[figures] {len(runs)} of {len(names)} cases done in {time.time() - started:.0f} s"
@@ -806,17 +929,19 @@ def run_cases(ctx, cases):
 
 
 def write_values(path, rows, figures_made):
-    """values.csv: the rows of the figures made now replace their old rows; others are kept."""
+    """values.csv: the rows of the figures made now replace their old rows; others
+    are kept; every force row gets its scaled twin (with_scaled_forces)."""
+    import csv
     header = "figure,quantity,preset,ours,stderr,paper,unit,note"
     kept = []
     if os.path.exists(path):
         with open(path) as f:
-            for line in f.read().splitlines()[1:]:
-                if line and int(line.split(",", 1)[0]) not in figures_made:
-                    kept.append(line)
-    new = [",".join(fmt(v) if not isinstance(v, str) else (f'"{v}"' if "," in v else v) for v in r) for r in rows]
+            kept = [r for r in list(csv.reader(f))[1:] if r and int(r[0]) not in figures_made]
+    new = [[fmt(v) for v in r] for r in rows]
+    lines = [",".join(f'"{v}"' if "," in v else v for v in r)
+             for r in with_scaled_forces(sorted(kept + new, key=lambda r: int(r[0])))]
     with open(path + ".tmp", "w") as f:
-        f.write(header + "\n" + "\n".join(sorted(kept + new, key=lambda l: int(l.split(",", 1)[0]))) + "\n")
+        f.write(header + "\n" + "\n".join(lines) + "\n")
     os.replace(path + ".tmp", path)
 
 
@@ -861,6 +986,9 @@ def main():
                          "counts (scripts/case_records.py), committed so that a study spanning sessions survives a "
                          "fresh machine; a case whose run directory is gone is drawn from its record (figures 5, 7 and 9; "
                          "the others need the run: 'none' neither reads nor writes records)")
+    ap.add_argument("--cases", default=None,
+                    help="run (or draw) only the cases whose name matches this regular expression, each with the "
+                         "arguments the chosen figures give it (e.g. one case of the study, with every figure's probes)")
     ap.add_argument("--list", action="store_true", help="list the figures and their cases, and exit")
     ap.add_argument("--order", choices=("longest", "shortest"), default="longest",
                     help="after the base cases, run the case with the most (longest) or least (shortest) stroke time "
@@ -898,6 +1026,11 @@ def main():
                 for k in range(2, a.seeds + 1):
                     cases[f"{name}{SEED_SEP}{k}"] = cases[name] + ["--particles.seed", str(k)]
                     ctx.record_needs[f"{name}{SEED_SEP}{k}"] = set(ctx.record_needs[name])  # drawn with its first seed
+    ctx.case_args = dict(cases)  # every case's, --cases or not: a base case's identity (started_base)
+    if a.cases:
+        cases = {n: v for n, v in cases.items() if re.search(a.cases, n)}
+        if not cases:
+            ap.error(f"--cases {a.cases!r} matches none of the figures' cases")
     if a.list:
         for n in want:
             print(f"figure {n}: {mods[n].TITLE}")

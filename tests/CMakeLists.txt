@@ -159,8 +159,10 @@ if(TELLIN_BUILD_SCENARIOS)
   add_test(NAME swimmer_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/faults.sh $<TARGET_FILE:tellin-swimmer>
                                        ${PROJECT_SOURCE_DIR}/scenarios/scallop/sweep.py)
 endif()
+# The paper's readings in the figure code on synthetic inputs (tests/figures/test_readings.py): no simulation.
+add_test(NAME figure_readings COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_readings.py)
 if(TELLIN_BUILD_SCENARIOS AND TELLIN_BUILD_EXAMPLES)
-  # The figure pipeline at the ci preset (issue 19), with checks that bite.
+  # The figure pipeline at the ci preset, with checks that bite.
   add_test(NAME figures_ci COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/figures/figures_ci.sh ${PROJECT_SOURCE_DIR}
                                    ${PROJECT_BINARY_DIR} $<TARGET_FILE:tellin-swimmer>)
 endif()

@@ -9,8 +9,15 @@ end of closing minus N_c at the end of opening of the same cycle, contacts
 with |F| > F_c whose contact point lies in the 55 x 40 x 25 mm region of
 interest centred on the hubs; F_c fixed per medium as the top 0.1 % of the
 base case's prepared bed, the static start), with dy/L = alpha dN_c fitted
-through the origin over every case of panel a; inset: the base case's N_c
-against theta in both strokes (probes every 5 deg, cycles 2..n)."""
+through the origin over the paper's cases (the gaps in mm, one wing, mid-body,
+mu = 0: the headline alpha, which figure 9 subtracts) and, apart, over those
+and the fixed-S/d gaps that are runs of their own; with each fit, the line
+with an intercept (is it through the origin?) and Pearson's r. The region of
+interest is 55 x 40 x 25 mm at every preset: a case whose wing tips reach
+outside it at theta_o (x_tip = S/2 + L sin(theta_o) + C/2 > 27.5 mm) is
+flagged in the CSV and values.csv, since its N_c misses the wings' ends.
+Inset: the base case's N_c against theta in both strokes (probes every 5 deg,
+cycles 2..n)."""
 import matplotlib
 
 matplotlib.use("Agg")
@@ -24,6 +31,8 @@ SEEDED = True  # --seeds K: every case on K beds, pooled
 FROM_RECORDS = True  # summaries and N_c at F_c only: drawn from case records too (scripts/case_records.py)
 GAPS = ("geom_S0", "geom_S2.75", "geom_S5.5", "geom_S11", "geom_S22")
 OTHERS = ("geom_one_wing", "geom_mid_body", "geom_mu0")
+ROI_HALF_WIDTH = 27.5e-3  # the region of interest's half-size in x (analysis/strong_contacts.hpp roi_around)
+WING_LENGTH, WING_THICKNESS, THETA_O_DEG = 15e-3, 1e-3, 80.0  # paper table 1
 
 
 def cases(ctx):
@@ -45,15 +54,28 @@ def panel_a_cases(ctx):
     return GAPS + OTHERS + tuple(name for name, _ in ctx.own_fixed_gap_cases())
 
 
-def alpha_fit(ctx, runs):
-    """alpha of dy/L = alpha dN_c through the origin over every case of panel a
-    (the paper fits "all cases with varied swimmer geometry and friction"; means
-    over cycles 2..n), its standard error, and the points
-    [(case, dN_c, its stderr, dy/L, its stderr)]."""
+def tip_reach(summary):
+    """The wing tips' largest |x| from the hubs' midpoint, at theta_o (m): S/2 + L sin(theta_o) + C/2."""
+    import math
+    d = WING_LENGTH / float(summary["L_over_d"])
+    return float(summary["S_over_d"]) * d / 2 + WING_LENGTH * math.sin(math.radians(THETA_O_DEG)) + WING_THICKNESS / 2
+
+
+def roi_contains(summary):
+    """Whether the region of interest holds the whole swimmer (the one-wing swimmer's reach is not computed: True)."""
+    return summary.get("variant") == "one_wing" or tip_reach(summary) <= ROI_HALF_WIDTH
+
+
+def alpha_fit(ctx, runs, paper_cases=True):
+    """alpha of dy/L = alpha dN_c through the origin (means over cycles 2..n),
+    its standard error, and the points [(case, dN_c, its stderr, dy/L, its
+    stderr)]: over the paper's cases (GAPS + OTHERS: "all cases with varied
+    swimmer geometry and friction", the headline) or, paper_cases=False, over
+    every case of panel a (the fixed-S/d gaps too)."""
     from figures import fit_through_origin, medium_thresholds, pooled_stats, seed_runs
     f_c = medium_thresholds(runs)
     pts = []
-    for name in panel_a_cases(ctx):
+    for name in (GAPS + OTHERS if paper_cases else panel_a_cases(ctx)):
         if name in runs and medium_of(name) in f_c:
             seeds = seed_runs(runs, name)
             dn, dn_se, _, _ = pooled_stats([r.delta_strong(f_c[medium_of(name)])[0] for r in seeds])
@@ -134,29 +156,61 @@ def make(ctx, runs):
     fig.tight_layout()
     ctx.save(fig, NUMBER)
     plt.close(fig)
-    ctx.write_csv(NUMBER, ["case", "variant", "S_over_d", "dy_over_L_mean", "stderr", "spread", "cycles"],
-                  rows + [(n, "skipped", float("nan"), float("nan"), float("nan"), float("nan"), 0) for n in skipped],
+    inside = {n: roi_contains(runs[n].summary) for n in runs}
+    rows = [r + (int(inside.get(r[0].replace(" (fixed S/d)", ""), True)),) for r in rows]
+    ctx.write_csv(NUMBER, ["case", "variant", "S_over_d", "dy_over_L_mean", "stderr", "spread", "cycles", "roi_holds_swimmer"],
+                  rows + [(n, "skipped", float("nan"), float("nan"), float("nan"), float("nan"), 0, "") for n in skipped],
                   list(runs.values()))
     return values
+
+
+def line_with_intercept(pts):
+    """dy/L = a dN_c + b by least squares over the points: a, b, b's standard error, Pearson's r."""
+    import math
+    x, y = np.array([p[1] for p in pts], float), np.array([p[3] for p in pts], float)
+    if len(x) < 3 or np.ptp(x) == 0:
+        return (float("nan"),) * 4
+    A = np.vstack([x, np.ones_like(x)]).T
+    (a, b), *_ = np.linalg.lstsq(A, y, rcond=None)
+    s2 = float(((y - a * x - b) ** 2).sum()) / (len(x) - 2)
+    cov = s2 * np.linalg.inv(A.T @ A)
+    return float(a), float(b), math.sqrt(float(cov[1, 1])), float(np.corrcoef(x, y)[0, 1])
 
 
 def panel_b(ctx, runs, bx, values):
     from figures import medium_thresholds, threshold_rows
     alpha, se, pts = alpha_fit(ctx, runs)
-    for name, dn, dn_se, dy, dy_se in pts:
+    alpha_all, se_all, pts_all = alpha_fit(ctx, runs, paper_cases=False)
+    for name, dn, dn_se, dy, dy_se in pts_all:
         fixed = name not in GAPS + OTHERS
         bx.errorbar([dn], [dy], xerr=[dn_se], yerr=[dy_se], fmt="s" if name == "geom_mu0" else "x" if fixed else "o",
                     capsize=2, color="C3" if name == "geom_mu0" else "C4" if fixed else "C0")
         bx.annotate(name.replace("geom_", ""), (dn, dy), fontsize=6, xytext=(3, 3), textcoords="offset points")
     if pts and alpha == alpha:
         xx = np.linspace(min(0, min(p[1] for p in pts)), max(p[1] for p in pts), 20)
-        bx.plot(xx, alpha * xx, "--", color="0.4", label=f"dy/L = alpha dN_c, alpha = {alpha:.3g} +/- {se:.2g}")
+        bx.plot(xx, alpha * xx, "--", color="0.4", label=f"paper's cases: alpha = {alpha:.3g} +/- {se:.2g}")
+    if len(pts_all) > len(pts) and alpha_all == alpha_all:
+        xx = np.linspace(min(0, min(p[1] for p in pts_all)), max(p[1] for p in pts_all), 20)
+        bx.plot(xx, alpha_all * xx, ":", color="C4", label=f"with the fixed S/d: alpha = {alpha_all:.3g} +/- {se_all:.2g}")
     l_over_d = float(runs["geom_S11"].summary["L_over_d"]) if "geom_S11" in runs else float("nan")
-    values.append((5, "alpha", ctx.preset, alpha, se, 8.63e-6, "", f"fit through the origin over {len(pts)} cases of panel a"))
-    values.append((5, "alpha_times_L_over_d_cubed", ctx.preset, alpha * l_over_d ** 3, se * l_over_d ** 3, 0.029, "",
-                   f"alpha (L/d)^3 with L/d = {l_over_d:.3g} (paper: 8.63e-6 x 15^3 = 0.029 at L/d = 15)"))
-    for name, dn, dn_se, dy, dy_se in pts:
-        values.append((5, f"dN_c_{name}", ctx.preset, dn, dn_se, "", "", "eq. (3.1), mean over cycles 2..n"))
+    for tag, a, a_se, p, words in (("", alpha, se, pts, "the paper's cases (gaps in mm, one wing, mid-body, mu = 0)"),
+                                   ("_with_fixed_S_over_d", alpha_all, se_all, pts_all,
+                                    "the paper's cases and the fixed-S/d gaps")):
+        slope, icept, icept_se, r = line_with_intercept(p)
+        through = abs(icept) <= 2 * icept_se if icept_se == icept_se else False
+        values.append((5, f"alpha{tag}", ctx.preset, a, a_se, 8.63e-6, "",
+                       f"fit through the origin over {len(p)} cases: {words}" + (" (headline)" if not tag else "")))
+        values.append((5, f"alpha_times_L_over_d_cubed{tag}", ctx.preset, a * l_over_d ** 3, a_se * l_over_d ** 3, 0.029,
+                       "", f"alpha (L/d)^3 with L/d = {l_over_d:.3g} over {words} (paper: 8.63e-6 x 15^3 = 0.029 at L/d = 15)"))
+        values.append((5, f"intercept{tag}", ctx.preset, icept, icept_se, 0, "",
+                       f"dy/L = a dN_c + b over {words}: a = {slope:.3g}; "
+                       + ("b within 2 se of 0 (through the origin)" if through else "b more than 2 se from 0 (not through the origin)")))
+        values.append((5, f"pearson_r{tag}", ctx.preset, r, float("nan"), "", "", f"dy/L against dN_c over {words}"))
+    for name, dn, dn_se, dy, dy_se in pts_all:
+        values.append((5, f"dN_c_{name}", ctx.preset, dn, dn_se, "", "", "eq. (3.1), mean over cycles 2..n"
+                       + ("" if roi_contains(runs[name].summary) else
+                          f"; the wing tips reach {tip_reach(runs[name].summary) * 1e3:.1f} mm, outside the region of "
+                          f"interest's {ROI_HALF_WIDTH * 1e3:g} mm: N_c misses the wings' ends")))
     bx.axhline(0, color="0.7", lw=0.5)
     bx.axvline(0, color="0.7", lw=0.5)
     bx.set_xlabel("dN_c")

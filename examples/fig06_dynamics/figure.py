@@ -59,8 +59,10 @@ def make(ctx, runs):
                                "paper: dt_R(closing) > dt_R(opening) in the dynamic case"))
         dy = r.summary["dy_over_L_per_cycle"]
         mean, se = mean_stderr(dy)
+        dynamic = float(r.summary["Tc_over_T"]) > 4e-3  # past the paper's transition (section 3.5)
         values.append((6, f"dy_over_L_{name}", ctx.preset, mean, se, "", "",
-                       f"T_c/T = {r.summary['Tc_over_T']:.3g}; paper: the dynamic case swims -y"))
+                       f"T_c/T = {r.summary['Tc_over_T']:.3g}; paper: "
+                       + ("the dynamic case swims -y" if dynamic else "the quasi-static case swims +y")))
     ax[0].set_xlabel("t / T"), ax[0].set_ylabel("y / L"), ax[0].legend(fontsize=7)
     ax[1].set_xlabel("t / T within one cycle"), ax[1].set_ylabel("dy / L")
     ax[1].set_title("dotted: wing reversals; dots: swimmer reversals", fontsize=8)

@@ -21,6 +21,16 @@ another route than the pipeline's, so a wrong pipeline fails here.
   (floor(qN)+1)-th largest force of the medium's base-case static bed, the
   closed and open states picked by the probes' own attributes;
 - figure 11's <F> of each static bed recomputed from its probe;
+- figure 8's after-reversal ratios (mobilised mass, sum m|v|, |F_y|) from the
+  probe files' own times and the series, the reversals at (k + 1/2) T and
+  (k + 1) T, cycles after the first;
+- figure 12's per-medium thresholds: S^-1(q) of each base case's static bed
+  recomputed from its probe, and dN_c at q = 1e-3 equal to figure 5's dN_c
+  (the per-medium q = 1e-3 threshold is F_c);
+- every force row of values.csv has its twin scaled by (d_paper/d)^2
+  (H0_paper/H0), d from the base case's L/d and H0 from its bed;
+- figure 5's region-of-interest flag from the probe's own ROI size and the
+  summary's gap;
 - figure 4a's strong contacts between the hubs recounted from each snapshot
   with the contact points the engine wrote (not the centres' midpoints) and
   the gap from the snapshot's own parameters: within 5 % of the swimmer-box
@@ -191,6 +201,115 @@ def check_strong_placement(root, figdir):
         check(abs(recount - between) <= max(2, 0.05 * near), f"{what}: {between} between the hubs, {recount} recounted")
 
 
+def read_rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def values_rows(figdir):
+    path = os.path.join(figdir, "values.csv")
+    if not os.path.exists(path):
+        return {}
+    with open(path) as f:
+        return {(r["figure"], r["quantity"]): r for r in csv.DictReader(f)}
+
+
+def check_after_reversal(root, figdir, values):
+    """Figure 8: the ratio after opening / after closing of the largest value within T/4 of each reversal."""
+    for case in ("inertia_mu0_m0.60_T2", "inertia_mu0_m2.38_T0.05"):
+        d = case_dir(root, figdir, case)
+        if d is None or ("8", f"after_reversal_mass_opening_over_closing_{case}") not in values:
+            continue
+        m = summary(d)
+        T, cycles = m["period"], m["cycles"]
+        times, mass, mom = [], [], []
+        for f in os.listdir(os.path.join(d, "probes")):
+            with h5py.File(os.path.join(d, "probes", f), "r") as h:
+                if h["static"][()]:
+                    continue
+                times.append(float(h["time"][()])), mass.append(float(h["mobilised/mass"][()]))
+                mom.append(float(h["mobilised/momentum"][()]))
+        times, mass, mom = np.array(times), np.array(mass), np.array(mom)
+        with h5py.File(os.path.join(d, "series.h5"), "r") as h:
+            t, fy = np.asarray(h["t"]), np.abs(np.asarray(h["Fy_total"]))
+        for key, probe_values in (("mass", mass), ("momentum", mom), ("Fy", None)):
+            ratios = []
+            for k in range(1, cycles):
+                peak = []
+                for t_rev in ((k + 0.5) * T, (k + 1.0) * T):
+                    if probe_values is None:
+                        w = (t >= t_rev - 1e-9 * T) & (t <= t_rev + 0.25 * T + 1e-9 * T)
+                        peak.append(fy[w].max() if w.any() and t[-1] >= t_rev + 0.25 * T - 1e-6 * T else None)
+                    else:
+                        w = (times >= t_rev - 1e-6 * T) & (times <= t_rev + 0.25 * T + 1e-6 * T)
+                        peak.append(probe_values[w].max() if w.any() else None)
+                if None not in peak and peak[1] > 0:
+                    ratios.append(peak[0] / peak[1])
+            r = values[("8", f"after_reversal_{key}_opening_over_closing_{case}")]
+            if len(ratios) >= 2:
+                check(abs(float(r["ours"]) - np.mean(ratios)) <= 1e-9 * max(1.0, abs(np.mean(ratios))),
+                      f"fig08 {case} {key} after reversal: {r['ours']} vs {np.mean(ratios):.9g} recomputed")
+
+
+def check_medium_thresholds(root, figdir, values):
+    """Figure 12's per-medium S^-1(q) from the base cases' static probes, and its q = 1e-3 dN_c = figure 5's."""
+    for medium, base in (("mu0.4", "geom_S11"), ("mu0", "geom_mu0")):
+        d = case_dir(root, figdir, base)
+        if d is None or not os.path.exists(os.path.join(d, "probes", "static.h5")):
+            continue
+        with h5py.File(os.path.join(d, "probes", "static.h5"), "r") as h:
+            forces = np.sort(np.asarray(h["contacts/force"]))[::-1]
+        for q in (5e-4, 1e-3, 2e-3):
+            r = values.get(("12", f"S_inverse_{q:g}_{medium}_of_medium"))
+            if r is not None:
+                want = 1e3 * forces[int(math.floor(q * len(forces)))]
+                check(abs(float(r["ours"]) - want) <= 1e-9 * want, f"fig12 S^-1({q:g}) of {medium}: {r['ours']} vs {want:.9g} mN")
+    path = os.path.join(figdir, "fig12_medium.csv")
+    if os.path.exists(path):
+        rows = [r for r in read_rows(path) if r["threshold"] == "q=1e-3" and r["quantity"] == "dN_c"]
+        for r in rows:
+            five = values.get(("5", f"dN_c_{r['case']}"))
+            if five is not None:
+                check(abs(float(r["mean"]) - float(five["ours"])) <= 1e-9 * max(1.0, abs(float(five["ours"]))),
+                      f"fig12 per-medium q = 1e-3 dN_c of {r['case']} {r['mean']} vs figure 5's {five['ours']}")
+        check(any(r["case"] == "geom_mu0" for r in rows), "fig12_medium.csv includes the mu = 0 case")
+
+
+def check_scaled_forces(root, figdir, values):
+    """Each force row's twin: ours (d_paper/d)^2 (H0_paper/H0), from the base case's own L/d and bed depth."""
+    d = case_dir(root, figdir, "geom_S11")
+    if d is None:
+        return
+    m = summary(d)
+    diameter = 15e-3 / float(m["L_over_d"])
+    depth = {"ci": 18e-3, "tiny": 22.5e-3, "small": 26e-3, "medium": 32.5e-3, "full": 32.5e-3}[m["preset"]]
+    k = (1e-3 / diameter) ** 2 * (32.5e-3 / depth)
+    forces = [r for key, r in values.items() if r["unit"] == "mN" and not key[1].endswith("_scaled_to_paper")]
+    for r in forces:
+        twin = values.get((r["figure"], r["quantity"] + "_scaled_to_paper"))
+        if check(twin is not None, f"values.csv {r['quantity']} has a scaled twin") and r["ours"]:
+            check(abs(float(twin["ours"]) - k * float(r["ours"])) <= 1e-8 * abs(k * float(r["ours"])),
+                  f"values.csv {r['quantity']}: scaled {twin['ours']} vs {k * float(r['ours']):.9g}")
+
+
+def check_roi_flags(root, figdir):
+    """Figure 5's roi_holds_swimmer from the probe's ROI size and the summary's gap and L/d."""
+    path = os.path.join(figdir, "fig05.csv")
+    if not os.path.exists(path):
+        return
+    for r in read_rows(path):
+        name = r["case"].replace(" (fixed S/d)", "")
+        d = case_dir(root, figdir, name) if r["variant"] not in ("skipped", "one_wing") else None
+        if d is None or not os.path.exists(os.path.join(d, "probes", "static.h5")):
+            continue
+        with h5py.File(os.path.join(d, "probes", "static.h5"), "r") as h:
+            half = float(np.asarray(h["roi/size"])[0]) / 2
+        m = summary(d)
+        reach = float(m["S_over_d"]) * 15e-3 / float(m["L_over_d"]) / 2 + 15e-3 * math.sin(math.radians(m["theta_o"])) + 0.5e-3
+        check(int(r["roi_holds_swimmer"]) == int(reach <= half), f"fig05 {r['case']}: ROI flag {r['roi_holds_swimmer']}, "
+              f"tips at {reach * 1e3:.1f} mm against the ROI's {half * 1e3:.1f} mm")
+
+
 def main(root, figdir):
     for name in sorted(os.listdir(root)):
         d = os.path.join(root, name)
@@ -290,6 +409,11 @@ def main(root, figdir):
                         check(abs(float(r["ours"]) - 1e3 * fc[medium + "_mean"]) <= 1e-6 * float(r["ours"]),
                               f"values.csv {r['quantity']} {r['ours']} vs {1e3 * fc[medium + '_mean']:.6g} mN from the probe")
     check_strong_placement(root, figdir)
+    vals = values_rows(figdir)
+    check_after_reversal(root, figdir, vals)
+    check_medium_thresholds(root, figdir, vals)
+    check_scaled_forces(root, figdir, vals)
+    check_roi_flags(root, figdir)
     if unchecked:
         print(f"not checked: {len(unchecked)} case(s) or snapshot(s) not under {root} (cases drawn from their records): "
               + ", ".join(sorted(unchecked)))

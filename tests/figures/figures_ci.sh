@@ -86,9 +86,11 @@ import json, os, shutil, sys
 src, v1, alias = sys.argv[1:]
 for f in os.listdir(src):
     d = json.load(open(os.path.join(src, f)))
-    assert d["version"] == 2 and "retardations" in d, f
-    d["version"] = 1
-    del d["retardations"], d["retardation_columns"]
+    assert d["version"] == 3 and "retardations" in d and "reversal_peaks" in d and "medium_thresholds" in d, f
+    d["version"], d["probe_columns"] = 1, d["probe_columns"][:7]  # version 1: the first seven columns, no retardations
+    d["probes"] = [r[:7] for r in d["probes"]]
+    for k in ("retardations", "retardation_columns", "reversal_peaks", "reversal_peak_columns", "medium_thresholds"):
+        del d[k]
     json.dump(d, open(os.path.join(v1, f), "w"))
     shutil.copy(os.path.join(src, f), os.path.join(alias, "inertia_mu0.4_m0.60_T0.2.json" if f == "geom_S11.json" else f))
 PY

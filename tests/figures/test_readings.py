@@ -1,0 +1,192 @@
+#!/usr/bin/env python3
+"""The paper's readings in the figure code, each on a synthetic input whose
+answer is known, and on one where it must fail (no simulation; seconds):
+
+- figure 9: eq. (3.3) fitted over T_c/T <= 0.33 recovers beta and n of data
+  made from it, while the fit over every point does not once |dy/L| turns
+  down past 0.33; the verdict rule (within two standard errors) rejects a fit
+  far from the paper's values;
+- figure 8: the after-reversal ratio calls a side larger only beyond two
+  standard errors over the cycles, and takes its window from the probes' own
+  times;
+- figure 5: the region of interest holds the swimmer at S = 22 mm, not at
+  S = 33 mm (the wing tips at 31.3 mm);
+- values.csv: a force row gets its twin scaled by (d_paper/d)^2 (H0_paper/H0),
+  once, however often the file is rewritten;
+- case records, version 3: every count a figure reads is kept and read back
+  equal to a recount of the raw forces; a version-2 record refuses them.
+"""
+import importlib.util
+import json
+import math
+import os
+import sys
+import tempfile
+import types
+
+import numpy as np
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+import case_records as CR  # noqa: E402
+import figures  # noqa: E402
+
+fails, checks = [], 0
+
+
+def check(ok, what):
+    global checks
+    checks += 1
+    print(("ok:   " if ok else "FAIL: ") + what)
+    if not ok:
+        fails.append(what)
+    return ok
+
+
+def module(folder):
+    path = os.path.join(ROOT, "examples", folder, "figure.py")
+    spec = importlib.util.spec_from_file_location(folder, path)
+    m = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(m)
+    return m
+
+
+# ---- figure 9: eq. (3.3) over the ranges -------------------------------------------------------
+fig9 = module("fig09_inertia")
+rng = np.random.default_rng(7)
+xs = [5e-5, 1e-3, 4e-3, 1e-2, 3e-2, 0.1, 0.2, 0.327, 1.31, 4.09]
+points = []
+for i, x in enumerate(xs):
+    z = -0.24 * x ** 0.44 * (1 + 0.01 * rng.standard_normal())
+    if x > 0.33:  # past 0.33 |dy/L| turns back down (the gaseous regime the paper warns of)
+        z = -0.24 * 0.33 ** 0.44 * 0.33 / x
+    points.append({"name": f"inertia_mu0.4_case{i}", "medium": "mu0.4", "x": x, "z_both": z, "z_frictional": z})
+points.append({"name": "inertia_mu0_m0.012_T0.05", "medium": "mu0", "x": 0.0017, "z_both": -0.24 * 0.0017 ** 0.44,
+               "z_frictional": -0.24 * 0.0017 ** 0.44})
+table = {(r[0], r[1], r[2]): r[:3] + r[4:] for r in fig9.fit_table(points) if r[3] == "both"}
+capped, every = table[("to_0.33", True, "both")], table[("all", True, "both")]
+check(abs(capped[4] - 0.24) < 0.01 and abs(capped[6] - 0.44) < 0.01,
+      f"fig 9: the fit over T_c/T <= 0.33 recovers beta 0.24, n 0.44 ({capped[4]:.3f}, {capped[6]:.3f}: {capped[8]})")
+check(every[6] < 0.40 and not every[8].startswith("reproduced"),
+      f"fig 9: over every point the turn past 0.33 pulls n down ({every[6]:.3f}: {every[8]})")
+check(table[("to_0.33", False, "both")][3] == capped[3] - 1,
+      "fig 9: 'without the mixed cases' leaves out the 0.012 g swimmer at T = 0.05 s")
+check(fig9.fit_verdict(0.12, 0.02, 0.14, 0.05).startswith("not reproduced")
+      and fig9.fit_verdict(0.24, 0.05, 0.14, 0.05).startswith("partly"),
+      "fig 9: the verdict rejects n = 0.14 +/- 0.05 against the paper's 0.44")
+
+# ---- figure 8: after each reversal -------------------------------------------------------------
+fig8 = module("fig08_frictionless_inertia")
+m, se, verdict = fig8.reversal_asymmetry([1.30, 1.25, 1.35, 1.28], [1.0, 1.0, 1.0, 1.0])
+check(verdict == "larger after the opening stroke" and abs(m - 1.295) < 1e-9, f"fig 8: 1.30 +/- 0.02 is larger after opening ({verdict})")
+m, se, verdict = fig8.reversal_asymmetry([1.5, 0.6, 1.4, 0.7], [1.0, 1.0, 1.0, 1.0])
+check(verdict == "no difference beyond 2 se", f"fig 8: a noisy ratio {m:.2f} +/- {se:.2f} calls neither ({verdict})")
+m, se, verdict = fig8.reversal_asymmetry([0.78, 0.80, 0.79, 0.81], [1.0, 1.0, 1.0, 1.0])
+check(verdict == "larger after the closing stroke", f"fig 8: 0.80 is larger after closing ({verdict})")
+
+
+class FakeProbe:
+    def __init__(self, cycle, opening, theta, time, mass):
+        self.cycle, self.opening, self.theta, self.time, self.static = cycle, opening, theta, time, False
+        self.mobilised = {"mass": mass, "momentum": 2 * mass}
+
+
+T = 0.05
+probes = {}
+for k in range(4):  # three cycles and the tail's opening stroke
+    for j, th in enumerate(range(20, 81, 5)):  # 60 deg in T/2: 5 deg every T/24
+        t_open, t_close = k * T + j * T / 24, k * T + T / 2 + j * T / 24
+        probes[(k, "opening", float(th))] = FakeProbe(k, True, th, t_open, 1.0 + (3.0 if 0 < j <= 6 and k > 0 else 0))
+        if k < 3:
+            probes[(k, "closing", float(80 - th + 20))] = FakeProbe(k, False, 80 - th + 20, t_close, 1.0 + (2.0 if 0 < j <= 6 else 0))
+fake_run = types.SimpleNamespace(summary={"period": T, "cycles": 3}, dir=None, probes=lambda: probes,
+                                 reversal_peaks=lambda: [{"cycle": k, "stroke": s, "max_abs_Fy": 1.0}
+                                                         for k in range(3) for s in ("opening", "closing")])
+after = fig8.after_reversal_peaks(fake_run)
+# after the reversal at theta_o (opening's end) come the closing probes (peak 3), after theta_c the opening ones (peak 4)
+check(after["mass"]["opening"] == [3.0, 3.0] and after["mass"]["closing"] == [4.0, 4.0],
+      f"fig 8: the window after each reversal picks the next stroke's first T/4 ({after['mass']})")
+
+# ---- figure 5: the region of interest ---------------------------------------------------------
+fig5 = module("fig05_gap")
+s22 = {"S_over_d": 22 / 1.5 * 1.0, "L_over_d": 10, "variant": "base"}  # S = 22 mm at d = 1.5 mm
+s33 = {"S_over_d": 22, "L_over_d": 10, "variant": "base"}  # S = 33 mm
+check(fig5.roi_contains(s22) and not fig5.roi_contains(s33) and abs(fig5.tip_reach(s33) - 31.77e-3) < 0.05e-3,
+      f"fig 5: the ROI holds S = 22 mm, not S = 33 mm (tips at {fig5.tip_reach(s33) * 1e3:.2f} mm)")
+
+# ---- values.csv: forces scaled to the paper's bed ---------------------------------------------
+check(abs(figures.force_scale("medium") - 1 / 2.25) < 1e-12 and abs(figures.force_scale("small") - 0.25 * 32.5 / 26) < 1e-12
+      and figures.force_scale("full") == 1.0, "values: force scale (d_paper/d)^2 (H0_paper/H0) at medium, small, full")
+with tempfile.TemporaryDirectory() as tmp:
+    path = os.path.join(tmp, "values.csv")
+    figures.write_values(path, [(11, "mean_force_x", "medium", 0.45, 0.09, 0.25, "mN", "<F>"),
+                                (2, "phi0", "medium", 0.61, float("nan"), 0.6, "", "bulk")], {2, 11})
+    figures.write_values(path, [(2, "phi0", "medium", 0.61, float("nan"), 0.6, "", "bulk")], {2})  # 11 kept
+    rows = open(path).read().splitlines()
+    scaled = [r for r in rows if r.startswith("11,mean_force_x_scaled_to_paper,medium,0.2,0.04,")]
+    check(len(scaled) == 1 and len(rows) == 4, f"values: one scaled twin, kept through a rewrite ({len(rows) - 1} rows)")
+
+# ---- case records, version 3 ------------------------------------------------------------------
+
+
+class RawProbe:  # the fields of scripts/figures.py Probe
+    def __init__(self, key, force, in_roi, time):
+        self.static = key == "static"
+        self.cycle, stroke, self.theta = (0, "opening", 20.0) if self.static else key
+        self.opening = stroke == "opening"
+        self.force, self.in_roi, self.time, self.y, self.ydot = force, in_roi, time, 1e-3 * time, 0.1
+        self.zones = {"r_g": 0.01, "z_tip": 4.5, "n_tip": 100.0, "z_hub": 4.8, "n_hub": 90.0}
+        self.mobilised = {"threshold_speed": 0.1, "count": 3.0, "mass": 1e-4, "momentum": 1e-6}
+
+    def strong(self, f_c):
+        return int((self.force[self.in_roi] > f_c).sum())
+
+    @property
+    def n_roi(self):
+        return int(self.in_roi.sum())
+
+    def top_threshold(self, q=1e-3):
+        return figures.top_fraction_threshold(self.force, q)
+
+
+keys = ["static"] + [(k, s, th) for k in range(3) for s in ("opening", "closing") for th in (20.0, 80.0)]
+raw = {}
+for i, key in enumerate(keys):
+    f = rng.exponential(1e-4, 20000)
+    raw[key] = RawProbe(key, f, rng.random(20000) < 0.3, 0.01 * i)
+raw_run = types.SimpleNamespace(name="geom_S11", probes=lambda: raw, identity="xxh3-64:0", dir="x",
+                                summary={"identity_digest": "xxh3-64:0", "cycles": 3, "theta_c": 20, "theta_o": 80})
+medium = {q: raw["static"].top_threshold(q) for q in CR.QUANTILES}
+f_c = medium[1e-3]
+with tempfile.TemporaryDirectory() as tmp:
+    CR.write_record(tmp, raw_run, f_c, [], None, medium, [{"cycle": 0, "stroke": "opening", "t_reversal_over_T": 0.5,
+                                                           "max_abs_Fy": 0.01}])
+    rec = CR.read_record(tmp, "geom_S11")
+    ok = rec is not None and rec.has("probes_v3") and rec.has("reversal_peaks")
+    for key, p in raw.items():
+        rp = rec.probes()[key]
+        mean_f = float(p.force.mean())
+        ok &= all(rp.strong_by("mean", k) == p.strong(k * mean_f) for k in CR.MEAN_FACTORS)
+        ok &= all(rp.strong_by("quantile", q) == p.strong(p.top_threshold(q)) for q in CR.QUANTILES)
+        ok &= all(rp.strong(medium[q]) == p.strong(medium[q]) for q in CR.QUANTILES)
+        ok &= int(rp.force_histogram().sum()) == len(p.force) and rp.zones == p.zones and rp.mobilised == p.mobilised
+    check(bool(ok), "records v3: N_c at k <F>, per-probe and per-medium S^-1(q), the histogram, zones and mobilised read back "
+                    "as recounted from the raw forces")
+    dn_rule = figures.delta_strong(rec, None, rule=("fixed", medium[1e-3]))[0]
+    check(dn_rule == figures.delta_strong(types.SimpleNamespace(summary=raw_run.summary, probe=lambda c, s, t: raw.get((c, s, t))),
+                                          f_c)[0], f"records v3: dN_c at the medium's S^-1(1e-3) is dN_c at F_c ({dn_rule})")
+    # the same record as version 2: it keeps N_c at F_c only
+    d = json.load(open(os.path.join(tmp, "geom_S11.json")))
+    d["version"], d["probe_columns"] = 2, CR.COLUMNS
+    d["probes"] = [r[:len(CR.COLUMNS)] for r in d["probes"]]
+    json.dump(d, open(os.path.join(tmp, "geom_S11.json"), "w"))
+    old = CR.read_record(tmp, "geom_S11")
+    try:
+        old.probes()[(1, "closing", 20.0)].strong_by("mean", 5.0)
+        refused = False
+    except AttributeError as e:
+        refused = "rerun the case" in str(e)
+    check(refused and not old.has("probes_v3"), "records v2: a count at 5 <F> is refused with 'rerun the case'")
+
+print(f"{checks - len(fails)} of {checks} reading checks passed")
+sys.exit(1 if fails else 0)
