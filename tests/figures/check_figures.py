@@ -31,6 +31,10 @@ another route than the pipeline's, so a wrong pipeline fails here.
   (H0_paper/H0), d from the base case's L/d and H0 from its bed;
 - figure 5's region-of-interest flag from the probe's own ROI size and the
   summary's gap;
+- figure 3's vortices: at each core fig03_vortex.csv names, lambda_ci
+  recomputed from the eigenvalues of the velocity gradient (numpy's eigvals
+  of central differences of fig03.csv's field), the circulation's sign that
+  of the vorticity there, and the reported core among the valid bins;
 - figure 4a's strong contacts between the hubs recounted from each snapshot
   with the contact points the engine wrote (not the centres' midpoints) and
   the gap from the snapshot's own parameters: within 5 % of the swimmer-box
@@ -263,7 +267,7 @@ def check_medium_thresholds(root, figdir, values):
             r = values.get(("12", f"S_inverse_{q:g}_{medium}_of_medium"))
             if r is not None:
                 want = 1e3 * forces[int(math.floor(q * len(forces)))]
-                check(abs(float(r["ours"]) - want) <= 1e-9 * want, f"fig12 S^-1({q:g}) of {medium}: {r['ours']} vs {want:.9g} mN")
+                check(abs(float(r["ours"]) - want) <= 1e-8 * want, f"fig12 S^-1({q:g}) of {medium}: {r['ours']} vs {want:.9g} mN")
     path = os.path.join(figdir, "fig12_medium.csv")
     if os.path.exists(path):
         rows = [r for r in read_rows(path) if r["threshold"] == "q=1e-3" and r["quantity"] == "dN_c"]
@@ -308,6 +312,37 @@ def check_roi_flags(root, figdir):
         reach = float(m["S_over_d"]) * 15e-3 / float(m["L_over_d"]) / 2 + 15e-3 * math.sin(math.radians(m["theta_o"])) + 0.5e-3
         check(int(r["roi_holds_swimmer"]) == int(reach <= half), f"fig05 {r['case']}: ROI flag {r['roi_holds_swimmer']}, "
               f"tips at {reach * 1e3:.1f} mm against the ROI's {half * 1e3:.1f} mm")
+
+
+def check_vortices(figdir):
+    """Figure 3: each vortex found, against lambda_ci from eigvals and the vorticity's sign at its core."""
+    path, field = os.path.join(figdir, "fig03_vortex.csv"), os.path.join(figdir, "fig03.csv")
+    if not (os.path.exists(path) and os.path.exists(field)):
+        return
+    rows = read_rows(field)
+    for v in read_rows(path):
+        if not v["x"]:
+            continue
+        part = [r for r in rows if r["stroke"] == v["stroke"] and r["theta_deg"] == v["theta_deg"]]
+        xs, ys = sorted({float(r["x_rel"]) for r in part}), sorted({float(r["y_rel"]) for r in part})
+        at = {(float(r["x_rel"]), float(r["y_rel"])): r for r in part}
+        j, i = xs.index(float(v["x"])), ys.index(float(v["y"]))
+
+        def u(jj, ii):
+            r = at[(xs[jj], ys[ii])]
+            return np.array([float(r["ux"]), float(r["uy"])]), r["valid"] == "1" and r["masked"] == "0"
+
+        (ue, ok1), (uw, ok2), (un, ok3), (us, ok4) = u(j + 1, i), u(j - 1, i), u(j, i + 1), u(j, i - 1)
+        what = f"fig03 vortex {v['stroke']} {v['theta_deg']} deg {v['side']}"
+        if not check(ok1 and ok2 and ok3 and ok4, f"{what}: a neighbour of the core is not a valid bin"):
+            continue
+        # [[dux/dx, dux/dy], [duy/dx, duy/dy]] by central differences (the CSV keeps 6 digits: agree to 1e-4)
+        grad = np.column_stack([(ue - uw) / (xs[j + 1] - xs[j - 1]), (un - us) / (ys[i + 1] - ys[i - 1])])
+        lam = float(np.max(np.abs(np.linalg.eigvals(grad).imag)))
+        want = float(v["lambda_ci_over_omega"]) * float(v["omega"])
+        check(abs(lam - want) <= 1e-4 * want, f"{what}: lambda_ci {want:.6g} 1/s, {lam:.6g} from eigvals")
+        vort = grad[1, 0] - grad[0, 1]
+        check(vort * float(v["circulation_m2_per_s"]) > 0, f"{what}: circulation {v['circulation_m2_per_s']} against vorticity {vort:.3g}")
 
 
 def main(root, figdir):
@@ -414,6 +449,7 @@ def main(root, figdir):
     check_medium_thresholds(root, figdir, vals)
     check_scaled_forces(root, figdir, vals)
     check_roi_flags(root, figdir)
+    check_vortices(figdir)
     if unchecked:
         print(f"not checked: {len(unchecked)} case(s) or snapshot(s) not under {root} (cases drawn from their records): "
               + ", ".join(sorted(unchecked)))

@@ -164,6 +164,15 @@ if /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/bad" "$work/fig
 else
     echo "ok:   swapped opening/closing caught: $(grep -c FAIL "$work/bad.log") failed checks, e.g. $(grep -m1 FAIL "$work/bad.log")"
 fi
+# and the readings: a wrong after-reversal ratio (figure 8) and a wrong scaled force
+cp -r "$work/figures" "$work/badfig"
+sed -i 's/^\(8,after_reversal_mass_opening_over_closing_inertia_mu0_m2.38_T0.05,ci,\)[0-9.e+-]*/\12.5/; s/^\(5,F_c_mu0.4_static_start_scaled_to_paper,ci,\)[0-9.e+-]*/\10.5/' \
+    "$work/badfig/values.csv"
+out=$(/usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/runs" "$work/badfig" 2>&1)
+if echo "$out" | grep -q "FAIL: fig08 inertia_mu0_m2.38_T0.05 mass after reversal: 2.5 vs" \
+        && echo "$out" | grep -q "FAIL: values.csv F_c_mu0.4_static_start: scaled 0.5 vs"; then
+    echo "ok:   a wrong after-reversal ratio and a wrong scaled force are caught"
+else fail "the readings' checks passed wrong values: $(echo "$out" | tail -3)"; fi
 # and a summary whose T_c/T disagrees with eq. (3.2)
 sed -i 's/^Tc_over_T = .*/Tc_over_T = 0.5/' "$work/bad/geom_S11/summary.toml"
 /usr/bin/python3 "$src/tests/figures/check_figures.py" "$work/bad" "$work/figures" 2>&1 | grep -q "geom_S11: T_c/T 0.5 vs eq. 3.2" \

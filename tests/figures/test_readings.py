@@ -13,6 +13,9 @@ answer is known, and on one where it must fail (no simulation; seconds):
   S = 33 mm (the wing tips at 31.3 mm);
 - values.csv: a force row gets its twin scaled by (d_paper/d)^2 (H0_paper/H0),
   once, however often the file is rewritten;
+- figure 3: a mirror-symmetric shear flow (opposite mean vorticity on the two
+  sides, no rotation) has no vortex; a Lamb-Oseen pair of known circulation is
+  found at its place with the circulation its loop encloses;
 - case records, version 3: every count a figure reads is kept and read back
   equal to a recount of the raw forces; a version-2 record refuses them.
 """
@@ -106,6 +109,40 @@ after = fig8.after_reversal_peaks(fake_run)
 # after the reversal at theta_o (opening's end) come the closing probes (peak 3), after theta_c the opening ones (peak 4)
 check(after["mass"]["opening"] == [3.0, 3.0] and after["mass"]["closing"] == [4.0, 4.0],
       f"fig 8: the window after each reversal picks the next stroke's first T/4 ({after['mass']})")
+
+# ---- figure 3: vortices -------------------------------------------------------------------------
+fig3 = module("fig03_flow")
+h = 3e-3  # medium's 2 d bins
+xs = ys = (np.arange(29) - 14) * h
+X, Y = np.meshgrid(xs, ys)
+omega3 = 2 * math.radians(60)  # T = 1 s
+
+
+def grid(ux, uy):
+    return {"ux": ux, "uy": uy, "valid": np.ones_like(ux), "masked": np.zeros_like(ux)}
+
+
+shear = grid(np.zeros_like(X), 0.01 * np.tanh(np.abs(X) / 6e-3))  # u_y(x) = u_y(-x): a shear layer each side
+wl, wr, _ = fig3.indicators(xs, ys, shear)
+none = [fig3.find_vortex(xs, ys, shear, omega3, s) for s in (-1, 1)]
+check(wl * wr < 0 and none == [None, None],
+      f"fig 3: mirror-symmetric shear has mean vorticities {wl:.3g}, {wr:.3g} of opposite sign and no vortex")
+gamma0, rc, x0, y0 = 2e-4, 4e-3, 12e-3, 6e-3
+ux, uy = np.zeros_like(X), np.zeros_like(X)
+for sgn in (-1, 1):  # counter-rotating: +Gamma at x < 0, -Gamma at x > 0
+    dx_, dy_ = X - sgn * x0, Y - y0
+    r2 = dx_ ** 2 + dy_ ** 2 + 1e-30
+    ut = -sgn * gamma0 / (2 * math.pi * r2) * (1 - np.exp(-r2 / rc ** 2))
+    ux, uy = ux - ut * dy_, uy + ut * dx_
+pair = grid(ux, uy)
+found = [fig3.find_vortex(xs, ys, pair, omega3, s) for s in (-1, 1)]
+enclosed = gamma0 * math.erf(h / rc) ** 2  # a Lamb-Oseen vortex's circulation inside the square of half-side h
+check(all(found) and all(abs(v["x"] - s * x0) <= h / 2 and abs(v["y"] - y0) <= h / 2 for v, s in zip(found, (-1, 1)))
+      and abs(found[0]["circulation"] - enclosed) < 0.1 * enclosed and abs(found[1]["circulation"] + enclosed) < 0.1 * enclosed,
+      f"fig 3: a Lamb-Oseen pair found at (+/-{x0 * 1e3:g}, {y0 * 1e3:g}) mm with circulation "
+      f"{[round(v['circulation'] / enclosed, 3) for v in found if v]} of the enclosed +/-{enclosed:.3g} m^2/s")
+weak = grid(ux * 1e-3, uy * 1e-3)
+check(fig3.find_vortex(xs, ys, weak, omega3, -1) is None, "fig 3: the same pair a thousand times weaker is under the threshold")
 
 # ---- figure 5: the region of interest ---------------------------------------------------------
 fig5 = module("fig05_gap")
