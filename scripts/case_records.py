@@ -201,12 +201,15 @@ class RecordRun:
         cols = d.get("retardation_columns")
         self._retardations = None if cols is None else [dict(zip(cols, row)) for row in d["retardations"]]
 
-    def has(self, need):
-        """Whether the record holds what a figure's RECORD_NEEDS names ('retardations')."""
+    def has(self, need, angles=None):
+        """Whether the record holds what a figure's RECORD_NEEDS names: 'retardations',
+        'reversal_peaks', or 'probes_v3' (every number of COLUMNS_V3 for the probes
+        at `angles`, deg, and the static one; all probes if None)."""
         if need == "retardations":
             return self._retardations is not None
-        if need == "probes_v3":  # every number of every probe (COLUMNS_V3)
-            return self.version >= 3 and all(p._d.get("time") is not None for p in self._probes.values())
+        if need == "probes_v3":
+            wanted = [p for k, p in self._probes.items() if angles is None or k == "static" or p.theta in angles]
+            return self.version >= 3 and all(p._d.get("time") is not None for p in wanted)
         if need == "reversal_peaks":
             return self._reversal_peaks is not None
         raise ValueError(f"unknown record need '{need}'")

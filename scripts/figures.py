@@ -596,7 +596,7 @@ def usable_record(ctx, name, args):
     for other in [name] + sorted(a for a, runner in ctx.alias.items() if runner == name):
         rec = CASE_RECORDS.read_record(ctx.records, other)
         if rec is None or int(rec.summary["cycles"]) < wanted or rec.identity != identity_of(ctx, args) \
-                or not angles <= rec.probe_angles() or not all(rec.has(n) for n in ctx.record_needs.get(name, ())):
+                or not angles <= rec.probe_angles() or not all(rec.has(n, angles) for n in ctx.record_needs.get(name, ())):
             continue
         return rec if other == name else CASE_RECORDS.renamed(rec, name)
     return None
