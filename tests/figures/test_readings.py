@@ -166,7 +166,7 @@ with tempfile.TemporaryDirectory() as tmp:
 # ---- case records, version 3 ------------------------------------------------------------------
 
 
-class RawProbe:  # the fields of scripts/figures.py Probe
+class RawProbe(figures.Probe):  # a probe file's fields, without the file: N_c and S^-1(q) are figures.Probe's own
     def __init__(self, key, force, in_roi, time):
         self.static = key == "static"
         self.cycle, stroke, self.theta = (0, "opening", 20.0) if self.static else key
@@ -174,16 +174,6 @@ class RawProbe:  # the fields of scripts/figures.py Probe
         self.force, self.in_roi, self.time, self.y, self.ydot = force, in_roi, time, 1e-3 * time, 0.1
         self.zones = {"r_g": 0.01, "z_tip": 4.5, "n_tip": 100.0, "z_hub": 4.8, "n_hub": 90.0}
         self.mobilised = {"threshold_speed": 0.1, "count": 3.0, "mass": 1e-4, "momentum": 1e-6}
-
-    def strong(self, f_c):
-        return int((self.force[self.in_roi] > f_c).sum())
-
-    @property
-    def n_roi(self):
-        return int(self.in_roi.sum())
-
-    def top_threshold(self, q=1e-3):
-        return figures.top_fraction_threshold(self.force, q)
 
 
 keys = ["static"] + [(k, s, th) for k in range(3) for s in ("opening", "closing") for th in (20.0, 80.0)]
