@@ -153,6 +153,8 @@ add_subdirectory(verification)  # defines more tests with tellin_test()
 add_subdirectory(failtest)  # must-not-compile cases, each with its static_assert's message
 if(TELLIN_BUILD_SCENARIOS)  # the target is defined later, in scenarios/
   add_test(NAME swimmer_bad_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/bad_input.sh $<TARGET_FILE:tellin-swimmer>)
+  # The stroke's time step on a bed prepared at run.dt (tests/scenarios/stroke_dt.sh).
+  add_test(NAME swimmer_stroke_dt COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/stroke_dt.sh $<TARGET_FILE:tellin-swimmer>)
 endif()
 if(TELLIN_BUILD_SCENARIOS)
   # Fault injection on run directories (issue 18; docs/verification/faults.md).

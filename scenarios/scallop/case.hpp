@@ -51,6 +51,7 @@ struct run_config {
     double density = 1050;
     std::int64_t seed = 1;
     double dt = 0;                    // 0 = preset
+    double stroke_dt = 0;             // the stroke's time step; 0 = dt (the bed is prepared at dt either way)
     std::string sum_order = "tiles";  // the pair loads' order (tellin::sum_order)
     std::string domains = "auto";     // under mpirun: the grid of domains (tellin/mpi/grid_domain.hpp)
     double ke_threshold = 1e-5;
@@ -98,6 +99,13 @@ struct run_config {
         parameter_info{"density", "particle density rho", "kg/m^3", {1, 1e5}, "particles.density"},
         parameter_info{"seed", "random seed of the bed", "1", {0, 1e15}, "particles.seed"},
         parameter_info{"dt", "time step, 0 = preset", "s", {0, 1}, "run.dt"},
+        parameter_info{"stroke_dt",
+                       "time step of the stroke, the bed prepared at run.dt all the same (a time-step study on one "
+                       "bed); 0 = run.dt",
+                       "s",
+                       {0, 1},
+                       "run.stroke_dt",
+                       run_result},
         parameter_info{"sum_order",
                        "order of each particle's pair loads: tiles (fastest) or ids (the same bits for any order of "
                        "the particles, as a run split across processes has)",
@@ -149,7 +157,7 @@ struct run_config {
 
 BOOST_HANA_ADAPT_STRUCT(scallop::run_config, preset_name, out, beds, mass, period, cycles, tail, theta_c_deg,
                         theta_o_deg, gap, wing_length, rod_diameter, contact, friction, wall_friction, density, seed,
-                        dt, sum_order, domains, ke_threshold, output_interval, checkpoint_interval, fresh,
+                        dt, stroke_dt, sum_order, domains, ke_threshold, output_interval, checkpoint_interval, fresh,
                         snapshot_angles, snapshot_cycles, probe_angles, ps_l);
 static_assert(tellin::is_described<scallop::run_config>);
 
@@ -160,7 +168,7 @@ inline void add_options(tellin::app::options& opt, run_config& c) {
     tellin::app::add_parameters(opt, c, "{}");  // every other key, with its role, from run_config::info
     // Keys declared after the first runs keep those runs' identities at their
     // defaults (the behaviour those runs had).
-    opt.added_later({"contact.clamp_attractive", "swimmer.wing_length", "run.sum_order"});
+    opt.added_later({"contact.clamp_attractive", "swimmer.wing_length", "run.sum_order", "run.stroke_dt"});
 }
 
 /// The effective configuration: the preset's defaults filled in, so that the

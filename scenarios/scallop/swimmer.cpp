@@ -187,9 +187,11 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     {
         const double r_min = (0.5 - 0.12 / 2) * p.diameter;  // diameters d (1 +/- 0.12), case.hpp: prepare
         const double m_min = c.density * 4.0 / 3 * std::numbers::pi * r_min * r_min * r_min;
-        tellin::enforce(tellin::assess_time_step(s.law, s.config.dt, r_min, m_min, s.config.characteristic_speed,
-                                                 s.config.safe_fraction),
-                        s.config.allow_unsafe_dt);
+        for (double step : {s.config.dt, c.stroke_dt})  // the bed's and, if another, the stroke's
+            if (step > 0)
+                tellin::enforce(tellin::assess_time_step(s.law, step, r_min, m_min, s.config.characteristic_speed,
+                                                         s.config.safe_fraction),
+                                s.config.allow_unsafe_dt);
     }
     const std::string out = c.out.empty() ? "runs/" + c.variant + "_" + p.name : c.out;
     const bool root = procs.root();
@@ -240,7 +242,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         else
             tellin::io::read_checkpoint(s, r, series);
     };
-    const double dt = s.config.dt;
+    const double dt = c.stroke_dt > 0 ? c.stroke_dt : s.config.dt;  // the stroke's (the bed is prepared at run.dt)
     // Contact probes at these angles in both strokes of every cycle, by step (scallop/probes.hpp).
     const auto probe_angles = parse_angles(c.probe_angles, "analysis.probe_angles");
     const auto probes = probe_schedule(probe_angles, st->theta_c, st->theta_o, st->period, dt, cycles, c.tail);
@@ -371,6 +373,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         rec.step_start = s.step_count;
     }
     rec.build = tellin::build_description();
+    s.config.dt = dt;  // the stroke's step from here on, a fresh run's (its bed made at run.dt) or a resumed one's
     if (root) tellin::io::write_text_atomic(paths.config(), id.config_toml);
     fmt::print(
         "bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
