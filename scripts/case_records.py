@@ -286,8 +286,11 @@ def record_row(p):
 
 
 def agree(a, b):
-    """Two probe rows are of the same probe: equal wherever both hold a value."""
-    return all(x is None or y is None or x == y for x, y in zip(a, b))
+    """Two probe rows are of the same probe: equal wherever both hold a value (NaN equal to NaN:
+    a zone without particles has no Z)."""
+    def same(x, y):
+        return x == y or (isinstance(x, float) and isinstance(y, float) and x != x and y != y)
+    return all(x is None or y is None or same(x, y) for x, y in zip(a, b))
 
 
 def write_record(directory, run, f_c, retardations=None, old=None, medium=None, reversal_peaks=None):
