@@ -24,14 +24,15 @@ PRESETS = ("small", "medium", "full")
 PAGE = os.path.join(ROOT, "docs", "verification", "resolution.md")
 BEGIN, END = "<!-- convergence table: scripts/convergence_table.py -->", "<!-- end of the convergence table -->"
 
-# (label, figure, quantity of values.csv) or (label, "record", case): a record's dy/L over cycles 2..n
+# (label, figure, quantity of values.csv), (label, "record", case): a record's dy/L over cycles 2..n, or
+# (label, "record_fc", case): the F_c a record was counted at, scaled to the paper's bed
 ROWS = (
     ("dy/L, base case (the preset's T)", "2", "dy_over_L_base"),
     ("dy/L, base case at T = 2 s", "record", "inertia_mu0.4_m0.60_T2"),
     ("dy/L, rods", "2", "dy_over_L_rods"),
     ("dy/L, mu = 0 (the preset's T)", "2", "dy_over_L_frictionless"),
     ("dy/L, mu = 0 at T = 2 s", "record", "inertia_mu0_m0.60_T2"),
-    ("dy/L, dynamic (2.38 g, T = 0.05 s)", "6", "dy_over_L_inertia_mu0.4_m2.38_T0.05"),
+    ("dy/L, dynamic (2.38 g, T = 0.05 s)", "record", "inertia_mu0.4_m2.38_T0.05"),
     ("phi0, mu = 0.4", "2", "phi0_mu0.4"),
     ("phi0, mu = 0", "2", "phi0_mu0"),
     ("Z, mu = 0.4 (bulk)", "2", "Z_mu0.4"),
@@ -39,6 +40,7 @@ ROWS = (
     ("Z_I plateau, opening", "4", "Z_I_plateau_opening"),
     ("Z_II peak, closing", "4", "Z_II_peak_closing"),
     ("F_c mu = 0.4 (mN, scaled)", "5", "F_c_mu0.4_static_start_scaled_to_paper"),
+    ("F_c mu = 0.4 (mN, scaled; the dynamic case's record)", "record_fc", "inertia_mu0.4_m2.38_T0.05"),
     ("F_c mu = 0 (mN, scaled)", "5", "F_c_mu0_static_start_scaled_to_paper"),
     ("<F> static bed, mu = 0.4 (mN, scaled)", "11", "mean_force_mu0.4_static_bed_scaled_to_paper"),
     ("alpha (L/d)^3, the paper's cases", "5", "alpha_times_L_over_d_cubed"),
@@ -74,6 +76,15 @@ def number(preset, table, figure, quantity):
     """(mean, standard error or nan) of a row at a preset, or None."""
     if figure == "record":
         return record_dy(preset, quantity)
+    if figure == "record_fc":
+        path = os.path.join(ROOT, "figures", preset, "records", quantity + ".json")
+        if not os.path.exists(path):
+            return None
+        with open(path) as f:
+            f_c = float(json.load(f)["f_c"])
+        sys.path.insert(0, os.path.join(ROOT, "scripts"))
+        from figures import force_scale
+        return f_c * 1e3 * force_scale(preset), float("nan")
     r = table.get((figure, quantity))
     if r is None or r["ours"] == "":
         return None
