@@ -20,6 +20,8 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+from figures import force_scale  # noqa: E402  (the scaling of values.csv's _scaled_to_paper rows)
 PRESETS = ("small", "medium", "full")
 PAGE = os.path.join(ROOT, "docs", "verification", "resolution.md")
 BEGIN, END = "<!-- convergence table: scripts/convergence_table.py -->", "<!-- end of the convergence table -->"
@@ -82,8 +84,6 @@ def number(preset, table, figure, quantity):
             return None
         with open(path) as f:
             f_c = float(json.load(f)["f_c"])
-        sys.path.insert(0, os.path.join(ROOT, "scripts"))
-        from figures import force_scale
         return f_c * 1e3 * force_scale(preset), float("nan")
     r = table.get((figure, quantity))
     if r is None or r["ours"] == "":
