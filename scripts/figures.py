@@ -348,8 +348,11 @@ def reference_thresholds(run, q=1e-3):
 
 
 def medium_thresholds(runs):
-    """{medium: F_c} (the static start's, the one used) for the base cases among runs."""
-    return {m: reference_thresholds(runs[name])["static"] for m, name in BASE_OF_MEDIUM.items() if name in runs}
+    """{medium: F_c}: medium_q_thresholds at q = 0.1 %, for the media whose base
+    case is among runs with its static bed (a medium without one has no F_c, and
+    its cases no N_c, rather than a NaN F_c)."""
+    return {m: qs[CASE_RECORDS.TOP_FRACTION] for m, qs in medium_q_thresholds(runs).items()
+            if qs.get(CASE_RECORDS.TOP_FRACTION) is not None}
 
 
 def medium_q_thresholds(runs):

@@ -17,7 +17,9 @@ answer is known, and on one where it must fail (no simulation; seconds):
   sides, no rotation) has no vortex; a Lamb-Oseen pair of known circulation is
   found at its place with the circulation its loop encloses;
 - case records, version 3: every count a figure reads is kept and read back
-  equal to a recount of the raw forces; a version-2 record refuses them.
+  equal to a recount of the raw forces; a version-2 record refuses them;
+- F_c of a medium is its S^-1(q) at q = 0.1 %, and a base case without its
+  static bed gives neither.
 """
 import importlib.util
 import json
@@ -214,6 +216,13 @@ with tempfile.TemporaryDirectory() as tmp:
     except AttributeError as e:
         refused = "rerun the case" in str(e)
     check(refused and not old.has("probes_v3"), "records v2: a count at 5 <F> is refused with 'rerun the case'")
+
+# F_c is figure 12's S^-1(q) of the medium at q = 0.1 %: one rule, and a base case without its static bed gives neither
+base_runs = {"geom_S11": raw_run, "geom_mu0": types.SimpleNamespace(name="geom_mu0", probes=lambda: {
+    k: v for k, v in raw.items() if k != "static"})}
+thresholds, q_thresholds = figures.medium_thresholds(base_runs), figures.medium_q_thresholds(base_runs)
+check(thresholds == {"mu0.4": q_thresholds["mu0.4"][1e-3]} and thresholds["mu0.4"] == f_c and "mu0" not in q_thresholds,
+      f"medium thresholds: F_c = S^-1(1e-3) of the static bed ({thresholds}); a base case without one has no F_c")
 
 print(f"{checks - len(fails)} of {checks} reading checks passed")
 sys.exit(1 if fails else 0)
