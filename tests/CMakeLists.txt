@@ -160,6 +160,9 @@ if(TELLIN_BUILD_SCENARIOS)
   # Fault injection on run directories (issue 18; docs/verification/faults.md).
   add_test(NAME swimmer_faults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/faults.sh $<TARGET_FILE:tellin-swimmer>
                                        ${PROJECT_SOURCE_DIR}/scenarios/scallop/sweep.py)
+  # What a hostile user tries beyond it (tests/scenarios/faults_misuse.sh; docs/verification/faults.md).
+  add_test(NAME swimmer_misuse COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/faults_misuse.sh $<TARGET_FILE:tellin-swimmer>
+                                       $<TARGET_FILE:tellin-bench> ${PROJECT_SOURCE_DIR}/scenarios/scallop/sweep.py)
 endif()
 # The paper's readings in the figure code on synthetic inputs (tests/figures/test_readings.py): no simulation.
 add_test(NAME figure_readings COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/figures/test_readings.py)

@@ -29,6 +29,7 @@
 #include <tellin/app/progress.hpp>
 #include <tellin/friction/frictionless.hpp>
 #include <tellin/io/checkpoint.hpp>
+#include <tellin/io/text_file.hpp>
 #include <tellin/particles/generator.hpp>
 #include <tellin/plugins/hertz_viscoelastic.hpp>
 #include <tellin/plugins/mindlin_coulomb.hpp>
@@ -135,26 +136,20 @@ lammps_bed read_lammps_data(const std::string& path) {
 }
 
 /// The settled bed as a LAMMPS `atom_style sphere` data file (the format
-/// read_lammps_data reads), written to a temporary file and renamed.
+/// read_lammps_data reads), written whole (io::write_text_atomic: a temporary
+/// file renamed over the path, which must be a regular file if it exists).
 template <class Scene>
 void write_lammps_data(const Scene& s, double box, double top, const std::string& path) {
-    const std::string tmp = path + ".tmp";
-    {
-        std::ofstream out(tmp);
-        if (!out) throw io_error(fmt::format("cannot write '{}'", tmp));
-        const auto& P = s.particles;
-        out << fmt::format("tellin-bench settled bed\n\n{} atoms\n1 atom types\n\n", P.local_count());
-        out << fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", box, box,
-                           top);
-        for (std::size_t i = 0; i < P.local_count(); ++i)
-            out << fmt::format("{} 1 {:.17g} 1050 {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, 2 * P.radius[i], P.x[i].x(),
-                               P.x[i].y(), P.x[i].z());
-        out << "\nVelocities\n\n";
-        for (std::size_t i = 0; i < P.local_count(); ++i)
-            out << fmt::format("{} {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, P.v[i].x(), P.v[i].y(), P.v[i].z());
-        if (!out) throw io_error(fmt::format("writing '{}' failed", tmp));
-    }
-    std::filesystem::rename(tmp, path);
+    const auto& P = s.particles;
+    std::string text = fmt::format("tellin-bench settled bed\n\n{} atoms\n1 atom types\n\n", P.local_count());
+    text += fmt::format("0 {:.17g} xlo xhi\n0 {:.17g} ylo yhi\n0 {:.17g} zlo zhi\n\nAtoms # sphere\n\n", box, box, top);
+    for (std::size_t i = 0; i < P.local_count(); ++i)
+        text += fmt::format("{} 1 {:.17g} 1050 {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, 2 * P.radius[i], P.x[i].x(),
+                            P.x[i].y(), P.x[i].z());
+    text += "\nVelocities\n\n";
+    for (std::size_t i = 0; i < P.local_count(); ++i)
+        text += fmt::format("{} {:.17g} {:.17g} {:.17g} 0 0 0\n", i + 1, P.v[i].x(), P.v[i].y(), P.v[i].z());
+    io::write_text_atomic(path, text);
 }
 
 /// The CSV table, opened (and so checked writable) before any work.

@@ -57,6 +57,12 @@ struct run_config {
     double ke_threshold = 1e-5;
     double output_interval = 0.002;
     double checkpoint_interval = 120;
+    double max_lost_fraction = 0.01;  // particles that may leave the domain, of those in it
+    // The largest particle-particle overlap over the smaller radius. The
+    // study's own runs (E = 1 MPa) reach 0.10 (base case) to 0.23 (2.38 g at
+    // T = 0.05 s) at the coarse `ci` preset, 0.06-0.09 in `small` and `full`
+    // snapshots; a state past half the radius is no packing any contact law describes.
+    double max_overlap = 0.5;
     bool fresh = false;
     std::string snapshot_angles;  // e.g. "25,50,75"
     int snapshot_cycles = 1;
@@ -128,6 +134,20 @@ struct run_config {
                        {0, 1e6},
                        "run.checkpoint_interval",
                        operational},
+        parameter_info{"max_lost_fraction",
+                       "the most particles that may leave the domain, as a fraction of those in it (during the bed "
+                       "preparation, and during the stroke); past it the run stops (exit 4, complete = false)",
+                       "1",
+                       {0, 1},
+                       "run.max_lost_fraction",
+                       operational},
+        parameter_info{"max_overlap",
+                       "the largest particle-particle overlap over the smaller radius a run may reach (checked at "
+                       "every output row and when the bed is prepared); past it the run stops (exit 4, complete = false)",
+                       "1",
+                       {0, 1, true, false},
+                       "run.max_overlap",
+                       operational},
         parameter_info{"fresh",
                        "move the outputs of an earlier run in --out to <out>/replaced/N and start over",
                        "",
@@ -157,7 +177,8 @@ struct run_config {
 
 BOOST_HANA_ADAPT_STRUCT(scallop::run_config, preset_name, out, beds, mass, period, cycles, tail, theta_c_deg,
                         theta_o_deg, gap, wing_length, rod_diameter, contact, friction, wall_friction, density, seed,
-                        dt, stroke_dt, sum_order, domains, ke_threshold, output_interval, checkpoint_interval, fresh,
+                        dt, stroke_dt, sum_order, domains, ke_threshold, output_interval, checkpoint_interval,
+                        max_lost_fraction, max_overlap, fresh,
                         snapshot_angles, snapshot_cycles, probe_angles, ps_l);
 static_assert(tellin::is_described<scallop::run_config>);
 
@@ -214,6 +235,18 @@ inline void validate_case(const run_config& c, const preset& p, const geometry& 
                      g.width, reach, p.diameter);
     if (!(g.depth + g.wing_length / 2 < g.height && g.depth > g.wing_length / 2))
         tellin::fail("swimmer depth {} m puts the wings outside the bed of height {} m", g.depth, g.height);
+    // Steps are counted in 64 bits and each phase must end: a time step so small
+    // that a settling phase or the stroke would take more than max_steps is
+    // refused before any work (run.dt = 1e-300 s once wrapped the count).
+    constexpr double max_steps = 1e12;
+    const double dt = c.dt > 0 ? c.dt : p.dt, stroke_dt = c.stroke_dt > 0 ? c.stroke_dt : dt;
+    if (!(p.settle_max / dt <= max_steps))
+        tellin::fail("run.dt = {:g} s makes a settling phase of {:g} s take {:.3g} steps; at most {:g}", dt, p.settle_max,
+                     p.settle_max / dt, max_steps);
+    const double stroke_steps = (c.cycles + c.tail) * st.period / stroke_dt;
+    if (!(stroke_steps <= max_steps))
+        tellin::fail("the stroke's time step {:g} s makes {} cycles of T = {:g} s take {:.3g} steps; at most {:g}",
+                     stroke_dt, c.cycles, st.period, stroke_steps, max_steps);
 }
 
 template <class Scene>
@@ -495,6 +528,40 @@ inline std::vector<double> per_cycle_displacement(const std::vector<double>& t, 
     for (int k = 1; k * period <= t.back() + 1e-3 * period; ++k)
         out.push_back((y_at(k * period) - y_at((k - 1) * period)) / length);
     return out;
+}
+
+/// The largest particle-particle overlap over the smaller radius of the pair
+/// (0 without contacts), a measure of how far the state is from any contact
+/// law's validity: soft-sphere laws assume overlaps of a few per cent.
+template <class Scene>
+double largest_overlap_ratio(const Scene& s) {
+    double worst = 0;
+    const auto& r = s.particles.radius;
+    s.for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t, const tellin::vec3&, double xi) {
+        worst = std::max(worst, xi / std::min(r[i], r[j]));
+    });
+    return worst;
+}
+
+/// Why a state is out of the run's bounds ("" if it is within them):
+/// `lost` of `lost + kept` particles left the domain, the largest overlap
+/// ratio is `overlap`; `when` says where it was found.
+inline std::string out_of_bounds(std::uint64_t lost, std::uint64_t kept, double overlap, const run_config& c,
+                                 const std::string& when) {
+    const double total = double(lost + kept);
+    const double fraction = total > 0 ? double(lost) / total : 0.0;
+    if (fraction > c.max_lost_fraction)
+        return fmt::format(
+            "{}: {} of {} particles ({:.3g} %) left the domain, more than run.max_lost_fraction = {:g} ({:.3g} %) "
+            "allows; the state is not a result (a material too soft for its load, a time step too large, a wall "
+            "missing?)",
+            when, lost, lost + kept, 100 * fraction, c.max_lost_fraction, 100 * c.max_lost_fraction);
+    if (!(overlap <= c.max_overlap))
+        return fmt::format(
+            "{}: the largest particle-particle overlap is {:.3g} of the smaller radius, more than run.max_overlap = "
+            "{:g} allows; the state is not a result (a material too soft for its load, a time step too large?)",
+            when, overlap, c.max_overlap);
+    return "";
 }
 
 /// Parse "25, 50,75" into radians; errors name `key`.

@@ -5,7 +5,10 @@
 // that lists them. The bed's packing fraction and coordination number are
 // measured once, when it is prepared, and kept in it. A bed is prepared under
 // an flock on <name>.lock: a second case asking for it waits and then reads
-// it. Beds are checkpoints, so their checksum is verified on load. A bed
+// it. Beds are checkpoints, so their bytes (io/file_bytes.hpp) and their
+// checksum are verified on load (a bed written before byte trailers is
+// verified by its checksum and rewritten with one); a bed in a folder this
+// process cannot write is read without the lock. A bed
 // being prepared checkpoints as <name>.preparing.h5 (every
 // --run.checkpoint_interval and on SIGTERM/SIGINT): a preparation stopped
 // at any moment goes on from there, to the same bed bit for bit.
@@ -16,6 +19,8 @@
 
 #include <filesystem>
 #include <string>
+
+#include <unistd.h>
 
 #include "scallop/case.hpp"
 #include "scallop/run_directory.hpp"
@@ -52,12 +57,7 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
                       double& preparation_wall) {
     const std::string name = bed_stem(c, p, id);
     const std::string path = bed_path(c, p, id), tag = "bed/" + c.variant;
-    tellin::app::directory_lock lock(c.beds, name + ".lock", tellin::app::directory_lock::mode::wait, [&] {
-        fmt::print("waiting for bed {}: another process is preparing it\n", path);
-        std::fflush(stdout);
-    });
     bed_record bed;
-    const std::string preparing = c.beds + "/" + name + ".preparing.h5", preparing_tag = "preparing/" + c.variant;
     // A file of this name made with other parameters (a digest collision, a hand-made copy) is refused.
     auto require_parameters = [&](const std::string& found, const std::string& file, const char* what) {
         if (found != id.bed_text)
@@ -66,9 +66,33 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
                             "prepare the bed from the start",
                             what, file));
     };
-    if (fs::exists(path)) {
-        tellin::io::read_checkpoint(s, path, tag, bed);
+    auto read_bed = [&] {  // true if its bytes were verified against their trailer (io/file_bytes.hpp)
+        tellin::io::checkpoint_reader r(path, tag);
+        tellin::io::read_checkpoint(s, r, bed);
         require_parameters(bed.parameters, path, "prepared bed");
+        return r.bytes_verified();
+    };
+    // A finished bed is renamed into place whole and never changes: in a
+    // folder this process cannot write (a shared, read-only --beds) it is only read.
+    if (fs::exists(path) && ::access(c.beds.c_str(), W_OK) != 0) {
+        const bool verified = read_bed();
+        fmt::print("reusing prepared bed {} (read-only folder{})\n", path,
+                   verified ? "" : "; written before byte digests, verified by its checksum and kept as it is");
+        return bed;
+    }
+    tellin::app::directory_lock lock(c.beds, name + ".lock", tellin::app::directory_lock::mode::wait, [&] {
+        fmt::print("waiting for bed {}: another process is preparing it\n", path);
+        std::fflush(stdout);
+    });
+    const std::string preparing = c.beds + "/" + name + ".preparing.h5", preparing_tag = "preparing/" + c.variant;
+    if (fs::exists(path)) {
+        if (!read_bed()) {
+            // written before byte trailers: verified by its contents' checksum,
+            // now rewritten with one (the same contents), under the bed's lock
+            tellin::io::write_checkpoint(s, path, tag, bed);
+            fmt::print("prepared bed {}: written before byte digests; verified by its checksum and rewritten with one\n",
+                       path);
+        }
         fs::remove(preparing);  // left by a process stopped between the bed's rename and this removal
         fmt::print("reusing prepared bed {}\n", path);
         return bed;
@@ -84,6 +108,12 @@ bed_record obtain_bed(Scene& s, const run_config& c, const preset& p, const geom
         .interval_s = c.checkpoint_interval,
         .where = preparing};
     preparation_wall = prepare(s, c, p, g, st, ck);
+    // a bed that lost its particles through a wall or holds overlaps past any
+    // law's validity is not written (its preparation checkpoint stays)
+    if (const auto why = out_of_bounds(s.removed_outside, s.particles.size(), largest_overlap_ratio(s), c,
+                                       "the prepared bed");
+        !why.empty())
+        throw tellin::state_error(why);
     const auto stats = measure_bed(s, g, p.diameter);
     bed = {id.bed_text, stats.phi, stats.coordination};
     tellin::io::write_checkpoint(s, path, tag, bed);

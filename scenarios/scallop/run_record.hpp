@@ -26,6 +26,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace scallop {
@@ -97,6 +98,21 @@ struct run_record {
     std::vector<double> snapshot_times;       // s from the stroke start
     std::vector<double> probe_angles_deg;     // contact probes asked for (scallop/probes.hpp), sorted
     std::vector<std::string> probe_files;     // probes taken, in the run directory
+    // Every output the run has written besides series.h5 (start.h5, final.h5,
+    // snapshots, probes): file name and the digest of its bytes
+    // (io/file_bytes.hpp), checked on every rerun (outputs_differ).
+    std::vector<std::pair<std::string, std::string>> output_digests;
+    double largest_overlap = 0;  // largest particle-particle overlap over the smaller radius, at the output rows
+
+    /// Record `name`'s digest (replacing an earlier one of that name).
+    void note_output(const std::string& name, const std::string& digest) {
+        for (auto& [n, d] : output_digests)
+            if (n == name) {
+                d = digest;
+                return;
+            }
+        output_digests.emplace_back(name, digest);
+    }
 
     template <class Archive>
     void serialize(Archive& ar) {
@@ -128,7 +144,23 @@ struct run_record {
             ar.text("probe_angles_deg", probe_angles);
             ar.text("probe_files", probes);
         }
+        // Output digests came later still: a record without them claims no outputs' bytes.
+        std::string outputs;
+        for (const auto& [n, d] : output_digests) outputs += (outputs.empty() ? "" : "\n") + n + " " + d;
+        bool has_outputs = true;
+        if constexpr (requires { ar.has_text(std::string()); }) has_outputs = ar.has_text("output_digests");
+        if (has_outputs) ar.text("output_digests", outputs);
+        std::string overlap = fmt::format("{}", largest_overlap);  // as text: a record without it reads 0
+        if (has_outputs) ar.text("largest_overlap", overlap);
         if (ar.loading()) {
+            largest_overlap = has_outputs ? std::stod(overlap) : 0.0;
+            output_digests.clear();
+            for (const auto& line : split_text(has_outputs ? outputs : "", '\n')) {
+                const auto space = line.rfind(' ');
+                if (space == std::string::npos)
+                    throw tellin::io_error(fmt::format("run record: output digest line '{}' has no digest", line));
+                output_digests.emplace_back(line.substr(0, space), line.substr(space + 1));
+            }
             probe_angles_deg = snapshot_manifest::parse_angles_text(has_probes ? probe_angles : "");
             probe_files = split_text(has_probes ? probes : "", '\n');
             manifest.angles_deg = snapshot_manifest::parse_angles_text(angles);
@@ -209,19 +241,23 @@ struct series_store {
         out.commit(/*durable=*/true);
     }
 
-    /// Rows of series.h5 that agree with this series ("" if all do), to say
-    /// what a resume found.
+    /// Why series.h5 is not this series ("" if it is): every column compared
+    /// by digest, after the file's bytes are checked against their trailer.
     [[nodiscard]] std::string compare_file(const std::string& path) const {
         std::error_code ec;
         if (!std::filesystem::exists(path, ec)) return "it is missing";
         try {
+            (void)tellin::io::check_file_bytes(path, "series");
             auto f = tellin::io::hdf5_file::open(path, tellin::io::open_mode::read);
-            std::vector<double> t;
-            f.read(columns.at(0), t);
-            if (t.size() < rows()) return fmt::format("it has {} rows, the checkpoint {}", t.size(), rows());
-            for (std::size_t k = 0; k < rows(); ++k)
-                if (t[k] != data[0][k]) return fmt::format("its row {} differs from the checkpoint's", k);
-        } catch (const tellin::io_error& e) {
+            series_store in(columns);
+            for (std::size_t c = 0; c < columns.size(); ++c) {
+                if (!f.exists(columns[c])) return fmt::format("it has no column {}", columns[c]);
+                f.read(columns[c], in.data[c]);
+            }
+            if (in.rows() != rows()) return fmt::format("it has {} rows, the checkpoint {}", in.rows(), rows());
+            if (in.digest() != digest())
+                return fmt::format("its columns hash to {}, the checkpoint's to {}", in.digest(), digest());
+        } catch (const tellin::error& e) {
             return fmt::format("it cannot be read ({})", e.what());
         }
         return "";

@@ -123,7 +123,10 @@ def run_case(cmd, out):
             return BUSY, None, f"{out} is being run by another process"
         with open(os.path.join(out, "log.txt"), "a") as log:
             start = log.tell()
-            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
+            # the case process holds the lock too (an flock belongs to the open
+            # file, which it inherits): a sweep killed while the case runs on
+            # leaves the case locked, and the next sweep reports it busy
+            rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT, pass_fds=(lock.fileno(),))
     with open(os.path.join(out, "log.txt"), "rb") as log:
         log.seek(start)
         printed = log.read().decode(errors="replace")
@@ -245,7 +248,7 @@ def main():
         if rc != 0:
             failed.append(name)
             print(f"[sweep] {name}: exit {rc}, see {out}/log.txt", file=sys.stderr)
-            if rc in (130, 143):  # interrupted: the case checkpointed; stop the sweep too
+            if rc in (129, 130, 143):  # interrupted: the case checkpointed; stop the sweep too
                 break
             continue
         if m is None:
@@ -254,11 +257,18 @@ def main():
             continue
         done[name] = m
         print(f"[sweep] {name}: done, dy/L = {m['dy_over_L_mean']:.6g}", flush=True)
+    # every finished case under the root, not only this sweep's: a sweep of a
+    # few cases (--only) keeps the others' rows
+    finished = dict(done)
+    for name in sorted(os.listdir(root)):
+        if name not in finished and os.path.isdir(os.path.join(root, name)):
+            m = complete_summary(os.path.join(root, name, "summary.toml"))
+            if m is not None:
+                finished[name] = m
     rows = []
-    for name, _ in cases:
-        if name in done:
-            m = done[name]
-            rows.append((name, m["preset"], m["Tc_over_T"], m["dy_over_L_mean"], m["dy_over_L_spread"], m["wall_time_s"]))
+    for name in [n for n, _ in cases if n in finished] + sorted(set(finished) - {n for n, _ in cases}):
+        m = finished[name]
+        rows.append((name, m["preset"], m["Tc_over_T"], m["dy_over_L_mean"], m["dy_over_L_spread"], m["wall_time_s"]))
     table = os.path.join(root, "summary.csv")
     with open(table + ".tmp", "w") as f:  # whole or not at all
         f.write("case,preset,Tc_over_T,dy_over_L,spread,wall_time_s\n")
@@ -267,7 +277,7 @@ def main():
         f.flush()
         os.fsync(f.fileno())
     os.replace(table + ".tmp", table)
-    print(f"[sweep] {len(rows)} cases in {table}; failed: {failed or 'none'}"
+    print(f"[sweep] {len(rows)} cases in {table} ({len(done)} of them run or found finished now); failed: {failed or 'none'}"
           + (f"; run by another process: {busy}" if busy else ""))
     return 1 if failed or busy else 0
 

@@ -126,6 +126,7 @@ struct processes {
 #if defined(TELLIN_HAVE_MPI)
     [[nodiscard]] bool any(bool v) const { return split() ? reduced(int(v), MPI_INT, MPI_LOR) != 0 : v; }
     [[nodiscard]] int max(int v) const { return split() ? reduced(v, MPI_INT, MPI_MAX) : v; }
+    [[nodiscard]] double max(double v) const { return split() ? reduced(v, MPI_DOUBLE, MPI_MAX) : v; }
     [[nodiscard]] std::uint64_t sum(std::uint64_t v) const { return split() ? reduced(v, MPI_UINT64_T, MPI_SUM) : v; }
 
 private:
@@ -138,6 +139,7 @@ private:
 #else
     [[nodiscard]] bool any(bool v) const { return v; }
     [[nodiscard]] int max(int v) const { return v; }
+    [[nodiscard]] double max(double v) const { return v; }
     [[nodiscard]] std::uint64_t sum(std::uint64_t v) const { return v; }
 #endif
 };
@@ -209,7 +211,8 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         fs::create_directories(dir, ec);
         if (ec) throw tellin::io_error(fmt::format("cannot create '{}': {}", dir, ec.message()));
     }
-    if (root) tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
+    // a bed that is there is only read (a shared, read-only --beds); one to prepare needs the folder writable
+    if (root && !fs::exists(bed_path(c, p, id))) tellin::app::require_writable_directory(c.beds, "bed directory (--beds)");
     if (prepare_only) {
         double seconds = 0;
         const bed_record bed = obtain_bed(s, c, p, g, id, seconds);
@@ -225,6 +228,10 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     }
     const run_paths paths(out);
     const std::string tag = "scallop/" + c.variant;
+    if (root) {
+        finish_set_aside(out);  // a move aside that a stopped process left part-way
+        remove_stale_temporaries(out);
+    }
     if (root && c.fresh) set_aside(out, "--run.fresh");
     // In id order the checkpoints hold the state by id: any process count continues them.
     const bool by_id = s.config.pair_sum_order == tellin::sum_order::ids;
@@ -262,6 +269,18 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     const std::uint64_t out_every = std::max<std::uint64_t>(1, std::uint64_t(c.output_interval * st->period / dt));
     const tellin::app::progress wall("total", 1, 1e30);
     bool resumed = false;
+
+    // series.h5, whole, from the rows the checkpoint holds
+    auto write_series = [&] {
+        series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
+            describe_parameters(f);  // (series.write records the identity itself)
+            tellin::io::write_scene_parameters(f, s);
+        });
+    };
+    // An output's digest in the run record (the first process writes every output).
+    auto note_output = [&](const std::string& name) {
+        if (root) rec.note_output(name, tellin::io::check_file_bytes(paths.file(name), "output").digest);
+    };
 
     // What an earlier run left here (the first process decides).
     if (!root) {
@@ -321,10 +340,23 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
             if (done < steps && done % out_every != 0 && series.rows() > 0 &&
                 std::uint64_t(std::llround(series.data[0].back() / dt)) == done)
                 series.truncate(series.rows() - 1);
-            if (const auto why = series.compare_file(paths.series()); !why.empty())
-                fmt::print(
-                    "series.h5 does not match the checkpoint ({}): it is rewritten from the checkpoint's {} rows\n",
-                    why, series.rows());
+            // Every output the record claims is the one written, or the run
+            // says which is not: series.h5 is rebuilt from the checkpoint's
+            // rows; the others hold states the checkpoint no longer has.
+            for (const auto& [name, digest] : rec.output_digests)
+                if (const auto why = output_differs(paths.file(name), digest); !why.empty())
+                    throw tellin::io_error(fmt::format(
+                        "'{}' is not the output this run wrote ({}); it cannot be rebuilt from the checkpoint: "
+                        "put it back, or rerun with --run.fresh true to run the case again",
+                        paths.file(name), why));
+            if (const auto why = series.compare_file(paths.series()); !why.empty()) {
+                write_series();
+                if (const auto still = series.compare_file(paths.series()); !still.empty())
+                    throw tellin::io_error(fmt::format("series.h5 rewritten from the checkpoint does not read back: {}",
+                                                       still));
+                fmt::print("series.h5 did not match the checkpoint ({}): rewritten from the checkpoint's {} rows\n",
+                           why, series.rows());
+            }
             if (done < steps)
                 fmt::print("resuming from {} at cycle {:.3f} of {}\n", paths.checkpoint(), cycles_done, cycles);
             else
@@ -374,7 +406,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
     }
     rec.build = tellin::build_description();
     s.config.dt = dt;  // the stroke's step from here on, a fresh run's (its bed made at run.dt) or a resumed one's
-    if (root) tellin::io::write_text_atomic(paths.config(), id.config_toml);
+    if (root) tellin::io::write_text_atomic(paths.config(), id.rerun_toml);
     fmt::print(
         "bed: {} particles, phi0 = {:.4f}, Z = {:.3f} (bulk, particle-particle contacts, measured when prepared)\n",
         s.particles.local_count(), rec.phi0, rec.coordination);
@@ -423,6 +455,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                             id.digest, paths.file(e.file_name()));
             });
             rec.probe_files.push_back(e.file_name());
+            note_output(e.file_name());
         }
     };
     if (!resumed) take_probes(0);
@@ -437,6 +470,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
                 fmt::format("snap_c{}_{}_{:g}deg.h5", e.cycle, e.opening ? "opening" : "closing", e.theta_deg);
             with_whole(s, procs,
                        [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file(name), describe_case); });
+            note_output(name);
             rec.snapshot_files.push_back(name);
             rec.snapshot_times.push_back(s.time - t_start);
         }
@@ -445,6 +479,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         // the prepared, static bed with its contact forces, the walls and the swimmer (figures 1 and 11)
         with_whole(s, procs,
                    [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("start.h5"), describe_case); });
+        note_output("start.h5");
         take_snapshots(0);
     }
 
@@ -462,10 +497,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         else
             tellin::io::write_checkpoint(s, paths.checkpoint(), tag, described, rec, series);
         if (root) {
-            series.write(paths.series(), id.digest, id.config_toml, [&](tellin::io::hdf5_file& f) {
-                describe_parameters(f);  // (series.write records the identity itself)
-                tellin::io::write_scene_parameters(f, s);
-            });
+            write_series();
             write_run_record(paths, id, status, cycles_done(), cycles);
         }
         // every process waits for the first one's files: none exits (and has
@@ -473,6 +505,27 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         (void)procs.from_root(true);
     };
     if (!resumed) save("running");
+    // Particles lost through a wall or overlaps past any law's validity stop
+    // the run (exit 4) with a summary that says so, never one of a result.
+    constexpr std::uint64_t bounds_every = 100;
+    std::uint64_t last_bounds_check = done0;
+    auto check_bounds = [&](std::uint64_t k) {
+        last_bounds_check = k;
+        const std::uint64_t lost = procs.sum(s.removed_outside), kept = procs.sum(s.particles.local_count());
+        const double overlap = procs.max(largest_overlap_ratio(s));
+        rec.largest_overlap = std::max(rec.largest_overlap, overlap);
+        const std::string why = out_of_bounds(lost, kept, overlap, c,
+                                              fmt::format("step {} of {} (cycle {:.4f})", k, steps, cycles_done()));
+        if (why.empty()) return;
+        if (root) {
+            tellin::io::write_text_atomic(
+                paths.summary(), fmt::format("variant = '{}'\npreset = '{}'\nidentity_digest = '{}'\nstopped = {}\n"
+                                             "build = '{}'\ncomplete = false\n",
+                                             c.variant, p.name, id.digest, toml_string(why), tellin::build_description()));
+            write_run_record(paths, id, "stopped: out of bounds", cycles_done(), cycles);
+        }
+        throw tellin::state_error(why);
+    };
     // Single steps where a probe or snapshot follows and for the last step:
     // those record pair forces (they cost ~5 %). Between them the steps up to
     // the next output row run fused (scene::run: one pass over the particles
@@ -500,7 +553,12 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
             s.run(n);
         }
         k += n;
-        if (k % out_every == 0) record();
+        if (k % out_every == 0) {
+            record();
+            // the bounds at output rows at least bounds_every steps apart (a pass
+            // over the pairs: every row of a coarse preset's 10-step rows cost 3 %)
+            if (k - last_bounds_check >= bounds_every) check_bounds(k);
+        }
         take_probes(k);
         take_snapshots(k);
         bar.update(k, s.time - t_start, s.particles.local_count());
@@ -519,12 +577,17 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         }
     }
     if (steps % out_every != 0 && done0 < steps) record();  // the last state, so that the last cycle is complete
+    if (done0 < steps) check_bounds(steps);
     const double session_wall = bar.elapsed();
     if (done0 < steps) {
-        save("finished");
-        if (s.pair_forces_recorded())
+        // final.h5 before the checkpoint that says "finished": a process killed
+        // between the two resumes from the checkpoint before and writes it again
+        if (s.pair_forces_recorded()) {
             with_whole(s, procs,
                        [&](const Scene& w) { tellin::io::write_snapshot(w, paths.file("final.h5"), describe_case); });
+            note_output("final.h5");
+        }
+        save("finished");
     } else if (root) {
         write_run_record(paths, id, "finished", cycles_done(), cycles);
     }
@@ -584,7 +647,7 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         "stroke_wall_time_s = {:.2f}\nwall_s_per_simulated_s = {:.2f}\nns_per_particle_step = {:.2f}\n"
         "session_steps = {}\nsplit_pairs = {:.4f}\nsplit_walls = {:.4f}\nsplit_bodies = {:.4f}\nsplit_integrate = "
         "{:.4f}\n"
-        "split_neighbor = {:.4f}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\n"
+        "split_neighbor = {:.4f}\nlargest_overlap = {:.4g}\nprobes = {}\nidentity_digest = '{}'\nbed_digest = '{}'\nstate_digest = '{}'\n"
         "state_digest_by_id = '{}'\nprocesses = {}\nseries_digest = '{}'\nbuild = '{}'\ncomplete = true\n{}",
         c.variant, p.name, particles, steps, dt, st->period, cycles, c.tail, c.theta_c_deg, c.theta_o_deg, c.mass,
         Scene::pp_friction::has_friction ? c.friction.friction_coefficient : 0.0, tc_over_t, g.wing_length / p.diameter,
@@ -593,9 +656,11 @@ int run_case(const run_config& c, const preset& p, const case_identity& id, bool
         stroke_wall, stroke_wall / (double(steps) * dt),
         steps > 0 ? 1e9 * stroke_wall / (double(steps) * double(particles)) : 0.0, steps - done0, split(s.timers.pairs),
         split(s.timers.boundaries - s.timers.bodies), split(s.timers.bodies), split(s.timers.integrate),
-        split(s.timers.neighbor), rec.probe_files.size(), id.digest, id.bed_digest, digest, digest_by_id, procs.size,
+        split(s.timers.neighbor), rec.largest_overlap, rec.probe_files.size(), id.digest, id.bed_digest, digest, digest_by_id, procs.size,
         series.digest(), tellin::build_description(),
         id.summary_config);  // every option's effective value, from the declarations
+    if (const auto lost = tellin::app::lost_streams_text(); !lost.empty())
+        summary.insert(summary.find("complete = true\n"), "output_lost = " + toml_string(lost) + "\n");
     tellin::io::write_text_atomic(paths.summary(), summary);
     fmt::print("\n{}", summary);
     fmt::print("time series: {}, snapshot: {}/final.h5 (+ .xdmf for ParaView), {:.1f} s this session\n", paths.series(),

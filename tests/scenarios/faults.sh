@@ -10,35 +10,8 @@
 set -u
 exe=$1
 sweep=${2:-}
-seed=${FAULT_SEED:-$(( $(date +%s) % 100000 ))}
-RANDOM=$seed
-echo "FAULT_SEED=$seed"
-work=$(mktemp -d /var/tmp/tellin_faults.XXXXXX)
-mounts=()
-cleanup() {
-    for m in "${mounts[@]}"; do umount "$m" 2>/dev/null; done
-    rm -rf "$work"
-}
-trap cleanup EXIT
-cd "$work"
-failures=0
-tried=0
-ok() { tried=$((tried + 1)); echo "ok:   $*"; }
-bad() { tried=$((tried + 1)); failures=$((failures + 1)); echo "FAIL: $*"; }
-run() { "$exe" --preset ci --beds beds "$@"; }
-key() { grep -E "^$1 = " "$2" 2>/dev/null; }
-digests() { echo "$(key state_digest "$1/summary.toml") $(key series_digest "$1/summary.toml")"; }
-complete() { grep -q '^complete = true$' "$1/summary.toml" 2>/dev/null; }
-same_as() {  # same_as NAME DIR REFDIR
-    local a b
-    a=$(digests "$2"); b=$(digests "$3")
-    if complete "$2" && [ "$a" = "$b" ] && [ -n "$(key state_digest "$3/summary.toml")" ]; then ok "$1: bit-identical ($a)"
-    else bad "$1: '$a' vs reference '$b'"; fi
-}
-expect_rc() {  # expect_rc NAME WANT PATTERN LOG RC
-    if [ "$5" -eq "$2" ] && grep -q -- "$3" "$4"; then ok "$1: exit $5: $(grep -m1 -- "$3" "$4" | cut -c1-150)"
-    else bad "$1: exit $5 (want $2, '$3'): $(tail -3 "$4")"; fi
-}
+source "$(cd "$(dirname "$0")" && pwd)/fault_helpers.sh"
+enter_workdir tellin_faults
 # A background run; waits until $2 exists, sleeps 0.0x-0.9 s (seeded), sends
 # signal $3, waits; the exit code is in $rc.
 signal_run() {  # signal_run DIR WAIT_FOR SIG [args...]
@@ -287,7 +260,7 @@ EOF
     cp tcut.keep tcut/run.h5
     rm tcut/series.h5
     run --out tcut --stroke.cycles 4 > tseries.log 2>&1; rc=$?
-    [ $rc -eq 0 ] && grep -q "series.h5 does not match the checkpoint (it is missing)" tseries.log \
+    [ $rc -eq 0 ] && grep -q "series.h5 did not match the checkpoint (it is missing)" tseries.log \
         && ok "series.h5 deleted before a resume: said so, rewritten from the checkpoint" || bad "missing series: rc $rc $(tail -2 tseries.log)"
     same_as "  and the result is the uninterrupted one" tcut ref4
 else bad "could not interrupt tcut (rc $rc)"; fi

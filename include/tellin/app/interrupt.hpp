@@ -1,8 +1,8 @@
 #pragma once
-// SIGTERM and SIGINT (a cluster's scancel or time limit, Ctrl-C) as a request
-// to stop, not a kill: the handler only records the signal; a long loop polls
+// SIGTERM, SIGINT and SIGHUP (a cluster's scancel or time limit, Ctrl-C, a
+// closed terminal) as a request to stop, not a kill: the handler only records the signal; a long loop polls
 // interrupt_requested() between steps, writes its checkpoint and ends with
-// the conventional exit code 128 + signal (143, 130), so that a rerun
+// the conventional exit code 128 + signal (143, 130, 129), so that a rerun
 // continues from that very step. Code that cannot checkpoint where it polls
 // (e.g. bed preparation) throws `interrupted`, which guarded_main turns into
 // the same exit code.
@@ -25,7 +25,7 @@ struct interrupted : error {
     explicit interrupted(int sig, const std::string& what) : error(what), signal(sig) {}
 };
 
-/// Route SIGTERM and SIGINT to the flag (idempotent).
+/// Route SIGTERM, SIGINT and SIGHUP to the flag (idempotent).
 inline void install_interrupt_handlers() {
     struct sigaction sa {};
     sa.sa_handler = detail::record_signal;
@@ -33,13 +33,14 @@ inline void install_interrupt_handlers() {
     sa.sa_flags = 0;  // no SA_RESTART: a blocking wait (a bed lock) returns
     sigaction(SIGTERM, &sa, nullptr);
     sigaction(SIGINT, &sa, nullptr);
+    sigaction(SIGHUP, &sa, nullptr);
 }
 
-/// The signal received (SIGTERM, SIGINT) or 0.
+/// The signal received (SIGTERM, SIGINT, SIGHUP) or 0.
 [[nodiscard]] inline int interrupt_requested() { return detail::pending_signal; }
 
 [[nodiscard]] inline const char* signal_name(int sig) {
-    return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : "a signal";
+    return sig == SIGTERM ? "SIGTERM" : sig == SIGINT ? "SIGINT" : sig == SIGHUP ? "SIGHUP" : "a signal";
 }
 
 /// The conventional exit code of a process stopped by `sig`.

@@ -23,6 +23,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <initializer_list>
 #include <limits>
@@ -32,6 +33,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -73,12 +75,21 @@ public:
             e.kind = kind_double;
         else
             e.kind = kind_string;
-        e.set = [&target](const value& v) {
+        e.set = [&target, key, help, range](const value& v) {
             if constexpr (std::is_same_v<T, bool>)
                 target = std::get<bool>(v);
-            else if constexpr (std::is_integral_v<T>)
-                target = T(std::get<std::int64_t>(v));
-            else if constexpr (std::is_floating_point_v<T>)
+            else if constexpr (std::is_integral_v<T>) {
+                // checked in the parsed 64-bit value, before it is narrowed to the
+                // target's type (4294967298 must not become 2 in an int)
+                const std::int64_t x = std::get<std::int64_t>(v);
+                if (!std::in_range<T>(x) || !range.contains(double(x)))
+                    fail("{} = {} is out of range {} ({})", key, x,
+                         range.bounded()
+                             ? range.text()
+                             : fmt::format("[{}, {}]", std::numeric_limits<T>::min(), std::numeric_limits<T>::max()),
+                         help);
+                target = T(x);
+            } else if constexpr (std::is_floating_point_v<T>)
                 target = T(std::get<double>(v));
             else
                 target = std::get<std::string>(v);
@@ -99,7 +110,8 @@ public:
         if (stored.kind == kind_double || stored.kind == kind_int) {
             if (range.bounded()) desc += " " + range.text();
         }
-        cli_.add_option("--" + key, stored.flag_text, desc)->default_str(to_text(stored.get()));
+        stored.option = cli_.add_option("--" + key, stored.flag_text, desc);
+        stored.option->default_str(to_text(stored.get()));
     }
 
     /// Accept `old_key` (flag or TOML key) for `key`, with a warning on
@@ -111,7 +123,7 @@ public:
             throw std::logic_error(fmt::format("options::alias: '{}' is taken", old_key));
         auto& a = aliases_[old_key];
         a.key = key;
-        cli_.add_option("--" + old_key, a.flag_text)->group("");  // hidden from --help
+        a.option = cli_.add_option("--" + old_key, a.flag_text)->group("");  // hidden from --help
     }
 
     /// Parse argv, then the config file, then apply flags. Returns false when
@@ -127,13 +139,22 @@ public:
         }
         if (!config_path_.empty()) load_file(config_path_);
         for (auto& [old_key, a] : aliases_)
-            if (!a.flag_text.empty()) {
+            if (a.option->count() > 0) {
                 auto& e = entries_.at(a.key);
                 warn_renamed("--" + old_key, "--" + a.key);
-                if (e.flag_text.empty()) e.flag_text = a.flag_text;
+                if (e.option->count() == 0) {
+                    require_value(e, a.flag_text, "--" + old_key);
+                    e.flag_text = a.flag_text;
+                    e.from_flag = true;
+                }
             }
         for (auto& [key, e] : entries_)
-            if (!e.flag_text.empty()) e.set(convert(e, e.flag_text, "--" + key));
+            if (e.option->count() > 0) {
+                require_value(e, e.flag_text, "--" + key);
+                e.from_flag = true;
+            }
+        for (auto& [key, e] : entries_)
+            if (e.from_flag) e.set(convert(e, e.flag_text, "--" + key));
         validate();
         if (print_config_) {
             std::fputs(to_toml().c_str(), stdout);
@@ -144,9 +165,12 @@ public:
 
     /// The effective configuration as TOML (stored with every run's output);
     /// with `under`, all of it inside that table (a results file's [config]).
-    [[nodiscard]] std::string to_toml(const std::string& under = "") const {
+    /// `keep(key)`: only the keys it accepts (every key by default).
+    [[nodiscard]] std::string to_toml(const std::string& under = "",
+                                      const std::function<bool(const std::string&)>& keep = {}) const {
         std::map<std::string, std::vector<std::pair<std::string, std::string>>> tables;
         for (const auto& [key, e] : entries_) {
+            if (keep && !keep(key)) continue;
             const auto dot = key.rfind('.');
             const std::string table = dot == std::string::npos ? "" : key.substr(0, dot);
             const std::string leaf = dot == std::string::npos ? key : key.substr(dot + 1);
@@ -229,7 +253,7 @@ public:
     /// True when `key` was given on the command line or in the config file.
     [[nodiscard]] bool given(const std::string& key) const {
         auto it = entries_.find(key);
-        return it != entries_.end() && (!it->second.flag_text.empty() || it->second.from_file);
+        return it != entries_.end() && (it->second.from_flag || it->second.from_file);
     }
 
     /// Parse canonical_text() back into key -> value.
@@ -274,7 +298,9 @@ private:
         kind_t kind = kind_double;
         key_role role = key_role::result;
         bool from_file = false;
-        bool added_later = false;    // see added_later()
+        bool from_flag = false;    // given on the command line (an empty value included)
+        bool added_later = false;  // see added_later()
+        CLI::Option* option = nullptr;
         std::string declared_value;  // canonical, at declaration
         value_range range{};
         std::function<void(const value&)> set;
@@ -283,7 +309,16 @@ private:
 
     struct alias_entry {
         std::string key, flag_text;
+        CLI::Option* option = nullptr;
     };
+    /// A flag given with an empty value ('--beds ""') is an error, not the
+    /// default: the user typed the key. Only a string key whose default is
+    /// empty (where "" is its own value, e.g. no snapshots) takes "".
+    static void require_value(const entry& e, const std::string& text, const std::string& where) {
+        if (text.empty() && !(e.kind == kind_string && std::get<std::string>(e.get()).empty()))
+            fail("{}: an empty value for {} ({}); give a value, or leave the flag out for the default {}", where, e.key,
+                 e.help, e.declared_value);
+    }
     static void warn_renamed(const std::string& old_spelling, const std::string& spelling) {
         fmt::print(stderr, "tellin: warning: {} is an old spelling of {}; use {}\n", old_spelling, spelling, spelling);
     }
@@ -344,6 +379,10 @@ private:
     }
 
     void load_file(const std::string& path) {
+        std::error_code ec;
+        if (!std::filesystem::is_regular_file(path, ec))  // toml++ reads a folder as an empty file
+            fail("config file '{}' {}", path,
+                 std::filesystem::exists(path, ec) ? "is not a regular file" : "does not exist");
         toml::table tbl;
         try {
             tbl = toml::parse_file(path);

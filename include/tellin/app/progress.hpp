@@ -2,7 +2,11 @@
 // A progress line for long runs: steps done, simulated time, rate and ETA,
 // printed at most every `interval` seconds of wall time. A run that goes on
 // from a checkpoint says so (resumed_from): its rate and ETA count only the
-// steps this process ran, not those before the checkpoint.
+// steps this process ran, not those before the checkpoint. A progress line
+// whose stream has been lost (a closed terminal, a reader that quit:
+// app/standard_streams.hpp) is no longer written.
+#include <tellin/app/standard_streams.hpp>
+
 #include <fmt/core.h>
 
 #include <chrono>
@@ -32,7 +36,7 @@ public:
 
     void update(std::uint64_t done, double sim_time, std::size_t particles = 0, bool force = false) {
         const auto now = clock::now();
-        if (!force && seconds(now - last_) < interval_) return;
+        if (stream_lost(out_) || (!force && seconds(now - last_) < interval_)) return;
         last_ = now;
         const double el = seconds(now - start_);
         const double rate = el > 0 && done > first_ ? (done - first_) / el : 0;

@@ -21,6 +21,13 @@ struct io_error : error {
     using error::error;
 };
 
+/// Thrown when a run's state leaves its physical bounds (particles lost
+/// through a wall, overlaps past any contact law's validity): the run stops
+/// with its own exit code (4) instead of reporting a broken state as a result.
+struct state_error : error {
+    using error::error;
+};
+
 template <class... Args>
 [[noreturn]] void fail(fmt::format_string<Args...> f, Args&&... args) {
     throw input_error(fmt::format(f, std::forward<Args>(args)...));

@@ -120,6 +120,9 @@ public:
     explicit checkpoint_reader(const std::string& path, const std::string& expect_tag = "") : path_(path) {
         std::error_code ec;
         if (!std::filesystem::exists(path, ec)) throw io_error(fmt::format("checkpoint '{}' does not exist", path));
+        // Its bytes against their trailer first (io/file_bytes.hpp): HDF5 may
+        // crash walking a damaged structure before the checksum below is reached.
+        bytes_ = check_file_bytes(path, "checkpoint");
         std::string why;
         file_ = hdf5_file::try_open(path, open_mode::read, &why);
         if (!file_.is_open())
@@ -184,6 +187,9 @@ public:
     [[nodiscard]] const std::string& path() const { return path_; }
     [[nodiscard]] const std::string& scene_tag() const { return tag_; }
     [[nodiscard]] int format_version() const { return version_; }
+    /// Whether the file's bytes were verified against a byte trailer (false:
+    /// a file written before trailers, verified by its contents' checksum alone).
+    [[nodiscard]] bool bytes_verified() const { return bytes_.has_trailer; }
     [[nodiscard]] const hdf5_file& file() const { return file_; }
 
 private:
@@ -191,6 +197,7 @@ private:
     hdf5_file file_;
     std::string tag_;
     int version_ = 0;
+    file_bytes bytes_;
 };
 
 /// An archive that hashes what a writer would store (names, types, values),

@@ -17,17 +17,7 @@
 #include <tellin/core/error.hpp>
 #include <tellin/io/hdf5_file.hpp>
 
-// GCC 12 reports -Wmaybe-uninitialized inside its own AVX-512 intrinsics
-// when they are inlined into xxHash (a known false positive of the headers).
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-#endif
-#define XXH_INLINE_ALL
-#include <xxhash.h>
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic pop
-#endif
+#include <tellin/io/xxh3.hpp>
 
 #include <fmt/core.h>
 

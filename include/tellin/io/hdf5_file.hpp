@@ -17,6 +17,7 @@
 //   writers create the intermediate groups.
 #include <tellin/core/error.hpp>
 #include <tellin/core/types.hpp>
+#include <tellin/io/file_bytes.hpp>
 
 #include <hdf5.h>
 
@@ -308,6 +309,8 @@ public:
             file_.reset();  // in memory: cannot fail for want of disk
             if (image.empty()) throw io_error(fmt::format("HDF5 file '{}': cannot build its image in memory", path_));
             detail::fix_superblock_checksum(image);
+            const std::string trailer = byte_trailer(image.data(), image.size());  // io/file_bytes.hpp
+            image.insert(image.end(), trailer.begin(), trailer.end());
             detail::write_file(path_, image.data(), image.size());
             // The image must open as a file: a check of the above, and of
             // what reached the disk.
@@ -681,6 +684,15 @@ namespace detail {
 class atomic_output {
 public:
     explicit atomic_output(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+        // The rename would replace whatever `path` names: a device (/dev/full),
+        // a fifo or a folder is an error, not an output.
+        std::error_code ec;
+        const auto st = std::filesystem::status(path_, ec);
+        if (!ec && std::filesystem::exists(st) && !std::filesystem::is_regular_file(st))
+            throw io_error(
+                fmt::format("output '{}' exists and is not a regular file ({}); tellin writes an output "
+                            "whole and renames it over its path, which would replace it: give another path",
+                            path_, kind_of(st.type())));
         // A leftover from a writer that died: it is garbage by construction.
         std::remove(tmp_.c_str());
     }
@@ -705,6 +717,14 @@ public:
     }
 
 private:
+    static const char* kind_of(std::filesystem::file_type t) {
+        using ft = std::filesystem::file_type;
+        return t == ft::directory                     ? "a directory"
+               : t == ft::character || t == ft::block ? "a device"
+               : t == ft::fifo                        ? "a fifo"
+               : t == ft::socket                      ? "a socket"
+                                                      : "not a plain file";
+    }
     static std::string parent_dir(const std::string& p) {
         const auto d = std::filesystem::path(p).parent_path();
         return d.empty() ? std::string(".") : d.string();

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <array>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -21,14 +22,29 @@ namespace tellin {
 /// A grid's shape: domains along x, y and z (0: chosen by grid_domain).
 using grid_shape = std::array<int, 3>;
 
+inline constexpr long long max_domains_per_axis = 1 << 20;  // far beyond any machine
+
 /// "auto", or "AxBxC" with positive counts or 0 (that axis chosen): "4x1x1"
 /// is slabs along x.
+
 inline grid_shape parse_grid_shape(const std::string& text) {
     if (text == "auto") return {0, 0, 0};
     grid_shape g{};
-    char rest = 0;
-    if (std::sscanf(text.c_str(), "%dx%dx%d%c", &g[0], &g[1], &g[2], &rest) != 3 || g[0] < 0 || g[1] < 0 || g[2] < 0)
-        fail("domain grid '{}': 'auto' or AxBxC with counts >= 0 along x, y and z (0: chosen), e.g. 2x2x1", text);
+    // each count read whole and range-checked (sscanf's %d wraps 4294967298 to 2)
+    const char* p = text.data();
+    const char* end = text.data() + text.size();
+    bool ok = true;
+    for (int axis = 0; axis < 3 && ok; ++axis) {
+        if (axis > 0) ok = p < end && *p++ == 'x';
+        long long n = -1;
+        const auto [next, ec] = std::from_chars(p, end, n);
+        ok = ok && ec == std::errc{} && n >= 0 && n <= max_domains_per_axis;
+        if (ok) g[std::size_t(axis)] = int(n);
+        p = next;
+    }
+    if (!ok || p != end)
+        fail("domain grid '{}': 'auto' or AxBxC with counts from 0 to {} along x, y and z (0: chosen), e.g. 2x2x1",
+             text, max_domains_per_axis);
     return g;
 }
 
