@@ -29,6 +29,11 @@ expect 2 "unknown variant 'squid'" --variant squid --out runs/existing
 expect 2 "not expected\|command line" --no-such-flag 3 --out runs/existing
 expect 2 "parent '/nonexistent' does not exist" --out /nonexistent/run
 expect 2 "exceeds" --preset ci --run.dt 2e-3 --out runs/existing --beds runs/beds_dt
+# a time step so small that a phase would never end (the step count wrapped at 2^64)
+expect 2 "run.dt = 1e-300 s makes a settling phase of 0.3 s take 3e+299 steps; at most 1e+12" --preset ci --run.dt 1e-300 --out runs/existing --beds runs/beds_dt
+expect 2 "take 2e+14 steps; at most 1e+12" --preset ci --run.stroke_dt 1e-15 --out runs/existing --beds runs/beds_dt
+# a folder given as the configuration file (toml++ read it as an empty file)
+expect 2 "config file '/tmp' is not a regular file" --config /tmp --out runs/existing
 # an unreadable checkpoint: refused, and left as it was
 mkdir -p runs/broken && head -c 3000 /dev/urandom > runs/broken/run.h5 && echo 't_start = 0.0' > runs/broken/run_meta.toml
 cp runs/broken/run.h5 broken.copy
