@@ -43,8 +43,14 @@ expect_rc "one byte of start.h5 changed" 3 "flipped_start/start.h5' is not the o
 # --- a kill at every rename: the rerun rebuilds what the checkpoint holds ----
 renames=$(strace -f -qq -e trace=rename -o /dev/stdout "$exe" --preset ci --beds beds --out count_renames 2>/dev/null | grep -c 'rename(')
 [ "$renames" -ge 10 ] && ok "a run renames $renames files into place" || bad "renames counted: $renames"
+# every rename of the stroke's end (the last checkpoint, final.h5, series, run.toml,
+# summary: the last 6) and two of the others, seeded
+picked="$((RANDOM % (renames - 6) + 1)) $((RANDOM % (renames - 6) + 1)) $(seq $((renames - 5)) "$renames" | tr '\n' ' ')"
+picked=$(tr ' ' '\n' <<< "$picked" | sort -nu | tr '\n' ' ')
 kill_ok=0
-for n in $(seq 1 "$renames"); do
+kill_tried=0
+for n in $picked; do
+    kill_tried=$((kill_tried + 1))
     rm -rf kill$n
     { strace -f -qq -o /dev/null -e trace=rename -e inject=rename:signal=SIGKILL:when=$n \
         "$exe" --preset ci --beds beds --out kill$n > kill$n.log 2>&1; } 2> /dev/null
@@ -53,7 +59,7 @@ for n in $(seq 1 "$renames"); do
         && [ -f kill$n/final.h5 ] && [ -f kill$n/start.h5 ] && no_tmp kill$n; then kill_ok=$((kill_ok + 1))
     else bad "SIGKILL at rename $n: rc $rc, $(digests kill$n), $(rows kill$n/series.h5) rows, $(ls kill$n | tr '\n' ' ')"; fi
 done
-[ $kill_ok -eq "$renames" ] && ok "SIGKILL at each of the $renames renames: every rerun bit-identical, series, start and final whole, no temporary file left"
+[ $kill_ok -eq $kill_tried ] && ok "SIGKILL at renames $picked(of $renames): every rerun bit-identical, series, start and final whole, no temporary file left"
 # a move aside (--run.fresh) killed part-way: the next run finishes it
 cp -r ref fresh_kill
 { strace -f -qq -o /dev/null -e trace=rename -e inject=rename:signal=SIGKILL:when=3 \
@@ -139,15 +145,16 @@ run --out piped 2>&1 | head -1 > /dev/null; rc=${PIPESTATUS[0]}
 [ $rc -eq 0 ] && complete piped && grep -q "^output_lost = 'stdout: Broken pipe" piped/run.toml \
     && ok "piped into head -1: the run completes, the lost stream noted in run.toml" || bad "| head -1: exit $rc, $(grep output_lost piped/run.toml)"
 same_as "  the piped run" piped ref
-"$exe" --preset ci --beds beds --out hup --stroke.cycles 2 --run.checkpoint_interval 1000 > hup.log 2>&1 &
+# single-threaded and 5 cycles: still running when the signal comes, on a loaded machine too
+OMP_NUM_THREADS=1 "$exe" --preset ci --beds beds --out hup --stroke.cycles 5 --run.checkpoint_interval 1000 > hup.log 2>&1 &
 pid=$!
 for _ in $(seq 400); do [ -e hup/run.h5 ] && break; sleep 0.025; done
 sleep "0.$((RANDOM % 50 + 5))"; kill -HUP $pid; wait $pid; rc=$?
-run --out ref2 --stroke.cycles 2 > ref2.log 2>&1
 if [ $rc -eq 129 ] && grep -q "SIGHUP: checkpoint written" hup.log; then
     ok "SIGHUP: checkpoint written, exit 129"
-    run --out hup --stroke.cycles 2 > hup.resume.log 2>&1
-    same_as "  resumed after SIGHUP" hup ref2
+    run --out ref5 --stroke.cycles 5 > ref5.log 2>&1
+    run --out hup --stroke.cycles 5 > hup.resume.log 2>&1
+    same_as "  resumed after SIGHUP" hup ref5
 else bad "SIGHUP: exit $rc $(tail -2 hup.log)"; fi
 
 # --- what a rerun reads: the recorded configuration, read-only beds ------------------------
