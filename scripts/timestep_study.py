@@ -209,8 +209,9 @@ def plot(table, path):
     for g, (case, medium, preset) in enumerate(groups):
         for k, q in enumerate(QUANTITIES):
             pts = [t for t in table if (t[0], t[1], t[2]) == (case, medium, preset) and t[5] == q]
-            ax[k].errorbar([float(t[4]) for t in pts], [t[6] for t in pts], [2 * t[7] for t in pts],
-                           marker="os^v"[g % 4], capsize=3, label=f"{case}, {medium} ({preset})")
+            bars = [0.0 if math.isnan(t[7]) else 2 * t[7] for t in pts]  # one seed: no bar
+            ax[k].errorbar([float(t[4]) for t in pts], [t[6] for t in pts], bars, marker="os^v"[g % 4], capsize=3,
+                           label=f"{case}, {medium} ({preset}, {min(t[8] for t in pts)} seed(s))")
             ax[k].set_xscale("log")
             ax[k].set_xlabel("stroke dt (s)")
             ax[k].set_title(q)

@@ -19,7 +19,9 @@ answer is known, and on one where it must fail (no simulation; seconds):
 - case records, version 3: every count a figure reads is kept and read back
   equal to a recount of the raw forces; a version-2 record refuses them;
 - F_c of a medium is its S^-1(q) at q = 0.1 %, and a base case without its
-  static bed gives neither.
+  static bed gives neither;
+- the time-step study calls a paired difference from dt converged only within
+  two standard errors of the seeds' mean at dt.
 """
 import importlib.util
 import json
@@ -223,6 +225,31 @@ base_runs = {"geom_S11": raw_run, "geom_mu0": types.SimpleNamespace(name="geom_m
 thresholds, q_thresholds = figures.medium_thresholds(base_runs), figures.medium_q_thresholds(base_runs)
 check(thresholds == {"mu0.4": q_thresholds["mu0.4"][1e-3]} and thresholds["mu0.4"] == f_c and "mu0" not in q_thresholds,
       f"medium thresholds: F_c = S^-1(1e-3) of the static bed ({thresholds}); a base case without one has no F_c")
+
+# ---- the time-step study: a difference is judged against the seeds' standard error ------------
+spec = importlib.util.spec_from_file_location("timestep_study", os.path.join(ROOT, "scripts", "timestep_study.py"))
+TS = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(TS)
+
+
+def ts_rows(shift):
+    """Three seeds at dt (dy/L 0.010, 0.014, 0.018: mean 0.014, se 0.0023) and at dt/2 moved by `shift`."""
+    out = []
+    for seed, v in ((1, 0.010), (2, 0.014), (3, 0.018)):
+        for factor, dy in ((1, v), (2, v + shift)):
+            out.append({"case": "light", "medium": "mu0.4", "preset": "medium", "seed": str(seed), "factor": str(factor),
+                        "dt": f"{1.5e-5 / factor:g}", **{q: "0.001" for q in TS.QUANTITIES}, "dy_over_L": f"{dy:g}"})
+    return out
+
+
+def ts_verdict(shift):
+    return {t[3]: (t[9], t[11]) for t in TS.summarise(ts_rows(shift)) if t[5] == "dy_over_L"}[2]
+
+
+near, far = ts_verdict(0.003), ts_verdict(0.006)
+se = math.sqrt(sum((v - 0.014) ** 2 for v in (0.010, 0.014, 0.018)) / 2 / 3)
+check(abs(near[0] - 0.003) < 1e-12 and near[1] == "within 2 se" and far[1] == "differs (> 2 se)" and 0.003 < 2 * se < 0.006,
+      f"time-step study: a paired shift of 0.003 is within 2 se ({2 * se:.4f}) of the seeds' mean, one of 0.006 is not")
 
 print(f"{checks - len(fails)} of {checks} reading checks passed")
 sys.exit(1 if fails else 0)
