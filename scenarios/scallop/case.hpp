@@ -143,7 +143,8 @@ struct run_config {
                        operational},
         parameter_info{"max_overlap",
                        "the largest particle-particle overlap over the smaller radius a run may reach (checked at "
-                       "every output row and when the bed is prepared); past it the run stops (exit 4, complete = false)",
+                       "output rows at least 100 steps apart, at the end and when the bed is prepared); past it the "
+                       "run stops (exit 4, complete = false)",
                        "1",
                        {0, 1, true, false},
                        "run.max_overlap",
