@@ -26,6 +26,7 @@ tellin_failtest(legacy_friction "tellin::contact_model: a friction law's tangent
 tellin_failtest(friction_history "tellin::contact_model: a friction law has no history_type")
 tellin_failtest(scene_model "tellin::scene: the first argument must be a tellin::contact_model")
 tellin_failtest(integrator "tellin::scene: the second argument is not an Integrator")
+tellin_failtest(integrator_traits "tellin::scene: the second argument is not an Integrator")
 tellin_failtest(body_list "tellin::scene: every body type must be a tellin::body::compound_body")
 tellin_failtest(container "tellin::scene: the fourth argument is the container")
 tellin_failtest(shape "tellin::body::part: the shape is not a Shape")

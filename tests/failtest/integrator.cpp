@@ -6,6 +6,8 @@
 struct euler_without_spins {
     static constexpr const char* name = "euler";
     static constexpr int order = 1;
+    static constexpr tellin::real force_velocity_lag = 0;
+    static constexpr bool predicts_velocity = false;
     template <class X, class V, class A>
     static void begin(X& x, V& v, const A& a, tellin::real dt) { x += dt * v; v += dt * a; }
     template <class V, class A>

@@ -13,6 +13,9 @@ namespace tellin::integrate {
 struct symplectic_euler {
     static constexpr const char* name = "symplectic_euler";
     static constexpr int order = 1;
+    // forces are evaluated with the velocity of their own time
+    static constexpr real force_velocity_lag = real(0);
+    static constexpr bool predicts_velocity = false;
 
     template <class X, class V, class A>
     static void begin(X& x, V& v, const A& a, real dt) {

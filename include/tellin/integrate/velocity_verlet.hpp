@@ -10,6 +10,9 @@ namespace tellin::integrate {
 struct velocity_verlet {
     static constexpr const char* name = "velocity_verlet";
     static constexpr int order = 2;
+    // the velocity-dependent forces see v(t + dt/2): half a step behind
+    static constexpr real force_velocity_lag = real(0.5);
+    static constexpr bool predicts_velocity = false;
 
     template <class X, class V, class A>
     static void begin(X& x, V& v, const A& a, real dt) {

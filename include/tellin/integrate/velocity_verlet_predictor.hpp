@@ -16,6 +16,8 @@ namespace tellin::integrate {
 struct velocity_verlet_predictor : velocity_verlet {
     static constexpr const char* name = "velocity_verlet_predictor";
     static constexpr int order = 2;
+    // the forces see the predicted v(t + dt): no lag
+    static constexpr real force_velocity_lag = real(0);
     static constexpr bool predicts_velocity = true;
 };
 

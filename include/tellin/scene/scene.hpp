@@ -132,8 +132,9 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
                   "tellin::scene: the first argument must be a tellin::contact_model<Law, Friction...> (a contact "
                   "law alone is not a model)");
     static_assert(integrate::Integrator<Int>,
-                  "tellin::scene: the second argument is not an Integrator (it needs ::name, ::order and "
-                  "begin/end for positions, spins and a body coordinate; integrate/concepts.hpp)");
+                  "tellin::scene: the second argument is not an Integrator (it needs ::name, ::order, "
+                  "::force_velocity_lag, ::predicts_velocity and begin/end for positions, spins and a body "
+                  "coordinate; integrate/concepts.hpp)");
     static_assert(field::BodyField<Field>,
                   "tellin::scene: the third argument is not a body-force field (it needs ::active and "
                   "acceleration() -> vec3; scene/fields.hpp)");
@@ -536,9 +537,8 @@ private:
         else
             return particles.rot.w[i] + (velocity_lag * config.dt * particles.rot.inv_inertia[i]) * previous_torque_[i];
     }
-    // velocity Verlet's force velocity lags by dt/2; the predictor and
-    // symplectic Euler evaluate with the velocity of the force's time
-    static constexpr real velocity_lag = std::is_same_v<Int, integrate::velocity_verlet> ? real(0.5) : real(0);
+    // the steps by which the velocity the forces see lags (an integrator trait)
+    static constexpr real velocity_lag = integrate::force_velocity_lag_v<Int>;
 
     // The velocities the contact laws see: the stored ones, or for an
     // integrator that predicts them, v + a dt/2 with the previous a.
