@@ -3,6 +3,7 @@
 // particles within reach at the last rebuild, their per-contact history
 // (keyed by particle id across rebuilds) and the last evaluated loads.
 #include <tellin/contact/history.hpp>
+#include <tellin/core/types.hpp>
 
 #include <array>
 #include <vector>
@@ -19,6 +20,17 @@ struct boundary_contacts {
     std::vector<std::array<real, 4>> energy;  // energy-budget terms of the last step (when tracked)
 
     [[nodiscard]] std::size_t size() const { return particle.size(); }
+    /// The candidates: the particles i of [0, n) for which near(i), in
+    /// index order (flags: the scene's reused workspace).
+    template <class Near>
+    void select(std::size_t n, Near&& near, std::vector<char>& flags, const parallel_policy& parallel) {
+        flags.assign(n, 0);
+#pragma omp parallel for schedule(static) if (parallel.worth(n))
+        for (std::size_t i = 0; i < n; ++i) flags[i] = near(i);
+        particle.clear();
+        for (std::size_t i = 0; i < n; ++i)
+            if (flags[i]) particle.push_back(index_t(i));
+    }
     void resize_loads(std::size_t m, bool with_faces) {
         force.assign(m, vec3::Zero());
         if (with_faces) {

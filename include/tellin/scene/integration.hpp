@@ -50,16 +50,7 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::integrate_begin(real
             }
         });
     }
-    std::apply(
-        [&](auto&... b) {
-            (([&] {
-                 if (!b.free) return;
-                 if (fuse_previous_end) Int::end(b.s_dot, b.axial_force / b.mass, dt);
-                 Int::begin(b.s, b.s_dot, b.axial_force / b.mass, dt);
-             }()),
-             ...);
-        },
-        bodies);
+    body_set_type::template kick_drift<Int>(bodies, dt, fuse_previous_end);
     packed_.kick_drift_done(pack, from_packed, packed_can_hold_state());
     return moved.load();
 }
@@ -94,7 +85,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::integrate_end(real d
             }
         }
     });
-    std::apply([&](auto&... b) { ((b.free ? Int::end(b.s_dot, b.axial_force / b.mass, dt) : void()), ...); }, bodies);
+    body_set_type::template closing_kick<Int>(bodies, dt);
 }
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
@@ -121,28 +112,14 @@ template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::accumulate_energy() {
     // {dissipated normal, tangential work, tangential stored, prescribed work}:
     // the pairs' first three, in list order, then each boundary's four
+    using tracker = energy_tracker<Int, has_rotation>;
     auto add_terms = [&](auto& sums) {
-        for (std::size_t k = 0; k < pair_energy_.size(); ++k) {
-            if (!counts_pair(k)) continue;
-            const auto& e = pair_energy_[k];
-            sums[0] += e[0];
-            sums[1] += e[1];
-            sums[2] += e[2];
-        }
-        auto add = [&](const std::vector<std::array<real, 4>>& terms) {
-            for (const auto& e : terms) {
-                sums[0] += e[0];
-                sums[1] += e[1];
-                sums[2] += e[2];
-                sums[3] += e[3];
-            }
-        };
+        energy_tracker_.add_pair_terms(sums, [&](std::size_t k) { return counts_pair(k); });
         if constexpr (has_walls)
-            for (const auto& bc : wall_contacts_) add(bc.energy);
-        for_each_part([&](auto&, auto& bc, auto&) { add(bc.energy); });
+            for (const auto& bc : wall_contacts_) tracker::add_boundary_terms(sums, bc.energy);
+        for_each_part([&](auto&, auto& bc, auto&) { tracker::add_boundary_terms(sums, bc.energy); });
     };
-    const auto sums = summed<4>(add_terms);
-    energy.add_evaluation(sums[0], sums[1], sums[2], sums[3]);
+    tracker::add_evaluation(energy, summed<4>(add_terms));
 }
 
 }  // namespace tellin

@@ -145,21 +145,11 @@ public:
                 if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
             ++b;
         }
-        std::apply(
-            [&](const auto&... per_body) {
-                (std::apply(
-                     [&](const auto&... bcs) {
-                         (([&] {
-                              for (std::size_t k = 0; k < bcs.size(); ++k)
-                                  if (bcs.force[k].squaredNorm() > 0) f(std::size_t(bcs.particle[k]), b, bcs.force[k]);
-                              ++b;
-                          }()),
-                          ...);
-                     },
-                     per_body),
-                 ...);
-            },
-            s.body_contacts_);
+        s.for_each_part([&](const auto&, const auto& bc, const auto&) {
+            for (std::size_t k = 0; k < bc.size(); ++k)
+                if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
+            ++b;
+        });
     }
 
 private:

@@ -25,7 +25,7 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass(real dt)
     };
     double in_walls = 0;
     if (config.track_energy) {
-        pair_energy_.assign(m, {0, 0, 0});
+        energy_tracker_.reset_pair_terms(m);
         in_walls = record ? pass.template operator()<true, true>() : pass.template operator()<true, false>();
     } else {
         in_walls = record ? pass.template operator()<false, true>() : pass.template operator()<false, false>();
@@ -210,7 +210,7 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const 
                                                                           tile_scratch& sc) {
     pair_outputs dst{&sc.rows, nullptr, nullptr};  // per block: summed right away
     if constexpr (stores_history_v<pp_friction>) dst.history = pair_history_.values.data() + k0;
-    if constexpr (Track) dst.energy = pair_energy_.data() + k0;
+    if constexpr (Track) dst.energy = energy_tracker_.pair_terms_at(k0);
     staged& si = sc.stage_i;
     staged& sj = sc.stage_j;
     if (k0 + pair_block <= m) {

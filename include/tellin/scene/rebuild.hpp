@@ -65,12 +65,8 @@ protected:
 
     [[nodiscard]] auto save_part_histories() {
         auto& sc = self();
-        std::vector<typename contact_history<typename Scene::body_history_type>::saved_set> saved;
-        const std::size_t bound = id_bound();
-        sc.for_each_part([&](auto&, auto& bc, auto&) {
-            bc.history.save_into(boundary_keys(bc), saved.emplace_back(), sc.history_sort_, bound, sc.config.parallel);
-        });
-        return saved;
+        return sc.body_set_.save_histories(sc.bodies, sc.particles.id, sc.history_sort_, id_bound(),
+                                           sc.config.parallel);
     }
 
     // An upper bound of the ids in the contact keys for save_into (0: none
@@ -151,7 +147,9 @@ protected:
             for (std::size_t w = 0; w < sc.walls.size(); ++w) {
                 const auto& wall = sc.walls[w];
                 auto& bc = sc.wall_contacts_[w];
-                select(bc, [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; });
+                bc.select(
+                    P.local_count(), [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; },
+                    sc.flags_, sc.config.parallel);
                 bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
                                    boundary_keys(bc), sc.config.parallel);
                 bc.resize_loads(bc.size(), false);
@@ -171,56 +169,16 @@ protected:
     template <class Saved>
     void select_part_contacts(const Saved& saved_parts) {
         auto& sc = self();
-        auto& P = sc.particles;
-        const real margin = part_margin();
-        std::size_t pi = 0;
-        sc.for_each_part([&](auto& part, auto& bc, auto& ref) {
-            const real reach = part.shape.bounding_radius() + margin;
-            select(bc, [&](std::size_t i) {
-                const vec3 d = P.x[i] - part.origin;
-                const real rr = reach + P.radius[i];
-                if (d.squaredNorm() > rr * rr) return false;
-                return part.shape.closest(part.rotation.transpose() * d).distance < P.radius[i] + margin;
-            });
-            // by id with sum_order::ids: the parts' face sums then add
-            // their contacts in an order the store's does not set
-            if (sc.by_id_)
-                std::sort(bc.particle.begin(), bc.particle.end(),
-                          [&](index_t a, index_t b) { return P.id[std::size_t(a)] < P.id[std::size_t(b)]; });
-            bc.history.restore(pi < saved_parts.size() ? saved_parts[pi] : sc.no_saved_parts_, bc.size(),
-                               boundary_keys(bc), sc.config.parallel);
-            bc.resize_loads(bc.size(), true);
-            ref.origin = part.origin;
-            ref.rotation = part.rotation;
-            ++pi;
-        });
+        sc.body_set_.select(sc.bodies, sc.particles, part_margin(), saved_parts, sc.by_id_, sc.flags_,
+                            sc.config.parallel);
     }
 
     [[nodiscard]] bool parts_moved() {
         auto& sc = self();
-        const real half = real(0.5) * sc.config.skin;
-        bool moved = false;
-        sc.for_each_part([&](auto& part, auto&, auto& ref) {
-            const real d = (part.origin - ref.origin).norm() +
-                           (part.rotation - ref.rotation).norm() * part.shape.bounding_radius();
-            moved = moved || d > half;
-        });
-        return moved;
+        return sc.body_set_.moved(sc.bodies, real(0.5) * sc.config.skin);
     }
 
     void reselect_parts() { select_part_contacts(save_part_histories()); }
-
-    template <class BC, class Pred>
-    void select(BC& bc, Pred&& near) {
-        auto& sc = self();
-        const std::size_t n = sc.particles.local_count();
-        sc.flags_.assign(n, 0);
-#pragma omp parallel for schedule(static) if (sc.config.parallel.worth(n))
-        for (std::size_t i = 0; i < n; ++i) sc.flags_[i] = near(i);
-        bc.particle.clear();
-        for (std::size_t i = 0; i < n; ++i)
-            if (sc.flags_[i]) bc.particle.push_back(index_t(i));
-    }
 
 private:
     [[nodiscard]] Scene& self() { return static_cast<Scene&>(*this); }

@@ -72,8 +72,11 @@
 #include <tellin/neighbor/morton.hpp>
 #include <tellin/neighbor/verlet_list.hpp>
 #include <tellin/particles/store.hpp>
+#include <tellin/scene/body_set.hpp>
+#include <tellin/scene/boundary_contact.hpp>
 #include <tellin/scene/distribution.hpp>
 #include <tellin/scene/energy.hpp>
+#include <tellin/scene/energy_tracker.hpp>
 #include <tellin/scene/fields.hpp>
 #include <tellin/scene/id_keyed_state.hpp>
 #include <tellin/scene/model.hpp>
@@ -283,8 +286,7 @@ public:
         for (std::size_t i = 0; i < particles.local_count(); ++i) v = std::max(v, particles.v[i].norm());
         if constexpr (has_walls)
             for (const auto& w : walls) v = std::max(v, w.velocity.norm());
-        std::apply([&](const auto&... b) { ((v = std::max(v, b.max_speed())), ...); }, bodies);
-        return v;
+        return body_set_type::max_speed(bodies, v);
     }
 
     void step() {
@@ -347,38 +349,16 @@ public:
     }
 
 private:
-    struct part_reference {
-        vec3 origin = vec3::Zero();
-        mat3 rotation = mat3::Identity();
-    };
-    template <class Body>
-    struct body_state_of;
-    template <class... Parts>
-    struct body_state_of<body::compound_body<Parts...>> {
-        using contacts = std::array<boundary_contacts<body_history_type>, sizeof...(Parts)>;
-        using refs = std::array<part_reference, sizeof...(Parts)>;
-    };
+    using body_set_type = body_set<pb_friction, Bodies...>;  // scene/body_set.hpp
 
     // f(part, contacts, reference) for every part of every body.
     template <class F>
     void for_each_part(F&& f) {
-        for_each_part_impl(f, std::index_sequence_for<Bodies...>{});
+        body_set_.for_each_part(bodies, f);
     }
     template <class F>
     void for_each_part(F&& f) const {
-        const_cast<scene*>(this)->for_each_part_impl(f, std::index_sequence_for<Bodies...>{});
-    }
-    template <class F, std::size_t... B>
-    void for_each_part_impl(F& f, std::index_sequence<B...>) {
-        (for_each_part_of<B>(f), ...);
-    }
-    template <std::size_t B, class F>
-    void for_each_part_of(F& f) {
-        auto& body = std::get<B>(bodies);
-        auto& contacts = std::get<B>(body_contacts_);
-        auto& refs = std::get<B>(part_refs_);
-        [&]<std::size_t... P>(std::index_sequence<P...>) { (f(std::get<P>(body.parts), contacts[P], refs[P]), ...); }
-        (std::make_index_sequence<std::remove_reference_t<decltype(body)>::part_count>{});
+        body_set_.for_each_part(bodies, f);
     }
 
     [[nodiscard]] bool touching(std::size_t k) const {
@@ -387,9 +367,7 @@ private:
         return (particles.x[i] - particles.x[j]).squaredNorm() < rs * rs;
     }
 
-    void place_boundaries() {
-        std::apply([&](auto&... b) { (b.update_pose(time), ...); }, bodies);
-    }
+    void place_boundaries() { body_set_type::place(bodies, time); }
 
     // Opening kick-drift of a step (with the previous step's closing kick
     // first when fused), then the one step of time, boundaries and forces.
@@ -495,10 +473,7 @@ private:
         packed_.pair_pass_starts(next_fused && can_integrate_in_pair_pass());
         if (packed_.integrating_ahead()) kick_drift_ = make_kick_drift(dt);
         prepare_force_velocities(dt);
-        if (config.track_energy) {
-            previous_force_ = particles.f;
-            if constexpr (has_rotation) previous_torque_ = particles.rot.t;
-        }
+        if (config.track_energy) energy_tracker_.begin_evaluation(particles);
         if constexpr (has_walls)
             if (config.track_energy)
                 for (auto& bc : wall_contacts_) bc.energy.assign(bc.size(), {0, 0, 0, 0});
@@ -510,35 +485,26 @@ private:
         timers.integrate += ahead_seconds_;
         packed_.pair_pass_done();
         const double t2 = omp_get_wtime();
-        for_each_part([&](auto& part, auto& bc, auto&) { part_pass(part, bc, dt); });
-        std::apply([&](auto&... b) { (sum_body_loads(b), ...); }, bodies);
+        if constexpr (body_count > 0) {
+            contact_side side{this};
+            body_set_.contacts(bodies, law, friction_pb, side, particles.id, dt, config.track_energy, config.parallel,
+                               distribution_);
+            body_set_type::sum_loads(bodies);
+        }
         timers.bodies += omp_get_wtime() - t2;
         if (config.track_energy) accumulate_energy();
         timers.boundaries += omp_get_wtime() - t1;
     }
 
-    // Velocity of particle i at the time of the force evaluation, for the
-    // energy budget only. Velocity Verlet evaluates forces at x(t + dt) with
-    // the half-step velocity; sampling powers with it would make the budget
-    // first order in dt. The previous acceleration completes the half kick
-    // to second order; compute_forces
-    // keeps a copy of it while the budget is tracked.
+    // Velocity and spin of particle i at the time of the force evaluation,
+    // for the energy budget only (scene/energy_tracker.hpp: why they are not
+    // the velocities the contact laws see).
     [[nodiscard]] vec3 energy_velocity(std::size_t i) const {
-        if constexpr (velocity_lag == 0)
-            return force_v_[i];
-        else
-            return particles.v[i] + (velocity_lag * config.dt * particles.inv_mass[i]) * previous_force_[i];
+        return energy_tracker_.velocity(particles, force_v_, i, config.dt);
     }
     [[nodiscard]] vec3 energy_spin(std::size_t i) const {
-        if constexpr (!has_rotation)
-            return vec3::Zero();
-        else if constexpr (velocity_lag == 0)
-            return force_w_[i];
-        else
-            return particles.rot.w[i] + (velocity_lag * config.dt * particles.rot.inv_inertia[i]) * previous_torque_[i];
+        return energy_tracker_.spin(particles, force_w_, i, config.dt);
     }
-    // the steps by which the velocity the forces see lags (an integrator trait)
-    static constexpr real velocity_lag = integrate::force_velocity_lag_v<Int>;
 
     // The velocities the contact laws see: the stored ones, or for an
     // integrator that predicts them, v + a dt/2 with the previous a.
@@ -696,16 +662,10 @@ private:
     // in order, then the crossing entries' loads.
     void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes);
 
-    // The walls' contacts go through a vectorised kernel as the pairs' do
-    // (wall_block_kernel), unless the energy budget is tracked, or the
-    // particles spin but the packed rows have no spin (frictionless pairs,
-    // frictional walls): then through boundary_contact, one at a time.
-    static constexpr bool vector_walls = rows_hold_state;
-
     // Wall candidates [k0, k1) of bc, at most wall_block: staged, through the
-    // kernel, then their loads added to their particles (each appears once
-    // per wall, so in any order).
-    template <class BC>
+    // kernel, then their loads (and with Track their energy terms) added to
+    // their particles (each appears once per wall, so in any order).
+    template <bool Track, class BC>
     void wall_block_at(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t k0, std::size_t k1,
                        real dt, wall_lanes& lanes);
 
@@ -747,7 +707,7 @@ private:
             __builtin_prefetch(bytes + b, 1, 3);
     }
 
-    // The velocities of the energy budget, for the pair kernel (Track only).
+    // The velocities of the energy budget, for the pair and wall kernels (Track only).
     struct energy_sampler {
         const scene* s;
         [[nodiscard]] vec3 velocity(std::size_t i) const { return s->energy_velocity(i); }
@@ -776,45 +736,35 @@ private:
             return force_w_[i];  // the store is current then (rows_hold_state)
     }
 
-    // Contact of particle i with a boundary surface: n from the surface to
-    // the particle centre, dist the centre's distance, v_b the boundary
-    // velocity at the contact point. Adds the load to particle i and returns
-    // the force on the particle.
-    template <class Friction, class H>
-    vec3 boundary_contact(const Friction& fr, std::size_t i, const vec3& n, real dist, const vec3& v_b, real dt,
-                          H& hist, const vec3& v_prescribed, std::array<real, 4>* e);
-
-    // Wall contacts [kb, ke) of bc (the candidates of one tile, tile_walls).
-    template <class BC>
-    void wall_contacts_in(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t kb,
-                          std::size_t ke, real dt);
-
-    template <class Part, class BC>
-    void part_pass(Part& part, BC& bc, real dt);
-    // The part's face loads over every process's contacts (distributed scenes).
-    template <class Part, class BC>
-    void reduce_faces_across(Part& part, const BC& bc);
-
-    template <class Body>
-    static void sum_body_loads(Body& b) {
-        vec3 f = vec3::Zero();
-        std::apply([&](const auto&... p) { ((f += p.total().force), ...); }, b.parts);
-        b.axial_force = f.dot(b.axis);
-    }
+    // The particle side of a boundary contact (scene/boundary_contact.hpp):
+    // what the contact laws and the energy budget see, and the loads.
+    struct contact_side {
+        static constexpr bool rotation = has_rotation;
+        scene* s;
+        [[nodiscard]] real radius(std::size_t i) const { return s->particles.radius[i]; }
+        [[nodiscard]] real mass(std::size_t i) const { return s->particles.mass[i]; }
+        [[nodiscard]] vec3 position(std::size_t i) const { return s->contact_position(i); }
+        [[nodiscard]] vec3 velocity(std::size_t i) const { return s->contact_velocity(i); }
+        [[nodiscard]] vec3 spin(std::size_t i) const { return s->contact_spin(i); }
+        [[nodiscard]] vec3 energy_velocity(std::size_t i) const { return s->energy_velocity(i); }
+        [[nodiscard]] vec3 energy_spin(std::size_t i) const { return s->energy_spin(i); }
+        void add_force(std::size_t i, const vec3& f) const { s->particles.f[i] += f; }
+        void add_torque(std::size_t i, const vec3& t) const {
+            if constexpr (has_rotation) s->particles.rot.t[i] += t;
+        }
+    };
 
     neighbor::verlet_list list_;
     contact_history<pair_history_type> pair_history_;
     std::vector<vec3> pair_force_;  // config.record_pair_forces only
     bool pair_forces_recorded_ = false;
-    std::vector<std::array<real, 3>> pair_energy_;
-    std::vector<vec3> previous_force_, previous_torque_;  // energy budget only
-    std::vector<vec3> predicted_v_, predicted_w_;         // predicting integrators only
-    const vec3* force_v_ = nullptr;                       // velocities the contact laws see
+    energy_tracker<Int, has_rotation> energy_tracker_;  // config.track_energy (scene/energy_tracker.hpp)
+    std::vector<vec3> predicted_v_, predicted_w_;       // predicting integrators only
+    const vec3* force_v_ = nullptr;                     // velocities the contact laws see
     const vec3* force_w_ = nullptr;  // per entry: dissipated normal, tangential work, stored tangential
     [[no_unique_address]] wall_contact_list wall_contacts_;
     [[no_unique_address]] typename Container::template per_wall<vec3> wall_ref_;
-    std::tuple<typename body_state_of<Bodies>::contacts...> body_contacts_;
-    std::tuple<typename body_state_of<Bodies>::refs...> part_refs_;
+    body_set_type body_set_;  // the bodies' contacts and references (scene/body_set.hpp)
     std::vector<char> flags_;
     std::vector<quad> kernel_particles_;  // pack_kernel_particles
     packed_state packed_;                 // what kernel_particles_ holds (scene/packed_state.hpp)
@@ -867,7 +817,6 @@ private:
     bool ready_ = false;
     bool histories_pending_ = false;  // saved_ holds histories by id that the next rebuild restores
     inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
-    inline static const typename contact_history<body_history_type>::saved_set no_saved_parts_{};
 };
 
 }  // namespace tellin
