@@ -46,7 +46,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::wall_block_at(const 
             for (std::size_t c = 0; c < 3; ++c) lanes.history[c][t] = h[c];
         }
     }
-    stage_block(kernel_particles_.data(), lanes.index, lanes.particle);
+    stage_block(packed_.data(), lanes.index, lanes.particle);
     if constexpr (pw_friction::has_friction && !rows::has_spin)
         for (std::size_t t = 0; t < wall_block; ++t) {
             const vec3 w = contact_spin(std::size_t(lanes.index[t]));

@@ -18,7 +18,7 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::integrate_begin(real
     // the pair kernel's packed copy, written here while x, v and w are in
     // registers, when the contact laws see exactly these values
     const bool pack = !integrate::predicts_velocity_v<Int> && P.ghost_count() == 0;
-    if (pack) kernel_particles_.resize(n * kernel_groups);
+    if (pack) packed_.resize(n);
     // Steps after the first of a run read and write x, v and w in the
     // packed rows alone (scene/packed_state.hpp).
     const bool from_packed = packed_.holds_state() && pack;
@@ -57,18 +57,7 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::integrate_begin(real
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::sync_store() {
-    if (!packed_.store_lags()) return;
-    packed_.store_synced();
-    auto& P = particles;
-    const quad* q = kernel_particles_.data();
-    const std::size_t n = P.local_count();
-    for_tiles(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            store_v3(P.x.data(), i, rows::position(q, i));
-            store_v3(P.v.data(), i, rows::velocity(q, i));
-            if constexpr (pair_torques) store_v3(P.rot.w.data(), i, rows::spin(q, i));
-        }
-    });
+    packed_.sync(particles, tile_loop());
 }
 
 template <class Model, class Int, class Field, class Container, class... Bodies>

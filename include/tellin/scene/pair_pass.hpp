@@ -36,17 +36,7 @@ inline double scene<Model, Int, Field, Container, Bodies...>::pair_pass(real dt)
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
 inline void scene<Model, Int, Field, Container, Bodies...>::pack_kernel_particles() {
-    if (packed_.rows_current() && kernel_particles_.size() == particles.size() * kernel_groups) return;
-    const std::size_t n = particles.size();
-    kernel_particles_.resize(n * kernel_groups);
-    quad* q = kernel_particles_.data();
-    for_tiles(n, [&](std::size_t b, std::size_t e) {
-        for (std::size_t i = b; i < e; ++i) {
-            v3 w{};
-            if constexpr (pair_torques) w = to_v3(force_w_[i]);
-            rows::pack(q, i, to_v3(particles.x[i]), to_v3(force_v_[i]), w, particles.radius[i], particles.mass[i]);
-        }
-    });
+    packed_.pack(particles, force_v_, force_w_, tile_loop());
 }
 
 template <class Model, class Int, class Field, class Container, class... Bodies>
@@ -214,8 +204,8 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const 
     staged& si = sc.stage_i;
     staged& sj = sc.stage_j;
     if (k0 + pair_block <= m) {
-        stage_block(kernel_particles_.data(), fi + k0, si);
-        stage_block(kernel_particles_.data(), se + k0, sj);
+        stage_block(packed_.data(), fi + k0, si);
+        stage_block(packed_.data(), se + k0, sj);
         if (k0 + 2 * pair_block <= m) prefetch_partners(se + k0 + pair_block);
         if constexpr (stores_history_v<pp_friction>)
             if (prefetches_history() && k0 + (history_ahead_blocks + 1) * pair_block <= m)
@@ -232,8 +222,8 @@ inline bool scene<Model, Int, Field, Container, Bodies...>::pair_block_at(const 
         tj[t] = se[k0 + t];
         if constexpr (stores_history_v<pp_friction>) th[t] = dst.history[t];
     }
-    stage_block(kernel_particles_.data(), ti.data(), si);
-    stage_block(kernel_particles_.data(), tj.data(), sj);
+    stage_block(packed_.data(), ti.data(), si);
+    stage_block(packed_.data(), tj.data(), sj);
     const bool touched = pair_block_kernel<Track>(ti.data(), tj.data(), si, sj, rest, o, dt);
     for (std::size_t t = 0; t < rest; ++t) {
         if constexpr (stores_history_v<pp_friction>) dst.history[t] = th[t];

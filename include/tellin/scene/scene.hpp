@@ -82,7 +82,7 @@
 #include <tellin/scene/model.hpp>
 #include <tellin/scene/observe.hpp>
 #include <tellin/scene/packed_rows.hpp>
-#include <tellin/scene/packed_state.hpp>
+#include <tellin/scene/particle_rows.hpp>
 #include <tellin/scene/rebuild.hpp>
 #include <tellin/scene/tiles.hpp>
 #include <tellin/scene/whole_output.hpp>
@@ -338,7 +338,7 @@ public:
     [[nodiscard]] double bytes_per_particle() const {
         const double n = std::max<std::size_t>(1, particles.local_count());
         std::size_t b = particles.size() * store_type::bytes_per_particle() + list_.bytes() + pair_history_.bytes() +
-                        pair_force_.size() * sizeof(vec3) + crossing_.bytes() + kernel_particles_.size() * sizeof(quad);
+                        pair_force_.size() * sizeof(vec3) + crossing_.bytes() + packed_.bytes();
         for (const auto& sc : scratch_) b += sc.acc.size() * sizeof(particle_load) + sizeof(tile_scratch);
         // the rebuild's buffers, kept so that a rebuild does not allocate
         b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
@@ -422,7 +422,7 @@ private:
                      nullptr,
                      nullptr,
                      nullptr,
-                     kernel_particles_.data(),
+                     packed_.data(),
                      dt,
                      real(0.25) * config.skin * config.skin};
         if constexpr (has_rotation) {
@@ -442,11 +442,11 @@ private:
     // and the energy budget reads the store's velocities.
     [[nodiscard]] bool packed_can_hold_state() const { return rows_hold_state && !config.track_energy; }
 
-    // Within a run the store's x, v and w may lag behind the packed rows
-    // (scene/packed_state.hpp). Everything that reads the store in a step (rebuild, part
-    // re-selection, the closing kick) copies the rows back first, and walls
-    // and body parts read the rows (contact_position, contact_velocity,
-    // contact_spin). Outside step() and run() the store is always current.
+    // The one rule of authority (scene/particle_rows.hpp): within a run the
+    // store's x, v and w may lag behind the packed rows; whatever reads the
+    // store in a step calls this first, walls and body parts read the rows
+    // (contact_position, contact_velocity, contact_spin), and every step()
+    // and run() ends with it, so that outside them the store is current.
     void sync_store();
 
     void integrate_end(real dt);
@@ -597,6 +597,10 @@ private:
         parallel::for_chunks(particle_queue_, n, tile_size(particles.local_count()), config.parallel.worth(n),
                              tile_shares_, std::forward<Body>(body));
     }
+    // for_tiles as a callable, for the parts' loops over particles
+    [[nodiscard]] auto tile_loop() {
+        return [this](std::size_t n, auto&& body) { for_tiles(n, std::forward<decltype(body)>(body)); };
+    }
 
     // A block of wall candidates (boundary/wall_kernel.hpp).
     static constexpr std::size_t wall_block = 32;
@@ -679,7 +683,7 @@ private:
     // pair pass's only scattered reads (a particle's kernel_groups quads
     // span two cache lines).
     TELLIN_INLINE void prefetch_partners(const index_t* se) const {
-        const char* base = reinterpret_cast<const char*>(kernel_particles_.data());
+        const char* base = reinterpret_cast<const char*>(packed_.data());
         for (std::size_t t = 0; t < pair_block; ++t) {
             const char* p = base + std::size_t(se[t]) * kernel_groups * sizeof(quad);
             __builtin_prefetch(p);
@@ -723,15 +727,11 @@ private:
     // Position and velocities of particle i that the contact laws see, in a
     // force evaluation: the packed rows hold them then (pack_kernel_particles
     // or integrate_begin), and within a run the store's copy may lag.
-    [[nodiscard]] TELLIN_INLINE vec3 contact_position(std::size_t i) const {
-        return to_vec3(rows::position(kernel_particles_.data(), i));
-    }
-    [[nodiscard]] TELLIN_INLINE vec3 contact_velocity(std::size_t i) const {
-        return to_vec3(rows::velocity(kernel_particles_.data(), i));
-    }
+    [[nodiscard]] TELLIN_INLINE vec3 contact_position(std::size_t i) const { return packed_.position(i); }
+    [[nodiscard]] TELLIN_INLINE vec3 contact_velocity(std::size_t i) const { return packed_.velocity(i); }
     [[nodiscard]] TELLIN_INLINE vec3 contact_spin(std::size_t i) const {
         if constexpr (pair_torques)
-            return to_vec3(rows::spin(kernel_particles_.data(), i));
+            return packed_.spin(i);
         else
             return force_w_[i];  // the store is current then (rows_hold_state)
     }
@@ -766,8 +766,7 @@ private:
     [[no_unique_address]] typename Container::template per_wall<vec3> wall_ref_;
     body_set_type body_set_;  // the bodies' contacts and references (scene/body_set.hpp)
     std::vector<char> flags_;
-    std::vector<quad> kernel_particles_;  // pack_kernel_particles
-    packed_state packed_;                 // what kernel_particles_ holds (scene/packed_state.hpp)
+    particle_rows<pair_torques> packed_;  // the kernels' rows and which copy is current (scene/particle_rows.hpp)
     double ahead_seconds_ = 0;            // its time in integrating (a thread average)
     kick_drift kick_drift_{};
     parallel::chunk_queue tile_queue_, cross_queue_, particle_queue_;
