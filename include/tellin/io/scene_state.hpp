@@ -71,15 +71,14 @@ public:
         if (ar.loading() && nw != s.walls.size())
             throw io_error(fmt::format("checkpoint has {} walls, the scene {}", nw, s.walls.size()));
         if constexpr (Scene::has_walls) {
-            s.wall_contacts_.resize(s.walls.size());
-            s.wall_ref_.resize(s.walls.size());
+            s.wall_set_.resize(s.walls.size());
             for (std::size_t w = 0; w < s.walls.size(); ++w) {
                 const std::string p = "walls/" + std::to_string(w) + "/";
-                std::vector<vec3> pt{s.walls[w].point, s.wall_ref_[w]};
+                std::vector<vec3> pt{s.walls[w].point, s.wall_set_.reference(w)};
                 ar.array(p + "point", pt);
                 s.walls[w].point = pt.at(0);
-                s.wall_ref_[w] = pt.at(1);
-                serialize_contacts(ar, p, s.wall_contacts_[w], false);
+                s.wall_set_.reference(w) = pt.at(1);
+                serialize_contacts(ar, p, s.wall_set_.contacts(w), false);
             }
         }
         std::size_t bi = 0;

@@ -105,7 +105,7 @@ inline void scene<Model, Int, Field, Container, Bodies...>::accumulate_energy() 
     auto add_terms = [&](auto& sums) {
         energy_tracker_.add_pair_terms(sums, [&](std::size_t k) { return counts_pair(k); });
         if constexpr (has_walls)
-            for (const auto& bc : wall_contacts_) tracker::add_boundary_terms(sums, bc.energy);
+            for (const auto& bc : wall_set_.contacts()) tracker::add_boundary_terms(sums, bc.energy);
         for_each_part([&](auto&, auto& bc, auto&) { tracker::add_boundary_terms(sums, bc.energy); });
     };
     tracker::add_evaluation(energy, summed<4>(add_terms));

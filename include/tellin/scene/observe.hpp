@@ -57,7 +57,7 @@ public:
             }
             if constexpr (Scene::has_walls)
                 for (std::size_t w = 0; w < s.walls.size(); ++w)
-                    for (auto i : s.wall_contacts_[w].particle) {
+                    for (auto i : s.wall_contacts()[w].particle) {
                         const real xi = r[i] - s.walls[w].distance(x[i]);
                         if (xi > 0) e += s.law.elastic_energy(xi, r[i], m[i]);
                     }
@@ -140,7 +140,7 @@ public:
     void for_each_boundary_contact(F&& f) const {
         const auto& s = self();
         std::size_t b = 0;
-        for (const auto& bc : s.wall_contacts_) {
+        for (const auto& bc : s.wall_contacts()) {
             for (std::size_t k = 0; k < bc.size(); ++k)
                 if (bc.force[k].squaredNorm() > 0) f(std::size_t(bc.particle[k]), b, bc.force[k]);
             ++b;

@@ -31,8 +31,7 @@ protected:
         if (sc.list_.needs_rebuild(sc.particles.x, sc.particles.local_count())) return true;
         const real half = real(0.5) * sc.config.skin;
         if constexpr (Scene::has_walls)
-            for (std::size_t w = 0; w < sc.walls.size(); ++w)
-                if ((sc.walls[w].point - sc.wall_ref_[w]).norm() > half) return true;
+            if (sc.wall_set_.moved(sc.walls, half)) return true;
         return false;
     }
 
@@ -44,23 +43,10 @@ protected:
         // the ids of each entry in the orientation its history is kept in
         sc.pair_history_.save_into([&](std::size_t k) { return sc.pair_ids(k); }, s.pairs, sc.history_sort_, bound,
                                    sc.config.parallel);
-        if constexpr (Scene::has_walls) {
-            s.walls.resize(sc.wall_contacts_.size());
-            for (std::size_t w = 0; w < sc.wall_contacts_.size(); ++w)
-                sc.wall_contacts_[w].history.save_into(boundary_keys(sc.wall_contacts_[w]), s.walls[w],
-                                                       sc.history_sort_, bound, sc.config.parallel);
-        }
+        if constexpr (Scene::has_walls)
+            sc.wall_set_.save_histories(sc.particles.id, s.walls, sc.history_sort_, bound, sc.config.parallel);
         s.parts = save_part_histories();
         return s;
-    }
-
-    // A particle-boundary contact's history is keyed by the particle's id.
-    template <class BC>
-    [[nodiscard]] auto boundary_keys(const BC& bc) const {
-        return [&id = self().particles.id, &bc](std::size_t k) {
-            const particle_id p = id[bc.particle[k]];
-            return std::pair{p, p};
-        };
     }
 
     [[nodiscard]] auto save_part_histories() {
@@ -140,22 +126,8 @@ protected:
             saved.pairs, sc.list_.size(), [&](std::size_t k) { return sc.pair_ids(k); }, sc.config.parallel);
         sc.resize_pair_loads();
 
-        const real skin = sc.config.skin;
-        if constexpr (Scene::has_walls) {
-            sc.wall_contacts_.resize(sc.walls.size());
-            sc.wall_ref_.resize(sc.walls.size());
-            for (std::size_t w = 0; w < sc.walls.size(); ++w) {
-                const auto& wall = sc.walls[w];
-                auto& bc = sc.wall_contacts_[w];
-                bc.select(
-                    P.local_count(), [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; },
-                    sc.flags_, sc.config.parallel);
-                bc.history.restore(w < saved.walls.size() ? saved.walls[w] : sc.no_saved_walls_, bc.size(),
-                                   boundary_keys(bc), sc.config.parallel);
-                bc.resize_loads(bc.size(), false);
-                sc.wall_ref_[w] = wall.point;
-            }
-        }
+        if constexpr (Scene::has_walls)
+            sc.wall_set_.select(sc.walls, P, sc.config.skin, saved.walls, sc.flags_, sc.config.parallel);
         select_part_contacts(saved.parts);
     }
 

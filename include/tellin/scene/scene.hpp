@@ -39,7 +39,11 @@
 //   scene/pair_pass.hpp       the tiled pair pass (tiles on threads, blocks, loads)
 //   scene/id_order_pass.hpp   the pair pass in id order (settings::pair_sum_order)
 //   scene/distribution.hpp    what a scene split across processes asks (mpi/grid_domain.hpp)
-//   scene/boundary_pass.hpp   wall contacts and body-part contacts
+//   scene/wall_set.hpp        the walls' contacts, references and their kernel pass
+//   scene/body_set.hpp        the body parts' contacts, references and free coordinates
+//   scene/boundary_contact.hpp one contact with a boundary surface (body parts)
+//   scene/particle_rows.hpp   the kernels' packed rows and the rule of which copy is current
+//   scene/energy_tracker.hpp  what the energy budget needs beyond the state
 //   scene/integration.hpp     integrate_begin/_end, sync_store, the energy sums
 //   scene/rebuild.hpp         when and how lists and candidates are rebuilt
 //   scene/energy.hpp          the energy budget
@@ -85,6 +89,7 @@
 #include <tellin/scene/particle_rows.hpp>
 #include <tellin/scene/rebuild.hpp>
 #include <tellin/scene/tiles.hpp>
+#include <tellin/scene/wall_set.hpp>
 #include <tellin/scene/whole_output.hpp>
 
 #include <omp.h>
@@ -174,7 +179,8 @@ public:
     using pair_history_type = typename pp_friction::history_type;
     using wall_history_type = std::conditional_t<has_walls, typename pw_friction::history_type, empty>;
     using walls_type = typename Container::template walls<pw_friction>;
-    using wall_contact_list = typename Container::template per_wall<boundary_contacts<wall_history_type>>;
+    using wall_set_type = wall_set<Container, pw_friction>;  // scene/wall_set.hpp
+    using wall_contact_list = typename wall_set_type::contact_list;
     using body_history_type = typename pb_friction::history_type;
     static constexpr std::size_t body_count = sizeof...(Bodies);
 
@@ -327,7 +333,7 @@ public:
     /// pass (their loads go through memory; see pair_pass_blocks).
     [[nodiscard]] std::size_t cross_tile_entries() const { return crossing_.size(); }
     [[nodiscard]] const contact_history<pair_history_type>& pair_history() const { return pair_history_; }
-    [[nodiscard]] const wall_contact_list& wall_contacts() const { return wall_contacts_; }
+    [[nodiscard]] const wall_contact_list& wall_contacts() const { return wall_set_.contacts(); }
     /// The friction of wall w: a box face's own if it has one, else friction_pw.
     [[nodiscard]] const pw_friction& wall_friction(std::size_t w) const {
         return boundary::friction_of(walls, w, friction_pw);
@@ -344,7 +350,7 @@ public:
         b += particles.spare_bytes() + saved_.pairs.bytes() + morton_.keyed.capacity() * sizeof(morton_.keyed[0]) +
              morton_.perm.capacity() * sizeof(std::size_t) + history_sort_.bytes() + flags_.capacity();
         for (const auto& w : saved_.walls) b += w.bytes();
-        for (const auto& w : wall_contacts_) b += w.bytes();
+        b += wall_set_.bytes();
         return b / n;
     }
 
@@ -453,7 +459,7 @@ private:
 
     struct saved_histories {
         typename contact_history<pair_history_type>::saved_set pairs;
-        typename Container::template per_wall<typename contact_history<wall_history_type>::saved_set> walls;
+        typename wall_set_type::saved_list walls;
         std::vector<typename contact_history<body_history_type>::saved_set> parts;
     };
 
@@ -475,8 +481,7 @@ private:
         prepare_force_velocities(dt);
         if (config.track_energy) energy_tracker_.begin_evaluation(particles);
         if constexpr (has_walls)
-            if (config.track_energy)
-                for (auto& bc : wall_contacts_) bc.energy.assign(bc.size(), {0, 0, 0, 0});
+            if (config.track_energy) wall_set_.reset_energy_terms();
         // per-pair loads and their per-particle sums, and each tile's wall contacts
         const double in_walls = pair_pass(dt);
         double t1 = omp_get_wtime();
@@ -603,8 +608,7 @@ private:
     }
 
     // A block of wall candidates (boundary/wall_kernel.hpp).
-    static constexpr std::size_t wall_block = 32;
-    using wall_lanes = tellin::wall_lanes<kernel_groups, wall_block>;
+    using wall_lanes = typename wall_set_type::template lanes_type<kernel_groups>;
 
     struct alignas(128) tile_scratch {       // one per thread; aligned: no false sharing between threads
         std::vector<particle_load> acc;      // max_tile_particles + 1: the last is the sink for other tiles
@@ -612,7 +616,7 @@ private:
         // the same per entry, as added to its first and its second particle (core/packed.hpp)
         std::array<particle_load, pair_block> on_i{}, on_j{};
         staged stage_i, stage_j;   // the block's particle data per lane (core/packed.hpp)
-        wall_lanes walls;          // the same for a block of wall candidates (wall_block_at)
+        wall_lanes walls;          // the same for a block of wall candidates (wall_set::tile_contacts)
         double wall_seconds = 0;   // this pass's time in tile_walls
         double ahead_seconds = 0;  // ... and in integrating ahead (close_tile)
         bool moved = false;        // some particle it integrated ahead moved more than skin/2
@@ -664,14 +668,16 @@ private:
     // A wall's candidates are sorted by particle (select), so a tile's are
     // one range. A particle's load is thus: its tile's pair sum, the walls
     // in order, then the crossing entries' loads.
-    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes);
-
-    // Wall candidates [k0, k1) of bc, at most wall_block: staged, through the
-    // kernel, then their loads (and with Track their energy terms) added to
-    // their particles (each appears once per wall, so in any order).
-    template <bool Track, class BC>
-    void wall_block_at(const boundary::plane& wall, const pw_friction& friction, BC& bc, std::size_t k0, std::size_t k1,
-                       real dt, wall_lanes& lanes);
+    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes) {
+        contact_side side{this};
+        auto friction_of = [&](std::size_t w) -> const pw_friction& { return wall_friction(w); };
+        if (config.track_energy)
+            wall_set_.template tile_contacts<true>(walls, law, friction_of, packed_.data(), side, energy_sampler{this},
+                                                   p0, p1, dt, lanes);
+        else
+            wall_set_.template tile_contacts<false>(walls, law, friction_of, packed_.data(), side, energy_sampler{this},
+                                                    p0, p1, dt, lanes);
+    }
 
     // Entries [k0, k0 + pair_block) of the list; the last, partial block runs
     // the same kernel on a padded copy (lanes >= the valid count are masked).
@@ -761,10 +767,9 @@ private:
     energy_tracker<Int, has_rotation> energy_tracker_;  // config.track_energy (scene/energy_tracker.hpp)
     std::vector<vec3> predicted_v_, predicted_w_;       // predicting integrators only
     const vec3* force_v_ = nullptr;                     // velocities the contact laws see
-    const vec3* force_w_ = nullptr;  // per entry: dissipated normal, tangential work, stored tangential
-    [[no_unique_address]] wall_contact_list wall_contacts_;
-    [[no_unique_address]] typename Container::template per_wall<vec3> wall_ref_;
-    body_set_type body_set_;  // the bodies' contacts and references (scene/body_set.hpp)
+    const vec3* force_w_ = nullptr;                 // per entry: dissipated normal, tangential work, stored tangential
+    [[no_unique_address]] wall_set_type wall_set_;  // the walls' contacts and references (scene/wall_set.hpp)
+    body_set_type body_set_;                        // the bodies' contacts and references (scene/body_set.hpp)
     std::vector<char> flags_;
     particle_rows<pair_torques> packed_;  // the kernels' rows and which copy is current (scene/particle_rows.hpp)
     double ahead_seconds_ = 0;            // its time in integrating (a thread average)
@@ -815,13 +820,11 @@ private:
     }
     bool ready_ = false;
     bool histories_pending_ = false;  // saved_ holds histories by id that the next rebuild restores
-    inline static const typename contact_history<wall_history_type>::saved_set no_saved_walls_{};
 };
 
 }  // namespace tellin
 
 // The step's parts that are defined out of the class, each in its own header.
-#include <tellin/scene/boundary_pass.hpp>
 #include <tellin/scene/id_order_pass.hpp>
 #include <tellin/scene/integration.hpp>
 #include <tellin/scene/pair_pass.hpp>

@@ -57,8 +57,7 @@ private:
     template <class F>
     void for_each_boundary_list(F&& f) {
         auto& s = self();
-        if constexpr (Scene::has_walls)
-            for (auto& bc : s.wall_contacts_) f(bc, false);
+        if constexpr (Scene::has_walls) s.wall_set_.for_each_contacts([&](auto& bc) { f(bc, false); });
         s.for_each_part([&](auto&, auto& bc, auto&) { f(bc, true); });
     }
 
