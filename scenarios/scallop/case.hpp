@@ -7,6 +7,7 @@
 #include <tellin/app/parameters.hpp>
 #include <tellin/app/progress.hpp>
 #include <tellin/particles/insertion.hpp>
+#include <tellin/scene/bed_preparation.hpp>
 #include <tellin/scene/domain_grid.hpp>
 
 #include <boost/hana/adapt_struct.hpp>
@@ -267,108 +268,6 @@ void configure(Scene& s, const run_config& c, const preset& p, const geometry& g
     build_swimmer(s, g, st, c.mass);
 }
 
-template <class Scene>
-double mean_ke_ratio(const Scene& s, double d) {
-    if (s.particles.local_count() == 0) return 0;
-    double m = 0;
-    for (auto mi : s.particles.mass) m += mi;
-    m /= s.particles.local_count();
-    return s.kinetic_energy() / s.particles.local_count() / (m * 9.81 * d);
-}
-
-/// Where a bed preparation stands: the protocol's phases (paper section 2)
-/// and the counters of the phase being run, kept in the preparation's
-/// checkpoint (prepared_bed.hpp), so that a preparation stopped by a signal or
-/// a crash goes on from its last checkpoint to the same bed, bit for bit.
-struct preparation_state {
-    enum phase_t : int { insert = 0, settle = 1, lower = 2, equilibrate = 3, done = 4 };
-    int phase = insert;
-    std::uint64_t steps = 0;    // steps done in the settle or equilibrate phase
-    double plane_height = 0;    // the deletion plane's height (lower)
-    std::uint64_t deleted = 0;  // particles it has removed so far
-    double wall_s = 0;          // wall time of the preparation's earlier processes
-    std::string parameters;     // the bed's parameters, checked when it goes on
-    static constexpr const char* phase_names[] = {"insertion", "settling", "deletion plane", "equilibration", "done"};
-    [[nodiscard]] const char* phase_name() const { return phase_names[std::clamp(phase, 0, int(done))]; }
-    template <class Archive>
-    void serialize(Archive& ar) {
-        ar.text("preparation/parameters", parameters);
-        ar.value("preparation/phase", phase);
-        ar.value("preparation/steps", steps);
-        ar.value("preparation/plane_height", plane_height);
-        ar.value("preparation/deleted", deleted);
-        ar.value("preparation/wall_s", wall_s);
-    }
-};
-
-/// Called by prepare() between steps: `checkpoint(state)` writes the
-/// preparation's checkpoint (empty: none is written); every `interval_s` of
-/// wall time, and when a signal came (then prepare() stops with
-/// app::interrupted, saying where it stood).
-struct preparation_checkpoints {
-    std::function<void(preparation_state)> checkpoint;  // by value: the archive writes through a non-const part
-    double interval_s = 120;
-    std::string where;  // the checkpoint's path, for the messages
-};
-
-namespace detail {
-class preparation_clock {
-public:
-    preparation_clock(preparation_state& st, const preparation_checkpoints& ck) : st_(st), ck_(ck) {}
-    /// A point where the scene's state is whole: stop here if a signal
-    /// came, checkpointing first, or checkpoint if the interval has passed.
-    void safe_point(double sim_time) {
-        if (const int sig = tellin::app::interrupt_requested()) {
-            if (!ck_.checkpoint) tellin::app::throw_if_interrupted("the bed preparation");
-            save();
-            throw tellin::app::interrupted(
-                sig,
-                fmt::format("{} received during the bed preparation; its checkpoint {} was written ({}, t = {:.4f} s); "
-                            "rerun the same command to continue",
-                            tellin::app::signal_name(sig), ck_.where, st_.phase_name(), sim_time));
-        }
-        if (ck_.checkpoint && wall_.elapsed() - last_ > ck_.interval_s) {
-            save();
-            last_ = wall_.elapsed();
-        }
-    }
-    [[nodiscard]] double wall_s() const { return st_.wall_s + wall_.elapsed(); }
-
-private:
-    void save() {
-        preparation_state now = st_;
-        now.wall_s = wall_s();
-        ck_.checkpoint(std::move(now));
-    }
-    preparation_state& st_;
-    const preparation_checkpoints& ck_;
-    tellin::app::progress wall_{"prepare", 1, 1e30};
-    double last_ = 0;
-};
-}  // namespace detail
-
-/// Run until the mean kinetic energy per particle is below threshold x m g d
-/// (after at least 0.05 s), or for t_max; `done` counts the steps run so far
-/// (a preparation that goes on from a checkpoint starts from its count).
-template <class Scene>
-void settle(Scene& s, double d, double threshold, double t_max, const char* label, bool quiet, std::uint64_t& done,
-            detail::preparation_clock& clock) {
-    const std::uint64_t chunk = 500, total = std::uint64_t(t_max / s.config.dt);
-    tellin::app::progress bar(label, total, quiet ? 1e30 : 5.0);
-    bar.resumed_from(done);
-    while (done < total) {
-        clock.safe_point(s.time);
-        s.run(chunk);
-        const bool quiet_now = done * s.config.dt > 0.05 && mean_ke_ratio(s, d) < threshold;
-        done += chunk;
-        bar.update(done, s.time, s.particles.size());
-        if (quiet_now) break;
-    }
-    if (!quiet)
-        fmt::print("{}: t = {:.3f} s, mean KE / (m g d) = {:.2e}, contacts {}, list rebuilds {}\n", label, s.time,
-                   mean_ke_ratio(s, d), s.pair_contact_count(), s.neighbor_list().builds());
-}
-
 /// True when a sphere at x of radius r is clear of every part of the swimmer.
 template <class Scene>
 bool clear_of_swimmer(const Scene& s, const vec3& x, double r) {
@@ -381,16 +280,23 @@ bool clear_of_swimmer(const Scene& s, const vec3& x, double r) {
     return clear;
 }
 
-/// The preparation protocol (paper section 2): insert above the swimmer
-/// with the wings closed, settle, lower a deletion plane to H, equilibrate.
-/// It goes on from `st` (a state read from the preparation's checkpoint
-/// with the scene, or a new one) and checkpoints through `ck`; it returns
-/// the wall time of the whole preparation, over all its processes.
+/// The preparation protocol of the paper (section 2), tellin's bed protocol
+/// (scene/bed_preparation.hpp) with the study's numbers: insert above the
+/// swimmer with the wings closed, settle, lower a deletion plane to H,
+/// equilibrate. It goes on from `st` (a state read from the preparation's
+/// checkpoint with the scene, or a new one) and checkpoints through `ck`; it
+/// returns the wall time of the whole preparation, over all its processes.
 template <class Scene>
 double prepare(Scene& s, const run_config& c, const preset& p, const geometry& g, preparation_state& st,
                const preparation_checkpoints& ck, bool quiet = false) {
-    detail::preparation_clock clock(st, ck);
-    if (st.phase == preparation_state::insert) {
+    const bed_protocol protocol{.diameter = p.diameter,
+                                .settle_threshold = 10 * c.ke_threshold,
+                                .settle_max = p.settle_max,
+                                .cut_height = g.height,
+                                .plane_speed = 0.1,
+                                .equilibrate_threshold = c.ke_threshold,
+                                .equilibrate_max = p.settle_max / 2};
+    auto insert = [&](Scene& bed) {
         polydisperse_spheres gen({.mean_diameter = p.diameter,
                                   .half_width = 0.12 * p.diameter,
                                   .density = c.density,
@@ -399,55 +305,14 @@ double prepare(Scene& s, const run_config& c, const preset& p, const geometry& g
         const double v_mean = std::numbers::pi / 6 * std::pow(p.diameter, 3) * (1 + 0.12 * 0.12);  // <d^3>, uniform d
         const std::size_t target = std::size_t(1.12 * 0.62 * g.width * g.width * g.height / v_mean);
         const double fill = std::min(2.5 * g.height, target * v_mean / (0.30 * g.width * g.width));
-        s.initialize();  // places the swimmer with the wings closed
-        const auto rep = insert_random(s.particles, gen, {vec3(-half_w, -half_w, 0), vec3(half_w, half_w, fill)},
-                                       target, [&](const vec3& x, double r) { return clear_of_swimmer(s, x, r); });
+        bed.initialize();  // places the swimmer with the wings closed
+        const auto rep = insert_random(bed.particles, gen, {vec3(-half_w, -half_w, 0), vec3(half_w, half_w, fill)},
+                                       target, [&](const vec3& x, double r) { return clear_of_swimmer(bed, x, r); });
         if (!quiet)
             fmt::print("inserted {} particles in z < {:.1f} mm ({} found no room)\n", rep.inserted, fill * 1e3,
                        rep.failed);
-        s.particles_changed();
-        st = {.phase = preparation_state::settle, .parameters = st.parameters};
-    } else if (!quiet) {
-        const std::string where = st.phase == preparation_state::lower
-                                      ? fmt::format("plane at {:.2f} mm, {} removed", st.plane_height * 1e3, st.deleted)
-                                      : fmt::format("step {} of the phase", st.steps);
-        fmt::print("bed preparation goes on from its checkpoint: {} ({}), t = {:.4f} s, {} particles\n",
-                   st.phase_name(), where, s.time, s.particles.size());
-    }
-    if (st.phase == preparation_state::settle) {
-        settle(s, p.diameter, 10 * c.ke_threshold, p.settle_max, "settle", quiet, st.steps, clock);
-        st.phase = preparation_state::lower, st.steps = 0;
-        st.plane_height = 0;
-        for (std::size_t i = 0; i < s.particles.size(); ++i)
-            st.plane_height = std::max(st.plane_height, s.particles.x[i].z() + s.particles.radius[i]);
-    }
-    if (st.phase == preparation_state::lower) {
-        deletion_plane plane;
-        plane.height = st.plane_height;
-        plane.deleted = st.deleted;
-        plane.stop_height = g.height;
-        plane.speed = 0.1;
-        // the steps until the plane reaches H, from here (a preparation that goes on counts the rest)
-        const auto left = std::uint64_t(std::ceil((plane.height - plane.stop_height) / (plane.speed * s.config.dt)));
-        tellin::app::progress bar("deletion plane", left, quiet ? 1e30 : 5.0);
-        for (std::uint64_t k = 0; !plane.done(); ++k) {
-            if (s.step_count % 500 == 0) {
-                st.plane_height = plane.height, st.deleted = plane.deleted;
-                clock.safe_point(s.time);
-                bar.update(k, s.time, s.particles.size());
-            }
-            s.step();
-            plane.advance(s, s.config.dt);
-        }
-        if (!quiet) fmt::print("deletion plane removed {} particles; {} remain\n", plane.deleted, s.particles.size());
-        st.phase = preparation_state::equilibrate, st.steps = 0;
-        st.plane_height = plane.height, st.deleted = plane.deleted;
-    }
-    if (st.phase == preparation_state::equilibrate) {
-        settle(s, p.diameter, c.ke_threshold, p.settle_max / 2, "equilibrate", quiet, st.steps, clock);
-        st.phase = preparation_state::done;
-    }
-    return clock.wall_s();
+    };
+    return prepare_bed(s, protocol, insert, st, ck, quiet);
 }
 
 /// The same in one go, without checkpoints (tests, examples).
