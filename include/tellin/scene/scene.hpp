@@ -668,7 +668,7 @@ private:
     // A wall's candidates are sorted by particle (select), so a tile's are
     // one range. A particle's load is thus: its tile's pair sum, the walls
     // in order, then the crossing entries' loads.
-    void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes) {
+    [[gnu::noinline]] void tile_walls(std::size_t p0, std::size_t p1, real dt, wall_lanes& lanes) {
         contact_side side{this};
         auto friction_of = [&](std::size_t w) -> const pw_friction& { return wall_friction(w); };
         if (config.track_energy)
