@@ -6,6 +6,7 @@
 #include <tellin/core/types.hpp>
 
 #include <array>
+#include <utility>
 #include <vector>
 
 namespace tellin {
@@ -20,6 +21,14 @@ struct boundary_contacts {
     std::vector<std::array<real, 4>> energy;  // energy-budget terms of the last step (when tracked)
 
     [[nodiscard]] std::size_t size() const { return particle.size(); }
+    /// The keys of the contacts' histories (contact_history::save_into,
+    /// restore): a contact with a boundary is keyed by its particle's id.
+    [[nodiscard]] auto history_keys(const std::vector<particle_id>& id) const {
+        return [&id, this](std::size_t k) {
+            const particle_id p = id[particle[k]];
+            return std::pair{p, p};
+        };
+    }
     /// The candidates: the particles i of [0, n) for which near(i), in
     /// index order (flags: the scene's reused workspace).
     template <class Near>

@@ -112,7 +112,7 @@ public:
                                                         const parallel_policy& parallel) const {
         std::vector<saved_set> saved;
         for_each_part(bodies, [&](const auto&, auto& bc, const auto&) {
-            bc.history.save_into(keys(bc, id), saved.emplace_back(), sort, id_bound, parallel);
+            bc.history.save_into(bc.history_keys(id), saved.emplace_back(), sort, id_bound, parallel);
         });
         return saved;
     }
@@ -139,7 +139,7 @@ public:
             if (by_id)
                 std::sort(bc.particle.begin(), bc.particle.end(),
                           [&](index_t a, index_t b) { return P.id[std::size_t(a)] < P.id[std::size_t(b)]; });
-            bc.history.restore(pi < saved.size() ? saved[pi] : no_saved_, bc.size(), keys(bc, P.id), parallel);
+            bc.history.restore(pi < saved.size() ? saved[pi] : no_saved_, bc.size(), bc.history_keys(P.id), parallel);
             bc.resize_loads(bc.size(), true);
             ref.origin = part.origin;
             ref.rotation = part.rotation;
@@ -191,14 +191,6 @@ private:
         vec3 f = vec3::Zero();
         std::apply([&](const auto&... p) { ((f += p.total().force), ...); }, b.parts);
         b.axial_force = f.dot(b.axis);
-    }
-
-    // A part's contact history is keyed by the particle's id.
-    static auto keys(const contacts_type& bc, const std::vector<particle_id>& id) {
-        return [&id, &bc](std::size_t k) {
-            const particle_id p = id[bc.particle[k]];
-            return std::pair{p, p};
-        };
     }
 
     template <class Part, class Law, class Side>

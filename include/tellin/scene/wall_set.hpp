@@ -83,7 +83,7 @@ public:
                         const parallel_policy& parallel) const {
         out.resize(contacts_.size());
         for (std::size_t w = 0; w < contacts_.size(); ++w)
-            contacts_[w].history.save_into(keys(contacts_[w], id), out[w], sort, id_bound, parallel);
+            contacts_[w].history.save_into(contacts_[w].history_keys(id), out[w], sort, id_bound, parallel);
     }
 
     /// Each wall's candidates among the owned particles of P: those within
@@ -98,7 +98,7 @@ public:
             bc.select(
                 P.local_count(), [&](std::size_t i) { return wall.distance(P.x[i]) < P.radius[i] + skin; }, flags,
                 parallel);
-            bc.history.restore(w < saved.size() ? saved[w] : no_saved_, bc.size(), keys(bc, P.id), parallel);
+            bc.history.restore(w < saved.size() ? saved[w] : no_saved_, bc.size(), bc.history_keys(P.id), parallel);
             bc.resize_loads(bc.size(), false);
             refs_[w] = wall.point;
         }
@@ -124,14 +124,6 @@ public:
     }
 
 private:
-    // A wall contact's history is keyed by the particle's id.
-    static auto keys(const contacts_type& bc, const std::vector<particle_id>& id) {
-        return [&id, &bc](std::size_t k) {
-            const particle_id p = id[bc.particle[k]];
-            return std::pair{p, p};
-        };
-    }
-
     // Candidates [k0, k1) of bc, at most one block: staged, through the
     // kernel, then their loads (and with Track their energy terms) added.
     template <bool Track, class Law, class Side, class Sampler, std::size_t Groups>
