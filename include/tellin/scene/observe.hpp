@@ -49,9 +49,9 @@ public:
         const auto& r = s.particles.radius;
         const auto& m = s.particles.mass;
         return summed([&](auto& e) {
-            for (std::size_t k = 0; k < s.list_.size(); ++k) {
+            for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) {
                 if (!s.counts_pair(k)) continue;
-                const auto i = s.list_.first()[k], j = s.list_.second()[k];
+                const auto i = s.neighbor_list().first()[k], j = s.neighbor_list().second()[k];
                 const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
                 if (xi > 0) e += s.law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
             }
@@ -90,14 +90,9 @@ public:
     [[nodiscard]] std::size_t pair_contact_count() const {
         const auto& s = self();
         std::size_t c = 0;
-        for (std::size_t k = 0; k < s.list_.size(); ++k) c += s.touching(k) && s.counts_pair(k);
-        if (s.distribution_) {
-            std::array<exact_sum, 1> all{};
-            all[0] += double(c);
-            s.distribution_->sum(all);
-            c = std::size_t(all[0].value());
-        }
-        return c;
+        for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) c += s.touching(k) && s.counts_pair(k);
+        // over every process of a split scene (summed exactly)
+        return std::size_t(s.template summed<1>([&](auto& e) { e[0] += double(c); })[0]);
     }
 
     /// Visit every touching particle pair: f(i, j, contact_point, normal_force, tangential_force).
@@ -107,13 +102,14 @@ public:
     template <class F>
     void for_each_pair_contact(F&& f) const {
         const auto& s = self();
-        if (!s.pair_forces_recorded_)
+        const std::vector<vec3>* forces = s.recorded_pair_forces();
+        if (!forces)
             throw error(
                 "for_each_pair_contact: the last step did not record pair forces; set "
                 "config.record_pair_forces = true before the step whose contacts you want");
         s.for_each_touching_pair([&](std::size_t i, std::size_t j, std::size_t k, const vec3& n, real xi) {
-            const vec3 fn = s.pair_force_[k].dot(n) * n;
-            f(i, j, vec3(s.particles.x[i] - (s.particles.radius[i] - xi / 2) * n), fn, vec3(s.pair_force_[k] - fn));
+            const vec3 fn = (*forces)[k].dot(n) * n;
+            f(i, j, vec3(s.particles.x[i] - (s.particles.radius[i] - xi / 2) * n), fn, vec3((*forces)[k] - fn));
         });
     }
     /// Visit every touching particle pair by geometry alone (no forces needed):
@@ -123,8 +119,8 @@ public:
         const auto& s = self();
         const auto& x = s.particles.x;
         const auto& r = s.particles.radius;
-        for (std::size_t k = 0; k < s.list_.size(); ++k) {
-            const auto i = s.list_.first()[k], j = s.list_.second()[k];
+        for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) {
+            const auto i = s.neighbor_list().first()[k], j = s.neighbor_list().second()[k];
             const vec3 d = x[i] - x[j];
             const real dist = d.norm();
             const real xi = r[i] + r[j] - dist;
@@ -133,7 +129,7 @@ public:
         }
     }
     /// Whether the last step kept its pair forces (config.record_pair_forces).
-    [[nodiscard]] bool pair_forces_recorded() const { return self().pair_forces_recorded_; }
+    [[nodiscard]] bool pair_forces_recorded() const { return self().recorded_pair_forces() != nullptr; }
     /// Visit every particle-boundary contact: f(i, boundary_index, force_on_particle).
     /// Walls are numbered 0..walls.size()-1, then body parts in order.
     template <class F>

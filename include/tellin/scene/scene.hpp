@@ -152,7 +152,6 @@ class scene : public scene_observers<scene<Model, Int, Field, Container, Bodies.
     static_assert((body::is_compound_body<Bodies>::value && ...),
                   "tellin::scene: every body type must be a tellin::body::compound_body<Parts...>");
 
-    friend class scene_observers<scene>;
     friend class scene_state_io<scene>;
     friend class scene_rebuild<scene>;
     friend class scene_id_keyed_io<scene>;
@@ -329,6 +328,57 @@ public:
     void particles_changed() { ready_ = false; }
 
     [[nodiscard]] const neighbor::verlet_list& neighbor_list() const { return list_; }
+    /// Whether list entry k's particles touch.
+    [[nodiscard]] bool touching(std::size_t k) const {
+        const auto i = list_.first()[k], j = list_.second()[k];
+        const real rs = particles.radius[i] + particles.radius[j];
+        return (particles.x[i] - particles.x[j]).squaredNorm() < rs * rs;
+    }
+    /// Whether list entry k counts on this process: a pair across processes
+    /// is in both of their lists and counts on the one that owns its particle
+    /// of smaller id.
+    [[nodiscard]] bool counts_pair(std::size_t k) const {
+        if (particles.ghost_count() == 0) return true;
+        const auto i = std::size_t(list_.first()[k]), j = std::size_t(list_.second()[k]);
+        return (particles.id[i] < particles.id[j] ? i : j) < particles.local_count();
+    }
+    /// Each list entry's force of the last step (on its first particle), or
+    /// null when that step did not keep them (config.record_pair_forces).
+    [[nodiscard]] const std::vector<vec3>* recorded_pair_forces() const {
+        return pair_forces_recorded_ ? &pair_force_ : nullptr;
+    }
+    /// f(part, contacts, reference) for every part of every body, in order
+    /// (the non-const form for the state's readers: checkpoints, the split).
+    template <class F>
+    void for_each_part(F&& f) const {
+        body_set_.for_each_part(bodies, f);
+    }
+    template <class F>
+    void for_each_part(F&& f) {
+        body_set_.for_each_part(bodies, f);
+    }
+    /// In id order the energy budget and the energies (scene/observe.hpp)
+    /// are exact sums (core/exact_sum.hpp) over all processes: the same bits
+    /// for any split and store order, as the state.
+    [[nodiscard]] bool exact_sums() const { return in_id_order(); }
+    /// Whether the pair loads are summed in id order (config.pair_sum_order).
+    [[nodiscard]] bool in_id_order() const { return config.pair_sum_order == sum_order::ids; }
+    /// N sums of the terms that add(sums) adds to sums[0], ..., sums[N - 1]:
+    /// in the order they are added, or, with exact_sums(), exactly and over
+    /// all processes. The energy budget and the energies are summed here.
+    template <std::size_t N, class Add>
+    [[nodiscard]] std::array<real, N> summed(Add&& add) const {
+        std::array<real, N> out{};
+        if (!exact_sums()) {
+            add(out);
+            return out;
+        }
+        std::array<exact_sum, N> e{};
+        add(e);
+        if (distribution_) distribution_->sum(e);
+        for (std::size_t k = 0; k < N; ++k) out[k] = real(e[k].value());
+        return out;
+    }
     /// List entries whose second particle lies in a later tile of the pair
     /// pass (their loads go through memory; see pair_pass_blocks).
     [[nodiscard]] std::size_t cross_tile_entries() const { return crossing_.size(); }
@@ -356,22 +406,6 @@ public:
 
 private:
     using body_set_type = body_set<pb_friction, Bodies...>;  // scene/body_set.hpp
-
-    // f(part, contacts, reference) for every part of every body.
-    template <class F>
-    void for_each_part(F&& f) {
-        body_set_.for_each_part(bodies, f);
-    }
-    template <class F>
-    void for_each_part(F&& f) const {
-        body_set_.for_each_part(bodies, f);
-    }
-
-    [[nodiscard]] bool touching(std::size_t k) const {
-        const auto i = list_.first()[k], j = list_.second()[k];
-        const real rs = particles.radius[i] + particles.radius[j];
-        return (particles.x[i] - particles.x[j]).squaredNorm() < rs * rs;
-    }
 
     void place_boundaries() { body_set_type::place(bodies, time); }
 
@@ -518,40 +552,10 @@ private:
     // The sums of the per-contact terms of this evaluation: serial in a fixed
     // order, or exact and over all processes (exact_sums()).
     void accumulate_energy();
-    // In id order the energy budget and the energies (scene/observe.hpp) are
-    // exact sums (core/exact_sum.hpp) over all processes: the same bits for
-    // any split and store order, as the state.
-    [[nodiscard]] bool exact_sums() const { return in_id_order(); }
-    // Whether the pair loads are summed in id order (config.pair_sum_order).
-    [[nodiscard]] bool in_id_order() const { return config.pair_sum_order == sum_order::ids; }
-    // N sums of the terms that add(sums) adds to sums[0], ..., sums[N - 1]: in
-    // the order they are added, or, with exact_sums(), exactly and over all
-    // processes. The energy budget (accumulate_energy) and the energies
-    // (scene/observe.hpp) are summed here.
-    template <std::size_t N, class Add>
-    [[nodiscard]] std::array<real, N> summed(Add&& add) const {
-        std::array<real, N> out{};
-        if (!exact_sums()) {
-            add(out);
-            return out;
-        }
-        std::array<exact_sum, N> e{};
-        add(e);
-        if (distribution_) distribution_->sum(e);
-        for (std::size_t k = 0; k < N; ++k) out[k] = real(e[k].value());
-        return out;
-    }
     // Whether an evaluation reads the ghosts' last forces and torques too: a
     // predicting integrator's velocities (prepare_force_velocities) and the
     // energy budget's (energy_velocity) do; the split refreshes them then.
     [[nodiscard]] bool ghosts_need_forces() const { return integrate::predicts_velocity_v<Int> || config.track_energy; }
-    // A pair across processes is in both of their lists: it counts on the one
-    // that owns its particle of smaller id.
-    [[nodiscard]] bool counts_pair(std::size_t k) const {
-        if (particles.ghost_count() == 0) return true;
-        const auto i = std::size_t(list_.first()[k]), j = std::size_t(list_.second()[k]);
-        return (particles.id[i] < particles.id[j] ? i : j) < particles.local_count();
-    }
 
     // The pair pass runs over the list in blocks of pair_block entries, each
     // block through one branch-free kernel (pair_block_kernel) that the
