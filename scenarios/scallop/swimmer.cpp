@@ -216,9 +216,8 @@ public:
         }
         // In id order the checkpoints hold the state by id: any process count continues them.
         by_id_ = s_.config.pair_sum_order == tellin::sum_order::ids;
-        std::vector<std::string> cols{"t", "theta_deg", "opening", "y", "ydot", "Fy_total"};
-        for (auto& col : force_columns(body())) cols.push_back(col);
-        cols_ = cols;
+        cols_ = {"t", "theta_deg", "opening", "y", "ydot", "Fy_total"};
+        for (auto& col : force_columns(body())) cols_.push_back(col);
         series_ = series_store(cols_);
         schedule();
     }

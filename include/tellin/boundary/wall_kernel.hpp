@@ -95,13 +95,8 @@ template <bool Track = false, class Law, class Friction, std::size_t Groups, std
             const std::size_t i = std::size_t(lanes.index[t]);
             v3 v_e = to_v3(energy.velocity(i)) - v_b1;
             if constexpr (spins) v_e = surface_velocity(v_e, a, to_v3(energy.spin(i)), n1);
-            auto& e = lanes.energy[t];
-            e = {touch ? (fn.total - fn.elastic) * (-v_e.dot(n1)) * dt : real(0), 0, 0,
-                 touch ? force.dot(v_b1) * dt : real(0)};
-            if constexpr (spins) {
-                e[1] = touch ? -ft.dot(v_e) * dt : real(0);
-                e[2] = touch ? tangential_spring_energy(fn.tangential_stiffness, h) : real(0);
-            }
+            const auto c = contact_energy_terms<Friction>(touch, fn, ft, v_e, n1, h, dt);
+            lanes.energy[t] = {c[0], c[1], c[2], touch ? force.dot(v_b1) * dt : real(0)};
         }
         if constexpr (stores_history_v<Friction>)
             store_rows_v3(h_rows[0], h_rows[1], h_rows[2], t, select(touch, h, V{}));

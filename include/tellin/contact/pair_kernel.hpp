@@ -116,11 +116,7 @@ TELLIN_INLINE bool pair_lanes(const Law& law, const Friction& friction, [[maybe_
         const std::size_t i = std::size_t(fi[t]), j = std::size_t(se[t]);
         v3 v_e = to_v3(energy.velocity(i) - energy.velocity(j));
         if constexpr (Torques) v_e = surface_velocity(v_e, ai, to_v3(energy.spin(i)), aj, to_v3(energy.spin(j)), n);
-        out.energy[t][0] = touch ? (fn.total - fn.elastic) * (-v_e.dot(n)) * dt : real(0);
-        if constexpr (Friction::has_friction) {
-            out.energy[t][1] = touch ? -ft.dot(v_e) * dt : real(0);
-            out.energy[t][2] = touch ? tangential_spring_energy(fn.tangential_stiffness, h) : real(0);
-        }
+        out.energy[t] = contact_energy_terms<Friction>(touch, fn, ft, v_e, n, h, dt);
     }
     // Each output is stored as soon as it is computed: computing all of
     // them first (one store helper for both paths) kept them live at once,

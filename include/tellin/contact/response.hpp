@@ -19,6 +19,8 @@
 #include <tellin/contact/concepts.hpp>
 #include <tellin/core/v3.hpp>
 
+#include <array>
+
 #include <type_traits>
 
 namespace tellin {
@@ -78,6 +80,23 @@ TELLIN_INLINE real tangential_spring_energy(real tangential_stiffness, const H& 
         return real(0.5) * tangential_stiffness * h.squaredNorm();
     else
         return 0;
+}
+
+/// The energy budget's terms of one contact (scene/energy.hpp), its powers
+/// sampled with v_e, the relative velocity at the contact point at the
+/// force's time: {dissipated normal work (F_n - F_el) xi_dot dt, tangential
+/// work -F_t . v_e dt, stored tangential energy}; zeros where it does not
+/// touch, and without friction no tangential terms. One contact at a time
+/// (the kernels sample the budget with S = real).
+template <class Friction, class V, class H>
+TELLIN_INLINE std::array<real, 3> contact_energy_terms(bool touch, const basic_normal_force<real>& fn, const V& ft,
+                                                       const V& v_e, const V& n, const H& history, real dt) {
+    std::array<real, 3> e{touch ? (fn.total - fn.elastic) * (-v_e.dot(n)) * dt : real(0), 0, 0};
+    if constexpr (Friction::has_friction) {
+        e[1] = touch ? -ft.dot(v_e) * dt : real(0);
+        e[2] = touch ? tangential_spring_energy(fn.tangential_stiffness, history) : real(0);
+    }
+    return e;
 }
 
 }  // namespace tellin

@@ -38,12 +38,8 @@ vec3 boundary_contact(const Law& law, const Friction& fr, Side& side, std::size_
     if (e) {
         vec3 v_e = side.energy_velocity(i) - v_b;
         if constexpr (Side::rotation) v_e = surface_velocity(v_e, a, side.energy_spin(i), n);
-        *e = {(fn.total - fn.elastic) * (-v_e.dot(n)) * dt, 0, 0, 0};
-        if constexpr (Friction::has_friction) {
-            (*e)[1] = -ft.dot(v_e) * dt;
-            (*e)[2] = tangential_spring_energy(fn.tangential_stiffness, hist);
-        }
-        (*e)[3] = force.dot(v_prescribed) * dt;
+        const auto c = contact_energy_terms<Friction>(true, fn, ft, v_e, n, hist, dt);
+        *e = {c[0], c[1], c[2], force.dot(v_prescribed) * dt};
     }
     if constexpr (Friction::has_friction) side.add_torque(i, contact_torque(a, n, ft));
     side.add_force(i, force);

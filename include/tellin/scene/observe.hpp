@@ -48,10 +48,11 @@ public:
         const auto& x = s.particles.x;
         const auto& r = s.particles.radius;
         const auto& m = s.particles.mass;
+        const auto& list = s.neighbor_list();
         return summed([&](auto& e) {
-            for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) {
+            for (std::size_t k = 0; k < list.size(); ++k) {
                 if (!s.counts_pair(k)) continue;
-                const auto i = s.neighbor_list().first()[k], j = s.neighbor_list().second()[k];
+                const auto i = list.first()[k], j = list.second()[k];
                 const real xi = r[i] + r[j] - (x[i] - x[j]).norm();
                 if (xi > 0) e += s.law.elastic_energy(xi, r[i] * r[j] / (r[i] + r[j]), m[i] * m[j] / (m[i] + m[j]));
             }
@@ -91,8 +92,7 @@ public:
         const auto& s = self();
         std::size_t c = 0;
         for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) c += s.touching(k) && s.counts_pair(k);
-        // over every process of a split scene (summed exactly)
-        return std::size_t(s.template summed<1>([&](auto& e) { e[0] += double(c); })[0]);
+        return std::size_t(summed([&](auto& e) { e += double(c); }));  // over every process of a split scene
     }
 
     /// Visit every touching particle pair: f(i, j, contact_point, normal_force, tangential_force).
@@ -119,8 +119,9 @@ public:
         const auto& s = self();
         const auto& x = s.particles.x;
         const auto& r = s.particles.radius;
-        for (std::size_t k = 0; k < s.neighbor_list().size(); ++k) {
-            const auto i = s.neighbor_list().first()[k], j = s.neighbor_list().second()[k];
+        const auto& list = s.neighbor_list();
+        for (std::size_t k = 0; k < list.size(); ++k) {
+            const auto i = list.first()[k], j = list.second()[k];
             const vec3 d = x[i] - x[j];
             const real dist = d.norm();
             const real xi = r[i] + r[j] - dist;

@@ -176,11 +176,12 @@ public:
                                          (sizeof...(Bodies) > 0 && pb_friction::has_friction);
     using store_type = particle_store<has_rotation>;
     using pair_history_type = typename pp_friction::history_type;
-    using wall_history_type = std::conditional_t<has_walls, typename pw_friction::history_type, empty>;
     using walls_type = typename Container::template walls<pw_friction>;
     using wall_set_type = wall_set<Container, pw_friction>;  // scene/wall_set.hpp
+    using wall_history_type = typename wall_set_type::history_type;
     using wall_contact_list = typename wall_set_type::contact_list;
-    using body_history_type = typename pb_friction::history_type;
+    using body_set_type = body_set<pb_friction, Bodies...>;  // scene/body_set.hpp
+    using body_history_type = typename body_set_type::history_type;
     static constexpr std::size_t body_count = sizeof...(Bodies);
 
     struct settings {
@@ -405,8 +406,6 @@ public:
     }
 
 private:
-    using body_set_type = body_set<pb_friction, Bodies...>;  // scene/body_set.hpp
-
     void place_boundaries() { body_set_type::place(bodies, time); }
 
     // Opening kick-drift of a step (with the previous step's closing kick
@@ -494,7 +493,7 @@ private:
     struct saved_histories {
         typename contact_history<pair_history_type>::saved_set pairs;
         typename wall_set_type::saved_list walls;
-        std::vector<typename contact_history<body_history_type>::saved_set> parts;
+        std::vector<typename body_set_type::saved_set> parts;
     };
 
     // Per-pair forces are kept only when asked (config.record_pair_forces);
@@ -771,9 +770,9 @@ private:
     energy_tracker<Int, has_rotation> energy_tracker_;  // config.track_energy (scene/energy_tracker.hpp)
     std::vector<vec3> predicted_v_, predicted_w_;       // predicting integrators only
     const vec3* force_v_ = nullptr;                     // velocities the contact laws see
-    const vec3* force_w_ = nullptr;                 // per entry: dissipated normal, tangential work, stored tangential
-    [[no_unique_address]] wall_set_type wall_set_;  // the walls' contacts and references (scene/wall_set.hpp)
-    body_set_type body_set_;                        // the bodies' contacts and references (scene/body_set.hpp)
+    const vec3* force_w_ = nullptr;                     // spins the contact laws see
+    [[no_unique_address]] wall_set_type wall_set_;      // the walls' contacts and references (scene/wall_set.hpp)
+    body_set_type body_set_;                            // the bodies' contacts and references (scene/body_set.hpp)
     std::vector<char> flags_;
     particle_rows<pair_torques> packed_;  // the kernels' rows and which copy is current (scene/particle_rows.hpp)
     double ahead_seconds_ = 0;            // its time in integrating (a thread average)
